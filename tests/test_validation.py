@@ -1,0 +1,96 @@
+"""Every parameter check names the parameter, its value and the allowed range."""
+
+import numpy as np
+import pytest
+
+from drake_contact.modulation import (
+    ContactTransitionLaw,
+    ModulationParams,
+    PlaneSurface,
+    Task,
+    proposition1,
+    proposition4,
+)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name, allowed",
+    [
+        ({"rho": 0.0}, "modulation.rho", "> 0"),
+        ({"rho": -1.0}, "modulation.rho", "> 0"),
+        ({"sigma": 0.0}, "modulation.sigma", "> 0"),
+        ({"omega": -2.0}, "modulation.omega", "> 0"),
+        ({"v": 0.0}, "modulation.v", "> 0"),
+        ({"delta": 0.01}, "modulation.delta", "<= 0"),
+        ({"rho": float("nan")}, "modulation.rho", "finite"),
+        ({"omega": float("inf")}, "modulation.omega", "finite"),
+        ({"elastic": "yes"}, "modulation.elastic", "true or false"),
+        ({"tangential": "sideways"}, "modulation.tangential", "one of"),
+        ({"departure": "jump"}, "modulation.departure", "one of"),
+        ({"Sigma": [[1.0, 0.5], [0.4, 1.0]]}, "modulation.Sigma", "symmetric"),
+        ({"Sigma": [[1.0, 0.0], [0.0, -1.0]]}, "modulation.Sigma", "positive definite"),
+        ({"Sigma": [[1.0, 0.0], [0.0, np.nan]]}, "modulation.Sigma", "finite"),
+        ({"contact_tolerance": -1e-3}, "modulation.contact_tolerance", ">= 0"),
+    ],
+)
+def test_bad_parameters_are_named(kwargs, name, allowed):
+    with pytest.raises(ValueError) as info:
+        ModulationParams(**kwargs)
+    message = str(info.value)
+    assert message.startswith(name + " = ")
+    assert allowed in message
+    value = next(iter(kwargs.values()))
+    if np.ndim(value) == 0 and not isinstance(value, str):
+        assert str(value) in message
+
+
+@pytest.mark.parametrize(
+    "normal, point, name, allowed",
+    [
+        ([0.0, 0.0, 0.0], [0, 0, 0], "surface.normal", "non-zero"),
+        ([0.0, np.nan, 1.0], [0, 0, 0], "surface.normal", "finite"),
+        ([1.0], [0], "surface.normal", "d >= 2"),
+        ([0.0, 0.0, 1.0], [0, 0], "surface.point", "3 finite numbers"),
+        ([0.0, 0.0, 1.0], [0, 0, np.inf], "surface.point", "finite"),
+    ],
+)
+def test_bad_surfaces_are_named(normal, point, name, allowed):
+    with pytest.raises(ValueError, match=rf"^{name} = .*allowed .*{allowed}"):
+        PlaneSurface(normal, point)
+
+
+def test_task_points_have_the_surface_dimension():
+    surface = PlaneSurface([0, 0, 1.0], [0, 0, 0])
+    with pytest.raises(ValueError, match=r"^contact_point = .*3 finite numbers"):
+        ContactTransitionLaw(surface, ModulationParams(), Task(contact_point=[0.0, 0.0]))
+    with pytest.raises(ValueError, match=r"^leave_point = .*different from contact_point"):
+        ContactTransitionLaw(surface, ModulationParams(), Task([0, 0, 0.0], [0, 0, 0.0]))
+    with pytest.raises(ValueError, match=r"^leave_point/stop_point"):
+        Task([0, 0, 0.0], [1, 0, 0.0], [2, 0, 0.0])
+    with pytest.raises(ValueError, match=r"^modulation.Sigma = .*3x3"):
+        ContactTransitionLaw(
+            surface, ModulationParams(Sigma=np.eye(2)), Task([0, 0, 0.0], [1, 0, 0.0])
+        )
+    with pytest.raises(ValueError, match=r"^contact_point = None .*attractor"):
+        ContactTransitionLaw(surface, ModulationParams(), Task())
+
+
+def test_state_shapes_are_checked():
+    law = ContactTransitionLaw(
+        PlaneSurface([0, 1.0], [0, 0]), ModulationParams(), Task(contact_point=[0, 0.0])
+    )
+    with pytest.raises(ValueError, match=r"^x/xdot/f shapes"):
+        law.evaluate(np.zeros(3), np.zeros(3), np.zeros(3))
+
+
+def test_parameter_helpers_reject_their_premises():
+    with pytest.raises(ValueError, match=r"^vn_max = 0.0 .*non-zero"):
+        proposition1(0.0, 1.0)
+    with pytest.raises(ValueError, match=r"^vn0 = -0.005 .*< delta = -0.01"):
+        proposition4(0.2, -0.005, -0.01, 0.1)
+    with pytest.raises(ValueError, match=r"^xn0 = 0.1 .*> eta_bar = 0.15"):
+        proposition4(0.1, -0.4, -0.01, 0.15)
+    with pytest.raises(ValueError, match=r"^eta_bar = -0.1 .*>= 0"):
+        proposition4(0.2, -0.4, -0.01, -0.1)
+    with pytest.raises(ValueError, match=r"^delta = 0.0 .*< 0"):
+        proposition4(0.2, -0.4, 0.0, 0.1)
