@@ -4,6 +4,8 @@ Every model drake_contact loads ships in its ``models/`` folder (a ROS-style pac
 ``drake_contact``), so nothing is downloaded at run time: URLs read ``package://drake_contact/...``.
 """
 
+import contextlib
+import os
 from pathlib import Path
 
 PACKAGE_NAME = "drake_contact"
@@ -32,3 +34,39 @@ def AddDrakeContactPackage(parser) -> None:
     package_map = parser.package_map()
     if not package_map.Contains(PACKAGE_NAME):
         package_map.AddPackageXml(str(models_dir() / "package.xml"))
+
+
+@contextlib.contextmanager
+def _package_map_networking_allowed():
+    """Temporarily adds "package_map" to a restrictive DRAKE_ALLOW_NETWORK.
+
+    With DRAKE_ALLOW_NETWORK=meshcat, Drake 1.51 cannot even construct a Parser: its default
+    PackageMap registers package://drake_models with PackageMap::AddRemote(), which throws when
+    package_map networking is disabled and the download cache holds no copy. Registering the
+    remote downloads nothing; resolving it would, so MakeParser removes it right after.
+    """
+    old = os.environ.get("DRAKE_ALLOW_NETWORK")
+    if old and "package_map" not in old.split(":"):  # unset or "" means: all allowed
+        kept = [c for c in old.split(":") if c and c != "none"]
+        os.environ["DRAKE_ALLOW_NETWORK"] = ":".join([*kept, "package_map"])
+    try:
+        yield
+    finally:
+        if old is not None:
+            os.environ["DRAKE_ALLOW_NETWORK"] = old
+
+
+def MakeParser(plant, scene_graph=None):
+    """A ``Parser`` that knows ``package://drake_contact`` and cannot download anything.
+
+    ``package://drake_models`` is removed from its package map, so a stray reference to Drake's
+    downloadable models fails at once instead of reaching for the network.
+    """
+    from pydrake.multibody.parsing import Parser
+
+    with _package_map_networking_allowed():
+        parser = Parser(plant) if scene_graph is None else Parser(plant, scene_graph)
+    if parser.package_map().Contains("drake_models"):
+        parser.package_map().Remove("drake_models")
+    AddDrakeContactPackage(parser)
+    return parser

@@ -1,0 +1,296 @@
+"""Typed scenarios: loaded and dumped with ``pydrake.common.yaml``, overridable by dotted keys.
+
+A scenario is everything one run needs: the law's parameters, the surface, the nominal DS, the task
+points, the plant and contact model, the controller and the duration. Named scenarios ship as YAML in
+``drake_contact/scenarios/``; ``load_scenario("planar", overrides=["modulation.omega=5"])`` returns a
+validated ``Scenario``. ``validate_scenario`` runs every check before any simulation starts.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from dataclasses import dataclass, field
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
+
+from drake_contact import validation as _v
+from drake_contact.modulation import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
+from drake_contact.nominal import LinearSecondOrderDS
+
+
+@dataclass
+class ModulationConfig:
+    """The law's parameters (``drake_contact.modulation.ModulationParams``) and the M = I switch."""
+
+    enabled: bool = True  # False: M = I, the unmodulated baseline
+    rho: float = 0.1  # m
+    sigma: float = 0.01  # m
+    omega: float = 10.0  # 1/s
+    v: float = 0.01  # m/s
+    delta: float = -0.02  # m/s
+    elastic: bool = False
+    tangential: str = "attractor"  # or "normal_only" (Eq 7)
+    departure: str = "latch"  # or "bump" (Eq 10 alone)
+    Sigma: list[list[float]] | None = None  # Eq 10, d x d; None = identity
+    contact_tolerance: float = 0.0  # m
+    stop_tolerance: float = 2e-3  # m
+    stop_speed: float = 5e-3  # m/s
+
+
+@dataclass
+class SurfaceConfig:
+    normal: list[float] = field(default_factory=lambda: [0.0, 1.0])
+    point: list[float] = field(default_factory=lambda: [0.0, 0.0])
+
+
+@dataclass
+class NominalConfig:
+    """``f = -D xdot - K (x - target)``; D and K are full d x d matrices."""
+
+    D: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
+    K: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
+    target: list[float] = field(default_factory=lambda: [0.0, 0.0])
+
+
+@dataclass
+class ContactConfig:
+    """The compliant hydroelastic contact between the tool tip and the (rigid) surface.
+
+    Every property is written out; ``preset`` names the set it came from (see ``CONTACT_PRESETS``).
+    """
+
+    preset: str = "elastic"
+    hydroelastic_modulus: float = 1e7  # Pa, of the compliant tool tip
+    hunt_crossley_dissipation: float = 0.0  # s/m, used by the "lagged" and "similar" approximations
+    relaxation_time: float = 0.0  # s, used by the "sap" approximation
+    friction: float = 0.2  # static = dynamic Coulomb coefficient
+    margin: float = 0.0  # m, hydroelastic margin
+    resolution_hint: float = 0.01  # m, compliant tip mesh resolution
+
+
+@dataclass
+class PlantConfig:
+    time_step: float = 1e-3  # s, discrete MultibodyPlant step
+    discrete_contact_approximation: str = "lagged"  # "sap", "lagged" or "similar"
+    gravity: list[float] = field(default_factory=lambda: [0.0, -9.81, 0.0])  # m/s^2, world frame
+    contact: ContactConfig = field(default_factory=ContactConfig)
+
+
+@dataclass
+class ControllerConfig:
+    period: float = 0.005  # s, the DS and servo rate (200 Hz as on the paper's robot)
+    servo_kp: float = 4e4  # 1/s^2, per unit mass (joint-space PD of the tool's servo)
+    servo_kd: float = 400.0  # 1/s, per unit mass
+
+
+@dataclass
+class Scenario:
+    name: str = "custom"
+    station: str = "planar"  # "planar" or "iiwa"
+    description: str = ""
+    modulation: ModulationConfig = field(default_factory=ModulationConfig)
+    surface: SurfaceConfig = field(default_factory=SurfaceConfig)
+    nominal: NominalConfig = field(default_factory=NominalConfig)
+    plant: PlantConfig = field(default_factory=PlantConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    initial_position: list[float] = field(default_factory=lambda: [0.0, 0.3])
+    initial_velocity: list[float] | None = None
+    contact_point: list[float] | None = None
+    leave_point: list[float] | None = None
+    stop_point: list[float] | None = None
+    duration: float = 8.0  # s, simulated
+    seed: int = 0
+
+
+#: Named sets of contact properties. "elastic" lets an unmodulated impact bounce; "damped" is the
+#: dissipative contact most simulations default to. The restitution each gives is measured by the
+#: free-drop test and reported in the README.
+CONTACT_PRESETS = {
+    "elastic": dict(hunt_crossley_dissipation=0.0, relaxation_time=0.0),
+    "damped": dict(hunt_crossley_dissipation=50.0, relaxation_time=0.1),
+}
+
+
+def scenario_names() -> list[str]:
+    folder = resources.files("drake_contact") / "scenarios"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def _named_yaml(name: str) -> str:
+    if name not in scenario_names():
+        raise ValueError(
+            f"scenario = {name!r} is unknown: allowed one of {', '.join(scenario_names())}"
+        )
+    return (resources.files("drake_contact") / "scenarios" / f"{name}.yaml").read_text()
+
+
+def _from_data(data: dict, where: str) -> Scenario:
+    try:
+        return yaml_load_typed(schema=Scenario, data=yaml_dump_plain(data))
+    except RuntimeError as error:
+        raise ValueError(f"{where}: {' '.join(str(error).split())}") from None
+
+
+def yaml_dump_plain(data) -> str:
+    import yaml
+
+    return yaml.safe_dump(data, sort_keys=False)
+
+
+def scenario_to_dict(scenario: Scenario) -> dict:
+    return yaml_load(data=yaml_dump_typed(scenario)) or {}
+
+
+def _set_dotted(data: dict, key: str, value) -> None:
+    defaults = scenario_to_dict(Scenario())
+    node, schema_node = data, defaults
+    parts = key.split(".")
+    for part in parts[:-1]:
+        if not isinstance(schema_node, dict) or part not in schema_node:
+            raise ValueError(f"key = {key!r} is unknown: no field {part!r}")
+        schema_node = schema_node[part]
+        node = node.setdefault(part, {})
+    leaf = parts[-1]
+    known = {f.name for f in dataclasses.fields(_schema_at(parts[:-1]))}
+    if leaf not in known:
+        raise ValueError(f"key = {key!r} is unknown: allowed fields {', '.join(sorted(known))}")
+    node[leaf] = value
+
+
+def _schema_at(parts: list[str]):
+    cls = Scenario
+    for part in parts:
+        field_type = {f.name: f.type for f in dataclasses.fields(cls)}[part]
+        cls = globals()[field_type] if isinstance(field_type, str) else field_type
+    return cls
+
+
+def parse_override(text: str) -> tuple[str, object]:
+    """``"modulation.omega=5"`` -> ``("modulation.omega", 5)``; the value is read as YAML."""
+    if "=" not in text:
+        raise ValueError(f"--set {text!r} is invalid: allowed KEY=VALUE, e.g. modulation.omega=5")
+    key, raw = text.split("=", 1)
+    try:
+        value = yaml_load(data=f"value: {raw}")["value"]
+    except RuntimeError as error:
+        raise ValueError(f"--set {key} = {raw!r} is not a YAML value: {error}") from None
+    return key.strip(), value
+
+
+def load_scenario(
+    name: str | None = None,
+    scenario_file: str | Path | None = None,
+    overrides: list[str] = (),
+) -> Scenario:
+    """A named scenario, then a YAML file's fields over it, then ``KEY=VALUE`` overrides; validated."""
+    data = yaml_load(data=_named_yaml(name)) if name else {}
+    if scenario_file is not None:
+        path = Path(scenario_file)
+        if not path.is_file():
+            raise ValueError(
+                f"--scenario-file = {str(path)!r} is invalid: allowed an existing file"
+            )
+        extra = yaml_load(data=path.read_text()) or {}
+        _merge(data, extra)
+    for text in overrides:
+        key, value = parse_override(text)
+        _set_dotted(data, key, value)
+    scenario = _from_data(data, f"scenario {name or scenario_file}")
+    validate_scenario(scenario)
+    return scenario
+
+
+def _merge(base: dict, extra: dict) -> None:
+    for key, value in extra.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _merge(base[key], value)
+        else:
+            base[key] = value
+
+
+def dump_scenario(scenario: Scenario, path: Path) -> None:
+    path.write_text(yaml_dump_typed(scenario))
+
+
+def resolved_contact(contact: ContactConfig) -> ContactConfig:
+    return contact
+
+
+def dimension(scenario: Scenario) -> int:
+    return len(scenario.surface.normal)
+
+
+def make_law(scenario: Scenario) -> ContactTransitionLaw:
+    """The law the scenario describes (raises ValueError naming any bad field)."""
+    m = scenario.modulation
+    surface = PlaneSurface(scenario.surface.normal, scenario.surface.point)
+    params = ModulationParams(
+        rho=m.rho,
+        sigma=m.sigma,
+        omega=m.omega,
+        v=m.v,
+        delta=m.delta,
+        elastic=m.elastic,
+        tangential=m.tangential,
+        departure=m.departure,
+        Sigma=None if m.Sigma is None else np.array(m.Sigma),
+        contact_tolerance=m.contact_tolerance,
+        stop_tolerance=m.stop_tolerance,
+        stop_speed=m.stop_speed,
+    )
+    task = Task(scenario.contact_point, scenario.leave_point, scenario.stop_point)
+    return ContactTransitionLaw(surface, params, task)
+
+
+def make_nominal(scenario: Scenario) -> LinearSecondOrderDS:
+    n = scenario.nominal
+    return LinearSecondOrderDS(n.D, n.K, n.target)
+
+
+def validate_scenario(scenario: Scenario) -> None:
+    """Every check that can fail, run before any simulation starts."""
+    _v.choice("station", scenario.station, ("planar", "iiwa"))
+    law = make_law(scenario)
+    d = law.dim
+    if scenario.station == "planar" and d != 2:
+        _v.fail("surface.normal", scenario.surface.normal, "2 numbers for the planar station")
+    if scenario.station == "iiwa" and d != 3:
+        _v.fail("surface.normal", scenario.surface.normal, "3 numbers for the iiwa station")
+    nominal = make_nominal(scenario)
+    if nominal.target.shape[0] != d:
+        _v.fail("nominal.target", scenario.nominal.target, f"a vector of {d} numbers")
+    _v.vector("initial_position", scenario.initial_position, d)
+    if scenario.initial_velocity is not None:
+        _v.vector("initial_velocity", scenario.initial_velocity, d)
+    if not law.surface.distance(np.array(scenario.initial_position, float)) > 0.0:
+        _v.fail("initial_position", scenario.initial_position, "a point above the surface")
+    _v.positive("duration", scenario.duration)
+    if scenario.seed < 0:
+        _v.fail("seed", scenario.seed, ">= 0")
+    p, c = scenario.plant, scenario.plant.contact
+    _v.positive("plant.time_step", p.time_step)
+    _v.choice(
+        "plant.discrete_contact_approximation",
+        p.discrete_contact_approximation,
+        ("sap", "lagged", "similar"),
+    )
+    _v.vector("plant.gravity", p.gravity, 3)
+    _v.choice("plant.contact.preset", c.preset, (*CONTACT_PRESETS, "custom"))
+    _v.positive("plant.contact.hydroelastic_modulus", c.hydroelastic_modulus)
+    _v.nonnegative("plant.contact.hunt_crossley_dissipation", c.hunt_crossley_dissipation)
+    _v.nonnegative("plant.contact.relaxation_time", c.relaxation_time)
+    _v.nonnegative("plant.contact.friction", c.friction)
+    _v.nonnegative("plant.contact.margin", c.margin)
+    _v.positive("plant.contact.resolution_hint", c.resolution_hint)
+    k = scenario.controller
+    period = _v.positive("controller.period", k.period)
+    ratio = period / p.time_step
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        _v.fail(
+            "controller.period", k.period, f"a whole multiple of plant.time_step = {p.time_step}"
+        )
+    _v.positive("controller.servo_kp", k.servo_kp)
+    _v.positive("controller.servo_kd", k.servo_kd)
