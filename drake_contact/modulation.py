@@ -48,7 +48,9 @@ Phases
 ------
 ``Phase`` is a small latching machine ``FREE -> TRANSITION -> CONTACT -> DEPARTED | STOPPED``.
 Contact latches when ``xn <= contact_tolerance``; from then on ``x*`` switches as in Eq 8 (stop at
-``x^s``) or Eq 9 (``x* = 2 x^l - x^c``). With ``departure="latch"`` (the default) the tool departs when
+``x^s``) or Eq 9 (``x* = 2 x^l - x^c``), and the normal law regulates to ``xn = -contact_depth``
+(default 0, the paper's plane; a small depth keeps a compliant contact loaded, since at ``xn = 0`` a
+compliant contact carries no force). With ``departure="latch"`` (the default) the tool departs when
 its progress along ``x^c -> x^l`` reaches ``x^l`` and from then on ``Lambda = I`` (the nominal DS takes
 it away). With ``departure="bump"`` the paper's Eq 10 alone is used: ``Gamma`` gets the bump near
 ``x^l`` and leaving happens only if that lifts ``Gamma`` above ``rho`` by several ``sigma``
@@ -146,6 +148,9 @@ class ModulationParams:
     Sigma: np.ndarray | None = None
     #: Contact latches when xn <= contact_tolerance (m). Compliant contact penetrates, so >= 0.
     contact_tolerance: float = 0.0
+    #: m, >= 0: once in contact the normal law regulates to xn = -contact_depth instead of 0, a
+    #: penetration that keeps a compliant contact loaded (0 is the paper: xn -> 0, zero force).
+    contact_depth: float = 0.0
     #: STOPPED latches when |x - x^s| <= stop_tolerance (m) and |xdot| <= stop_speed (m/s).
     stop_tolerance: float = 2e-3
     stop_speed: float = 5e-3
@@ -155,6 +160,7 @@ class ModulationParams:
             _v.positive(f"modulation.{name}", getattr(self, name))
         _v.nonpositive("modulation.delta", self.delta)
         _v.nonnegative("modulation.contact_tolerance", self.contact_tolerance)
+        _v.nonnegative("modulation.contact_depth", self.contact_depth)
         _v.positive("modulation.stop_tolerance", self.stop_tolerance)
         _v.positive("modulation.stop_speed", self.stop_speed)
         if not isinstance(self.elastic, bool | np.bool_):
@@ -293,6 +299,10 @@ class ContactTransitionLaw:
     def dim(self) -> int:
         return self.surface.dim
 
+    def with_surface(self, surface: PlaneSurface) -> ContactTransitionLaw:
+        """The same parameters and task points on another plane (a moving or re-oriented surface)."""
+        return ContactTransitionLaw(surface, self.params, self.task)
+
     # -- Gamma and the phase machine -------------------------------------------------------------
 
     def gamma(self, x) -> np.ndarray:
@@ -349,7 +359,8 @@ class ContactTransitionLaw:
         vn = V @ Q[:, 0]
         gamma = self.gamma(X)
         x_star = self._x_star[phases]
-        h = normal_gain(xn, vn, p)
+        in_contact = (phases == Phase.CONTACT) | (phases == Phase.STOPPED)
+        h = normal_gain(xn + np.where(in_contact, p.contact_depth, 0.0), vn, p)
 
         # f_j = f^T q_j / f^T f (Eq 4); zero where f vanishes, handled below.
         c = F @ Q

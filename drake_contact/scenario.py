@@ -6,8 +6,6 @@ points, the plant and contact model, the controller and the duration. Named scen
 validated ``Scenario``. ``validate_scenario`` runs every check before any simulation starts.
 """
 
-from __future__ import annotations
-
 import dataclasses
 from dataclasses import dataclass, field
 from importlib import resources
@@ -36,6 +34,7 @@ class ModulationConfig:
     departure: str = "latch"  # or "bump" (Eq 10 alone)
     Sigma: list[list[float]] | None = None  # Eq 10, d x d; None = identity
     contact_tolerance: float = 0.0  # m
+    contact_depth: float = 0.0  # m, penetration held once in contact
     stop_tolerance: float = 2e-3  # m
     stop_speed: float = 5e-3  # m/s
 
@@ -82,8 +81,8 @@ class PlantConfig:
 @dataclass
 class ControllerConfig:
     period: float = 0.005  # s, the DS and servo rate (200 Hz as on the paper's robot)
-    servo_kp: float = 4e4  # 1/s^2, per unit mass (joint-space PD of the tool's servo)
-    servo_kd: float = 400.0  # 1/s, per unit mass
+    #: rad/s: the velocity servo's bandwidth; joint damping Kd = 2 M_jj servo_bandwidth (Kp = 0).
+    servo_bandwidth: float = 100.0
 
 
 @dataclass
@@ -238,6 +237,7 @@ def make_law(scenario: Scenario) -> ContactTransitionLaw:
         departure=m.departure,
         Sigma=None if m.Sigma is None else np.array(m.Sigma),
         contact_tolerance=m.contact_tolerance,
+        contact_depth=m.contact_depth,
         stop_tolerance=m.stop_tolerance,
         stop_speed=m.stop_speed,
     )
@@ -292,5 +292,4 @@ def validate_scenario(scenario: Scenario) -> None:
         _v.fail(
             "controller.period", k.period, f"a whole multiple of plant.time_step = {p.time_step}"
         )
-    _v.positive("controller.servo_kp", k.servo_kp)
-    _v.positive("controller.servo_kd", k.servo_kd)
+    _v.positive("controller.servo_bandwidth", k.servo_bandwidth)

@@ -1,0 +1,116 @@
+"""One run of a scenario: build the station, simulate, collect the logs and the metrics."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydrake.systems.analysis import Simulator
+
+from drake_contact.analysis import METRIC_KEYS, ImpactSpec, impact_metrics
+from drake_contact.scenario import Scenario, dump_scenario, validate_scenario
+
+
+@dataclass
+class RunResult:
+    scenario: Scenario
+    logs: dict
+    metrics: dict
+
+
+def MakeStation(scenario: Scenario, meshcat=None):
+    """The station's Diagram for ``scenario.station``."""
+    if scenario.station == "planar":
+        from drake_contact.stations.planar import MakePlanarStation
+
+        return MakePlanarStation(scenario, meshcat=meshcat)
+    from drake_contact.stations.iiwa import MakeContactStation
+
+    return MakeContactStation(scenario, meshcat=meshcat)
+
+
+def SetInitialState(diagram, context, scenario: Scenario) -> None:
+    if scenario.station == "planar":
+        from drake_contact.stations.planar import SetPlanarInitialState
+
+        SetPlanarInitialState(diagram, context, scenario)
+    else:
+        from drake_contact.stations.iiwa import SetIiwaInitialState
+
+        SetIiwaInitialState(diagram, context, scenario)
+
+
+def impact_spec(scenario: Scenario) -> ImpactSpec:
+    def arr(x):
+        return None if x is None else np.asarray(x, float)
+
+    return ImpactSpec(
+        normal=np.asarray(scenario.surface.normal, float),
+        point=np.asarray(scenario.surface.point, float),
+        rho=scenario.modulation.rho,
+        contact_point=arr(scenario.contact_point),
+        leave_point=arr(scenario.leave_point),
+        stop_point=arr(scenario.stop_point),
+    )
+
+
+def collect_logs(diagram, context, scenario: Scenario) -> dict:
+    """Every ``logger.<name>`` as an array with one row per controller tick, plus derived signals."""
+    from drake_contact.stations.planar import LOGGED
+
+    logs = {}
+    for name in LOGGED:
+        log = diagram.GetSubsystemByName(f"logger.{name}").FindLog(context)
+        logs.setdefault("t", log.sample_times().copy())
+        logs[name] = log.data().T.copy()
+    logs["phase"] = logs["phase"][:, 0]
+    logs["gamma"] = logs["gamma"][:, 0]
+    n = np.zeros(3)
+    normal = np.asarray(scenario.surface.normal, float)
+    n[: normal.size] = normal / np.linalg.norm(normal)
+    logs["f_normal"] = logs["F_T_W"] @ n
+    return logs
+
+
+def RunScenario(scenario: Scenario, meshcat=None, recording: bool = False) -> RunResult:
+    """Simulates ``scenario`` for ``scenario.duration`` seconds and measures its impacts."""
+    validate_scenario(scenario)
+    diagram = MakeStation(scenario, meshcat=meshcat)
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    SetInitialState(diagram, context, scenario)
+    if meshcat is not None and recording:
+        meshcat.StartRecording(set_visualizations_while_recording=False)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(scenario.duration)
+    wall = time.perf_counter() - start
+    if meshcat is not None and recording:
+        meshcat.StopRecording()
+        meshcat.PublishRecording()
+    logs = collect_logs(diagram, context, scenario)
+    metrics = {"scenario": scenario.name, "modulated": scenario.modulation.enabled}
+    metrics.update(impact_metrics(logs, impact_spec(scenario)))
+    metrics["sim_time"] = float(scenario.duration)
+    metrics["wall_time"] = wall
+    metrics["realtime_factor"] = scenario.duration / wall if wall > 0 else None
+    metrics = {key: metrics[key] for key in METRIC_KEYS}
+    return RunResult(scenario, logs, metrics)
+
+
+def without_modulation(scenario: Scenario) -> Scenario:
+    """The same scenario with M = I."""
+    modulation = dataclasses.replace(scenario.modulation, enabled=False)
+    return dataclasses.replace(scenario, modulation=modulation)
+
+
+def write_result(result: RunResult, output_dir: Path) -> None:
+    """``metrics.json``, ``logs.npz`` and ``scenario.yaml`` in ``output_dir``."""
+    output_dir.mkdir(parents=True, exist_ok=True)
+    (output_dir / "metrics.json").write_text(json.dumps(result.metrics, indent=2) + "\n")
+    np.savez_compressed(output_dir / "logs.npz", **result.logs)
+    dump_scenario(result.scenario, output_dir / "scenario.yaml")

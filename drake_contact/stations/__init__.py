@@ -1,0 +1,1 @@
+"""Station builders: each returns a Diagram with named, exported ports and loggers."""

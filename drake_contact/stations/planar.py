@@ -1,0 +1,159 @@
+"""The planar station: a spherical tool on two prismatic joints above a plane (the paper's Fig. 2)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.tree import PdControllerGains
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput, ZeroOrderHold
+
+from drake_contact.resources import MakeParser, model_url
+from drake_contact.scenario import Scenario, make_law, make_nominal, validate_scenario
+from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
+from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce
+
+#: Logged signals, each sampled once per controller tick: name -> exported output port.
+LOGGED = {
+    "p_WT": "tool.p_WT",
+    "v_WT": "tool.v_WT",
+    "a_cmd": "ds.a_cmd",
+    "x_cmd": "ds.x_cmd",
+    "phase": "ds.phase",
+    "gamma": "ds.gamma",
+    "F_T_W": "tool.F_T_W",
+    "state": "plant.state",
+}
+
+
+def X_WSurface_planar(normal, point) -> RigidTransform:
+    """The planar surface frame: its +y along the (x-y plane) normal, origin at the point."""
+    n = np.asarray(normal, float) / np.linalg.norm(normal)
+    angle = np.arctan2(-n[0], n[1])  # rotation about z taking +y to n
+    return RigidTransform(RotationMatrix.MakeZRotation(angle), [point[0], point[1], 0.0])
+
+
+def MakePlanarStation(scenario: Scenario, meshcat=None):
+    """Builds the planar closed loop of ``scenario``; returns the Diagram.
+
+    Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
+    point, x-y), ``tool.F_T_W`` (net contact force on the tool, N, 3-D), ``ds.a_cmd``, ``ds.x_cmd``,
+    ``ds.phase``, ``ds.gamma``, ``plant.state``, ``plant.contact_results``. Each logged signal also
+    has a VectorLogSink named ``"logger.<name>"`` (see ``LOGGED``), sampled every controller period.
+
+    The servo is velocity-resolved: the plant's joint PD with ``Kp = 0`` and
+    ``Kd = 2 m omega_s`` (m the moved mass, ``omega_s = controller.servo_bandwidth``) drives the joints
+    at the DS's velocity one period ahead, ``v + h a``, held for the period, plus inverse-dynamics feed-forward of the commanded acceleration (gravity
+    included): a stand-in for a dynamics-compensated position-controlled robot.
+    """
+    validate_scenario(scenario)
+    if scenario.station != "planar":
+        raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'planar' here")
+    h = scenario.controller.period
+    builder = DiagramBuilder()
+    plant, scene_graph = AddStationPlant(builder, scenario.plant)
+    parser = MakeParser(plant)
+    (tool_instance,) = parser.AddModels(url=model_url("planar_tool.sdf"))
+    (surface_instance,) = parser.AddModels(url=model_url("planar_surface.sdf"))
+    surface_body = plant.GetBodyByName("surface", surface_instance)
+    plant.WeldFrames(
+        plant.world_frame(),
+        surface_body.body_frame(),
+        X_WSurface_planar(scenario.surface.normal, scenario.surface.point),
+    )
+    tool_body = plant.GetBodyByName("tool", tool_instance)
+    ApplyContactProperties(plant, scene_graph, tool_body, surface_body, scenario.plant.contact)
+    carriage = plant.GetBodyByName("carriage_x", tool_instance)
+    moved_mass = {
+        "tool_x": carriage.default_mass() + tool_body.default_mass(),
+        "tool_y": tool_body.default_mass(),
+    }
+    k = scenario.controller
+    for name, mass in moved_mass.items():
+        plant.GetJointActuatorByName(name, tool_instance).set_controller_gains(
+            PdControllerGains(p=0.0, d=2.0 * mass * k.servo_bandwidth)
+        )
+    plant.Finalize()
+    plant.set_name("plant")
+
+    tip = plant.GetFrameByName("tool_tip", tool_instance)
+    tool_state = builder.AddNamedSystem("tool_state", FrameState(plant, tip, components=(0, 1)))
+    builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
+
+    ds = builder.AddNamedSystem(
+        "ds",
+        ModulatedDS(
+            make_law(scenario),
+            make_nominal(scenario),
+            period=h,
+            modulated=scenario.modulation.enabled,
+        ),
+    )
+    builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
+    builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
+
+    # The joints are the tip's coordinates up to a constant offset (the tool does not rotate).
+    context = plant.CreateDefaultContext()
+    p_tip0 = tip.CalcPoseInWorld(context).translation()[:2]
+    # Kp = 0, so only the velocity half of the command acts: the servo makes the tool's velocity
+    # v + h a, the DS's velocity one period ahead (a held next-position target under Kp > 0 would
+    # feed velocity back positively).
+    hold_state = builder.AddNamedSystem("servo_hold", ZeroOrderHold(h, 4))
+    offset = builder.AddNamedSystem(
+        "tip_to_joint", ConstantVectorSource(np.concatenate([-p_tip0, np.zeros(2)]))
+    )
+    desired = builder.AddNamedSystem("servo_desired", Adder(2, 4))
+    builder.Connect(ds.GetOutputPort("x_cmd"), hold_state.get_input_port())
+    builder.Connect(hold_state.get_output_port(), desired.get_input_port(0))
+    builder.Connect(offset.get_output_port(), desired.get_input_port(1))
+    builder.Connect(desired.get_output_port(), plant.get_desired_state_input_port(tool_instance))
+
+    hold_accel = builder.AddNamedSystem("feedforward_hold", ZeroOrderHold(h, 2))
+    feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(plant))
+    builder.Connect(ds.GetOutputPort("a_cmd"), hold_accel.get_input_port())
+    builder.Connect(hold_accel.get_output_port(), feedforward.get_input_port_desired_acceleration())
+    builder.Connect(plant.get_state_output_port(), feedforward.get_input_port_estimated_state())
+    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port())
+
+    force = builder.AddNamedSystem("tool_force", ToolContactForce(plant, tool_body))
+    builder.Connect(plant.get_contact_results_output_port(), force.get_input_port())
+
+    ports = {
+        "tool.p_WT": tool_state.GetOutputPort("p_WF"),
+        "tool.v_WT": tool_state.GetOutputPort("v_WF"),
+        "tool.F_T_W": force.get_output_port(),
+        "ds.a_cmd": ds.GetOutputPort("a_cmd"),
+        "ds.x_cmd": ds.GetOutputPort("x_cmd"),
+        "ds.phase": ds.GetOutputPort("phase"),
+        "ds.gamma": ds.GetOutputPort("gamma"),
+        "plant.state": plant.get_state_output_port(),
+        "plant.contact_results": plant.get_contact_results_output_port(),
+    }
+    for name, port in ports.items():
+        builder.ExportOutput(port, name)
+    for name, port_name in LOGGED.items():
+        logger = LogVectorOutput(ports[port_name], builder, publish_period=h)
+        logger.set_name(f"logger.{name}")
+
+    if meshcat is not None:
+        from pydrake.visualization import AddDefaultVisualization
+
+        AddDefaultVisualization(builder, meshcat=meshcat)
+
+    diagram = builder.Build()
+    diagram.set_name(f"planar_station[{scenario.name}]")
+    return diagram
+
+
+def SetPlanarInitialState(diagram, context, scenario: Scenario) -> None:
+    """Puts the tool tip at ``initial_position`` (x-y) with ``initial_velocity`` (default rest)."""
+    plant = diagram.GetSubsystemByName("plant")
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    tool = plant.GetModelInstanceByName("planar_tool")
+    tip = plant.GetFrameByName("tool_tip", tool)
+    p_tip0 = tip.CalcPoseInWorld(plant.CreateDefaultContext()).translation()[:2]
+    q = np.asarray(scenario.initial_position, float) - p_tip0
+    v = np.zeros(2) if scenario.initial_velocity is None else np.asarray(scenario.initial_velocity)
+    plant.SetPositions(plant_context, tool, q)
+    plant.SetVelocities(plant_context, tool, v)

@@ -1,0 +1,52 @@
+"""The total contact force the world applies on the tool, from the plant's contact results."""
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.plant import ContactResults
+from pydrake.systems.framework import LeafSystem
+
+
+class ToolContactForce(LeafSystem):
+    """``F_T_W``: the net contact force on the tool body, in the world frame, N.
+
+    .. pydrake_system::
+
+        name: ToolContactForce
+        input_ports:
+        - contact_results
+        output_ports:
+        - F_T_W
+
+    Sums the hydroelastic contact forces whose surface touches one of the tool's collision
+    geometries (``F_Ac_W`` acts on the body of geometry M, so it is negated when the tool is N) and
+    the point-pair forces on the tool (``contact_force()`` acts on body B). The normal force along a
+    surface normal n is ``F_T_W . n`` (positive when the surface pushes the tool out).
+    """
+
+    def __init__(self, plant, tool_body):
+        super().__init__()
+        self._tool_geometries = {
+            g.get_value() for g in plant.GetCollisionGeometriesForBody(tool_body)
+        }
+        self._tool_index = tool_body.index()
+        self.DeclareAbstractInputPort("contact_results", AbstractValue.Make(ContactResults()))
+        self.DeclareVectorOutputPort("F_T_W", 3, self.CalcForce)
+
+    def CalcForce(self, context, output):
+        results = self.get_input_port(0).Eval(context)
+        total = np.zeros(3)
+        for i in range(results.num_hydroelastic_contacts()):
+            info = results.hydroelastic_contact_info(i)
+            surface = info.contact_surface()
+            f = info.F_Ac_W().translational()
+            if surface.id_M().get_value() in self._tool_geometries:
+                total += f
+            elif surface.id_N().get_value() in self._tool_geometries:
+                total -= f
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            if info.bodyB_index() == self._tool_index:
+                total += info.contact_force()
+            elif info.bodyA_index() == self._tool_index:
+                total -= info.contact_force()
+        output.SetFromVector(total)

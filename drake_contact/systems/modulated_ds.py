@@ -1,0 +1,131 @@
+"""The modulated DS as a Drake system: a thin wrapper of ``drake_contact.modulation``."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem, ValueProducer
+
+from drake_contact.modulation import ContactTransitionLaw, Phase, PlaneSurface
+from drake_contact.nominal import NominalDS
+
+
+class ModulatedDS(LeafSystem):
+    """``xddot = M(x, xdot) f(x, xdot)``, closed on the measured tool state.
+
+    .. pydrake_system::
+
+        name: ModulatedDS
+        input_ports:
+        - p_WT
+        - v_WT
+        - surface (optional)
+        output_ports:
+        - a_cmd
+        - x_cmd
+        - phase
+        - gamma
+
+    Ports (d is the law's dimension; SI units, world frame W):
+
+    - ``p_WT`` (d): measured tool point position, m.
+    - ``v_WT`` (d): measured tool point velocity, m/s.
+    - ``surface`` (2d, optional): ``[normal, point]`` of the plane, read every evaluation when
+      connected (a moving or re-oriented surface); the scenario's plane otherwise.
+    - ``a_cmd`` (d): the commanded acceleration, ``M f`` (or ``f`` when ``modulated=False``).
+    - ``x_cmd`` (2d): the state the tool should have one period ``h`` later,
+      ``[p + h v + h^2 a / 2, v + h a]``: the command a position/velocity servo tracks.
+    - ``phase`` (1): the ``drake_contact.modulation.Phase`` as a number.
+    - ``gamma`` (1): ``Gamma(x)`` of the law, m.
+
+    The phase is discrete state, latched by a periodic update every ``period`` seconds (and an
+    initialization event). The outputs are computed from the current inputs and that phase, so a
+    discrete consumer ticking at the same instants (a zero-order hold, DiffIK) sees this tick's
+    command, not the last one's. ``modulated=False`` makes ``M = I`` with every other part the same.
+    """
+
+    def __init__(
+        self,
+        law: ContactTransitionLaw,
+        nominal: NominalDS,
+        period: float = 0.005,
+        modulated: bool = True,
+    ):
+        super().__init__()
+        self._law = law
+        self._nominal = nominal
+        self._h = float(period)
+        self._modulated = bool(modulated)
+        d = law.dim
+        self._d = d
+        self._p = self.DeclareVectorInputPort("p_WT", d)
+        self._v = self.DeclareVectorInputPort("v_WT", d)
+        self._surface = self.DeclareVectorInputPort("surface", 2 * d)
+        self._phase = self.DeclareDiscreteState(BasicVector([float(Phase.FREE)]))
+        self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self.UpdatePhase)
+        self.DeclareInitializationDiscreteUpdateEvent(self.UpdatePhase)
+        # Every output is a function of the same evaluation; cache it once per context change.
+        self._eval = self.DeclareCacheEntry(
+            "law_evaluation",
+            ValueProducer(allocate=lambda: AbstractValue.Make(dict()), calc=self.CalcLaw),
+            prerequisites_of_calc={self.all_input_ports_ticket(), self.xd_ticket()},
+        )
+        self.DeclareVectorOutputPort("a_cmd", d, self.CalcAcceleration)
+        self.DeclareVectorOutputPort("x_cmd", 2 * d, self.CalcCommand)
+        self.DeclareVectorOutputPort("phase", 1, self.CalcPhase)
+        self.DeclareVectorOutputPort("gamma", 1, self.CalcGamma)
+
+    @property
+    def law(self) -> ContactTransitionLaw:
+        return self._law
+
+    def _law_for(self, context) -> ContactTransitionLaw:
+        if not self._surface.HasValue(context):
+            return self._law
+        value = self._surface.Eval(context)
+        d = self._d
+        surface = PlaneSurface(value[:d], value[d:])
+        return self._law.with_surface(surface)
+
+    def _state(self, context):
+        return self._p.Eval(context), self._v.Eval(context)
+
+    def UpdatePhase(self, context, discrete_state):
+        x, xdot = self._state(context)
+        phase = context.get_discrete_state(self._phase).GetAtIndex(0)
+        new = self._law_for(context).next_phase(int(phase), x, xdot)
+        discrete_state.get_mutable_vector(self._phase).SetAtIndex(0, float(new))
+        return EventStatus.Succeeded()
+
+    def CalcLaw(self, context, cache):
+        x, xdot = self._state(context)
+        law = self._law_for(context)
+        phase = int(context.get_discrete_state(self._phase).GetAtIndex(0))
+        phase = int(law.next_phase(phase, x, xdot))
+        f = np.asarray(self._nominal(x, xdot), dtype=float)
+        out = law.evaluate(x, xdot, f, phase)
+        a = out.acceleration if self._modulated else f
+        h = self._h
+        cache.set_value(
+            {
+                "a": a,
+                "x_cmd": np.concatenate([x + h * xdot + 0.5 * h * h * a, xdot + h * a]),
+                "phase": float(phase),
+                "gamma": float(out.gamma),
+            }
+        )
+
+    def _cached(self, context) -> dict:
+        return self._eval.Eval(context)
+
+    def CalcAcceleration(self, context, output):
+        output.SetFromVector(self._cached(context)["a"])
+
+    def CalcCommand(self, context, output):
+        output.SetFromVector(self._cached(context)["x_cmd"])
+
+    def CalcPhase(self, context, output):
+        output.SetAtIndex(0, self._cached(context)["phase"])
+
+    def CalcGamma(self, context, output):
+        output.SetAtIndex(0, self._cached(context)["gamma"])
