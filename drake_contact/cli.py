@@ -22,13 +22,98 @@ def _bench(args) -> int:
     return 0
 
 
+def _summary_line(metrics: dict) -> str:
+    def fmt(key, unit="", scale=1.0, digits=4):
+        value = metrics.get(key)
+        if value is None:
+            return f"{key}=null"
+        return f"{key}={value * scale:.{digits}g}{unit}"
+
+    return "  ".join(
+        [
+            f"{'modulated' if metrics['modulated'] else 'M = I':>9}:",
+            f"impacts={metrics['impacts']}",
+            f"stable={str(metrics['stable']).lower()}",
+            fmt("pre_contact_velocity", " m/s"),
+            fmt("peak_normal_force", " N"),
+            fmt("contact_error", " m"),
+            fmt("leave_error", " m"),
+            fmt("stop_error", " m"),
+            fmt("realtime_factor", "x", digits=3),
+        ]
+    )
+
+
+def _run(args) -> int:
+    import json
+
+    from drake_contact.plotting import save_comparison_plots, save_run_plots
+    from drake_contact.run import RunScenario, without_modulation, write_result
+    from drake_contact.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, args.scenario_file, args.set or [])
+    if args.no_modulation and args.compare:
+        raise CliError("--no-modulation and --compare exclude each other: --compare runs both")
+    out = Path(args.output_dir or Path("out") / scenario.name)
+    if args.no_modulation:
+        scenario = without_modulation(scenario)
+    cases = [scenario, without_modulation(scenario)] if args.compare else [scenario]
+    meshcat = _meshcat() if args.html else None
+    results = []
+    for case in cases:
+        where = (
+            out / ("modulated" if case.modulation.enabled else "identity") if args.compare else out
+        )
+        result = RunScenario(case, meshcat=meshcat, recording=meshcat is not None)
+        write_result(result, where)
+        save_run_plots(result, where)
+        if meshcat is not None:
+            (where / "replay.html").write_text(meshcat.StaticHtml())
+            meshcat.Delete()
+            meshcat.DeleteRecording()
+        results.append(result)
+        print(_summary_line(result.metrics))
+    if args.compare:
+        save_comparison_plots(results[0], results[1], out)
+        both = {"modulated": results[0].metrics, "identity": results[1].metrics}
+        (out / "comparison.json").write_text(json.dumps(both, indent=2) + "\n")
+    print(f"wrote {out}/")
+    return 0
+
+
+def _meshcat():
+    from pydrake.geometry import StartMeshcat
+
+    return StartMeshcat()
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(
+    parser = _Parser(
         prog="drake-contact",
         description="Stable non-contact/contact transitions with modulated dynamical systems.",
     )
     parser.add_argument("--version", action="version", version=f"drake-contact {__version__}")
-    sub = parser.add_subparsers(dest="command", required=True)
+    sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+
+    run = sub.add_parser("run", help="simulate one scenario and analyse its impacts")
+    run.add_argument("scenario", help="a named scenario (planar, leave, stop, ...)")
+    run.add_argument("--no-modulation", action="store_true", help="M = I: the unmodulated DS")
+    run.add_argument("--compare", action="store_true", help="run modulated and M = I, side by side")
+    run.add_argument("--scenario-file", default=None, help="a YAML file whose fields override")
+    run.add_argument(
+        "--set",
+        action="append",
+        metavar="KEY=VALUE",
+        help="override a field, e.g. modulation.omega=5",
+    )
+    run.add_argument("--output-dir", default=None, help="where to write (default out/<scenario>)")
+    run.add_argument("--html", action="store_true", help="also write replay.html (Meshcat)")
+    run.set_defaults(handler=_run)
 
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, not in tests)")
     bench.add_argument("what", choices=["law"])
@@ -44,7 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     try:
         return args.handler(args)
     except (CliError, ValueError, KeyError, FileNotFoundError) as error:
-        message = str(error).strip().strip("'\"")
+        message = error.args[0] if isinstance(error, KeyError) and error.args else str(error)
         print(f"drake-contact: error: {' '.join(message.split())}", file=sys.stderr)
         return 2
 

@@ -6,6 +6,7 @@ points, the plant and contact model, the controller and the duration. Named scen
 validated ``Scenario``. ``validate_scenario`` runs every check before any simulation starts.
 """
 
+import copy
 import dataclasses
 from dataclasses import dataclass, field
 from importlib import resources
@@ -129,8 +130,8 @@ def _named_yaml(name: str) -> str:
 def _from_data(data: dict, where: str) -> Scenario:
     try:
         return yaml_load_typed(schema=Scenario, data=yaml_dump_plain(data))
-    except RuntimeError as error:
-        raise ValueError(f"{where}: {' '.join(str(error).split())}") from None
+    except (RuntimeError, ValueError, TypeError, AssertionError) as error:
+        raise ValueError(f"{where} is invalid: {' '.join(str(error).split())}") from None
 
 
 def yaml_dump_plain(data) -> str:
@@ -194,12 +195,23 @@ def load_scenario(
             )
         extra = yaml_load(data=path.read_text()) or {}
         _merge(data, extra)
+    base = copy.deepcopy(data)
     for text in overrides:
         key, value = parse_override(text)
         _set_dotted(data, key, value)
+        # Type-check each override alone, so a bad one is named.
+        alone = copy.deepcopy(base)
+        _set_dotted(alone, key, value)
+        parts = key.split(".")
+        field_type = {f.name: f.type for f in dataclasses.fields(_schema_at(parts[:-1]))}[parts[-1]]
+        _from_data(alone, f"--set {key} = {value!r} (a {_type_name(field_type)})")
     scenario = _from_data(data, f"scenario {name or scenario_file}")
     validate_scenario(scenario)
     return scenario
+
+
+def _type_name(field_type) -> str:
+    return getattr(field_type, "__name__", None) or str(field_type).replace("typing.", "")
 
 
 def _merge(base: dict, extra: dict) -> None:

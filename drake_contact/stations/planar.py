@@ -7,12 +7,12 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import Adder, ConstantVectorSource, LogVectorOutput, ZeroOrderHold
+from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
 
 from drake_contact.resources import MakeParser, model_url
 from drake_contact.scenario import Scenario, make_law, make_nominal, validate_scenario
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
-from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce
+from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce, VelocityServoCommand
 
 #: Logged signals, each sampled once per controller tick: name -> exported output port.
 LOGGED = {
@@ -44,7 +44,8 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
 
     The servo is velocity-resolved: the plant's joint PD with ``Kp = 0`` and
     ``Kd = 2 m omega_s`` (m the moved mass, ``omega_s = controller.servo_bandwidth``) drives the joints
-    at the DS's velocity one period ahead, ``v + h a``, held for the period, plus inverse-dynamics feed-forward of the commanded acceleration (gravity
+    at the velocity that reaches the DS's next position in one period (``VelocityServoCommand``),
+    held for the period, plus inverse-dynamics feed-forward of the commanded acceleration (gravity
     included): a stand-in for a dynamics-compensated position-controlled robot.
     """
     validate_scenario(scenario)
@@ -96,18 +97,12 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     # The joints are the tip's coordinates up to a constant offset (the tool does not rotate).
     context = plant.CreateDefaultContext()
     p_tip0 = tip.CalcPoseInWorld(context).translation()[:2]
-    # Kp = 0, so only the velocity half of the command acts: the servo makes the tool's velocity
-    # v + h a, the DS's velocity one period ahead (a held next-position target under Kp > 0 would
-    # feed velocity back positively).
+    servo_command = builder.AddNamedSystem("servo_command", VelocityServoCommand(2, h, -p_tip0))
     hold_state = builder.AddNamedSystem("servo_hold", ZeroOrderHold(h, 4))
-    offset = builder.AddNamedSystem(
-        "tip_to_joint", ConstantVectorSource(np.concatenate([-p_tip0, np.zeros(2)]))
-    )
-    desired = builder.AddNamedSystem("servo_desired", Adder(2, 4))
-    builder.Connect(ds.GetOutputPort("x_cmd"), hold_state.get_input_port())
-    builder.Connect(hold_state.get_output_port(), desired.get_input_port(0))
-    builder.Connect(offset.get_output_port(), desired.get_input_port(1))
-    builder.Connect(desired.get_output_port(), plant.get_desired_state_input_port(tool_instance))
+    builder.Connect(ds.GetOutputPort("x_cmd"), servo_command.GetInputPort("x_cmd"))
+    builder.Connect(tool_state.GetOutputPort("p_WF"), servo_command.GetInputPort("x"))
+    builder.Connect(servo_command.get_output_port(), hold_state.get_input_port())
+    builder.Connect(hold_state.get_output_port(), plant.get_desired_state_input_port(tool_instance))
 
     hold_accel = builder.AddNamedSystem("feedforward_hold", ZeroOrderHold(h, 2))
     feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(plant))

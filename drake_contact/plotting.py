@@ -1,0 +1,173 @@
+"""Figures from logs and metrics (matplotlib, no Drake): the paper's Fig. 2 and Fig. 4 views."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg", force=False)
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from drake_contact.modulation import Phase  # noqa: E402
+
+
+def _normal(scenario):
+    n = np.asarray(scenario.surface.normal, float)
+    return n / np.linalg.norm(n)
+
+
+def _label(scenario, modulated: bool) -> str:
+    return f"{scenario.name}: {'modulated' if modulated else 'M = I'}"
+
+
+def plot_trajectory(ax, logs, scenario, title=None):
+    """The tool path with the surface, the transition region, x^c and x^l/x^s (Fig. 2)."""
+    p = np.asarray(logs["p_WT"])
+    n = _normal(scenario)
+    point = np.asarray(scenario.surface.point, float)
+    if p.shape[1] == 2:
+        u = np.array([n[1], -n[0]])  # the surface's tangent in the plane
+        along = (p - point) @ u
+        s = np.array([min(along.min(), -0.1) - 0.1, max(along.max(), 0.1) + 0.1])
+        surface = point + np.outer(s, u)
+        region = surface + scenario.modulation.rho * n
+        ax.plot(*surface.T, "k-", lw=2, label="surface")
+        ax.fill(
+            *np.vstack([surface, region[::-1]]).T, color="tab:orange", alpha=0.15, label="Γ ≤ ρ"
+        )
+        ax.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.5, label="tool")
+        for key, marker, name in (
+            ("contact_point", "o", "x^c"),
+            ("leave_point", "s", "x^l"),
+            ("stop_point", "D", "x^s"),
+        ):
+            value = getattr(scenario, key)
+            if value is not None:
+                ax.plot(*value, marker, color="tab:red", ms=7, label=name)
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("y [m]")
+        ax.set_aspect("equal", adjustable="datalim")
+    else:
+        # 3-D: the path seen along the surface (tangent distance) and across it (height).
+        height = (p - point) @ n
+        ax.plot(p[:, 0], height, "-", color="tab:blue", lw=1.5, label="tool height")
+        ax.axhline(0.0, color="k", lw=2, label="surface")
+        ax.axhspan(0.0, scenario.modulation.rho, color="tab:orange", alpha=0.15, label="Γ ≤ ρ")
+        for key, marker, name in (
+            ("contact_point", "o", "x^c"),
+            ("leave_point", "s", "x^l"),
+            ("stop_point", "D", "x^s"),
+        ):
+            value = getattr(scenario, key)
+            if value is not None:
+                ax.plot(
+                    value[0], (np.asarray(value) - point) @ n, marker, color="tab:red", label=name
+                )
+        ax.set_xlabel("x [m]")
+        ax.set_ylabel("height above the surface [m]")
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(title or "trajectory")
+
+
+def plot_normal_velocity(ax, logs, scenario, title=None):
+    """The normal velocity with delta marked, shaded where the law is in its transition region."""
+    t = np.asarray(logs["t"])
+    vn = np.asarray(logs["v_WT"]) @ _normal(scenario)
+    phase = np.asarray(logs["phase"]).astype(int)
+    ax.plot(t, vn, color="tab:blue", lw=1.2, label="vn")
+    ax.axhline(scenario.modulation.delta, color="tab:red", ls="--", lw=1, label="δ")
+    ax.axhline(0.0, color="k", lw=0.5)
+    inside = phase == Phase.TRANSITION
+    if inside.any():
+        ax.fill_between(
+            t,
+            0,
+            1,
+            where=inside,
+            color="tab:orange",
+            alpha=0.15,
+            transform=ax.get_xaxis_transform(),
+            label="transition",
+        )
+    _mark_departure(ax, logs)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("normal velocity [m/s]")
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(title or "normal velocity")
+
+
+def plot_normal_velocity_vs_height(ax, logs, scenario, title=None):
+    """Fig. 4 view: vn against the height above the surface, through the transition region."""
+    p = np.asarray(logs["p_WT"])
+    n = _normal(scenario)
+    height = (p - np.asarray(scenario.surface.point, float)) @ n
+    vn = np.asarray(logs["v_WT"]) @ n
+    ax.plot(height, vn, color="tab:blue", lw=1.2)
+    ax.axhline(scenario.modulation.delta, color="tab:red", ls="--", lw=1, label="δ")
+    ax.axvline(scenario.modulation.rho, color="tab:orange", ls=":", lw=1, label="ρ")
+    ax.axvline(0.0, color="k", lw=0.5)
+    ax.set_xlim(min(-0.005, height.min()), max(scenario.modulation.rho * 1.5, 0.01))
+    ax.set_xlabel("height above the surface [m]")
+    ax.set_ylabel("normal velocity [m/s]")
+    ax.legend(loc="best", fontsize=8)
+    ax.set_title(title or "normal velocity through the transition")
+
+
+def _mark_departure(ax, logs):
+    phase = np.asarray(logs["phase"]).astype(int)
+    departed = np.flatnonzero(phase == Phase.DEPARTED)
+    if departed.size:
+        ax.axvline(logs["t"][departed[0]], color="tab:purple", ls=":", lw=1, label="departure")
+
+
+def plot_normal_force(ax, logs, title=None):
+    ax.plot(logs["t"], logs["f_normal"], color="tab:green", lw=1.2, label="f_normal")
+    _mark_departure(ax, logs)
+    ax.legend(loc="best", fontsize=8)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("normal contact force [N]")
+    ax.set_title(title or "contact force")
+
+
+def save_run_plots(result, output_dir: Path) -> list[Path]:
+    """``trajectory.png`` and ``normal.png`` (velocity, velocity vs height, force) of one run."""
+    scenario, logs = result.scenario, result.logs
+    label = _label(scenario, result.metrics["modulated"])
+    paths = []
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    plot_trajectory(ax, logs, scenario, title=label)
+    paths.append(_save(fig, output_dir / "trajectory.png"))
+    fig, axes = plt.subplots(3, 1, figsize=(7, 9))
+    plot_normal_velocity(axes[0], logs, scenario, title=label)
+    plot_normal_velocity_vs_height(axes[1], logs, scenario)
+    plot_normal_force(axes[2], logs)
+    paths.append(_save(fig, output_dir / "normal.png"))
+    return paths
+
+
+def save_comparison_plots(modulated, identity, output_dir: Path) -> list[Path]:
+    """Side by side: the modulated run and M = I (trajectory, normal velocity, force)."""
+    paths = []
+    fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
+    for ax, result in zip(axes, (modulated, identity), strict=True):
+        plot_trajectory(
+            ax, result.logs, result.scenario, _label(result.scenario, result.metrics["modulated"])
+        )
+    paths.append(_save(fig, output_dir / "compare_trajectory.png"))
+    fig, axes = plt.subplots(2, 2, figsize=(13, 7))
+    for col, result in enumerate((modulated, identity)):
+        label = _label(result.scenario, result.metrics["modulated"])
+        plot_normal_velocity(axes[0, col], result.logs, result.scenario, label)
+        plot_normal_force(axes[1, col], result.logs, label)
+    paths.append(_save(fig, output_dir / "compare_normal.png"))
+    return paths
+
+
+def _save(fig, path: Path) -> Path:
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path

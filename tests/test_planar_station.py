@@ -1,0 +1,82 @@
+"""The paper's 2-D example (Fig. 2) in closed loop: the law touches once, M = I bounces."""
+
+import numpy as np
+import pytest
+
+from drake_contact.run import RunScenario, without_modulation
+from drake_contact.scenario import load_scenario, make_law, make_nominal
+from drake_contact.stations.planar import LOGGED, MakePlanarStation
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return load_scenario("planar")
+
+
+@pytest.fixture(scope="module")
+def modulated(scenario):
+    return RunScenario(scenario)
+
+
+@pytest.fixture(scope="module")
+def identity(scenario):
+    return RunScenario(without_modulation(scenario))
+
+
+def test_station_exports_named_ports(scenario):
+    diagram = MakePlanarStation(scenario)
+    names = {diagram.get_output_port(i).get_name() for i in range(diagram.num_output_ports())}
+    assert set(LOGGED.values()) <= names
+    for name in LOGGED:
+        assert diagram.HasSubsystemNamed(f"logger.{name}")
+
+
+def test_modulated_touches_once_slowly_at_the_contact_point(modulated, scenario):
+    m = modulated.metrics
+    assert m["impacts"] == 1 and m["stable"]
+    # Theorem 2: delta <= vn <= 0 at impact. The servo lags the DS by about one period, which here
+    # costs nothing measurable (measured -0.0088 m/s for delta = -0.02 m/s): no margin is allowed.
+    assert scenario.modulation.delta <= m["pre_contact_velocity"] <= 0.0
+    assert m["contact_error"] <= 0.01  # Objective 2 (measured ~1 mm)
+    assert m["leave_error"] <= 0.02  # Objective 3.a, departure latched at x^l (measured ~1.4 mm)
+
+
+def test_identity_bounces_with_a_large_force(modulated, identity):
+    m = identity.metrics
+    assert m["impacts"] >= 2 and not m["stable"]
+    # The unmodulated tool arrives at ~0.6 m/s; the modulated at < 0.01 m/s.
+    assert m["peak_normal_force"] > 50 * modulated.metrics["peak_normal_force"]
+    assert abs(m["pre_contact_velocity"]) > 20 * abs(modulated.metrics["pre_contact_velocity"])
+
+
+def test_logged_command_obeys_the_law(modulated, scenario):
+    logs = modulated.logs
+    law, f = make_law(scenario), make_nominal(scenario)
+    F = np.array([f(x, v) for x, v in zip(logs["p_WT"], logs["v_WT"], strict=True)])
+    expected = law.evaluate(logs["p_WT"], logs["v_WT"], F, logs["phase"].astype(int))
+    np.testing.assert_allclose(logs["a_cmd"], expected.acceleration, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(logs["gamma"], expected.gamma, rtol=1e-12, atol=1e-15)
+    h = scenario.controller.period
+    p, v, a = logs["p_WT"], logs["v_WT"], logs["a_cmd"]
+    np.testing.assert_allclose(
+        logs["x_cmd"], np.hstack([p + h * v + 0.5 * h * h * a, v + h * a]), rtol=1e-12, atol=1e-15
+    )
+
+
+def test_servo_tracks_the_commanded_acceleration_in_free_motion(modulated, scenario):
+    """The servo realises the DS: in free flight the measured velocity follows the integral of a_cmd."""
+    logs, h = modulated.logs, scenario.controller.period
+    free = (logs["phase"] == 0) & (logs["f_normal"] == 0.0)
+    k = np.flatnonzero(free)[-1]  # the last tick before the transition region
+    v_integral = h * logs["a_cmd"][:k].sum(axis=0)
+    # The plant applies each command one plant step (1 ms of the 5 ms period) late and the 100 rad/s
+    # servo lags a little more: measured ~10 % below the integral after 0.7 s of acceleration.
+    np.testing.assert_allclose(logs["v_WT"][k], v_integral, rtol=0.15)
+
+
+def test_same_scenario_same_numbers(modulated, scenario):
+    again = RunScenario(scenario)
+    for key, value in modulated.metrics.items():
+        if key not in ("wall_time", "realtime_factor"):
+            assert again.metrics[key] == value, key
+    np.testing.assert_array_equal(again.logs["p_WT"], modulated.logs["p_WT"])
