@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -81,6 +82,27 @@ def _run(args) -> int:
     return 0
 
 
+def _restitution(args) -> int:
+    from drake_contact.restitution import MeasureRestitution
+    from drake_contact.scenario import CONTACT_PRESETS, ContactConfig, PlantConfig, validate_plant
+
+    presets = [args.preset] if args.preset else list(CONTACT_PRESETS)
+    plant = PlantConfig(time_step=args.time_step, discrete_contact_approximation=args.approximation)
+    for preset in presets:
+        validate_plant(dataclasses.replace(plant, contact=ContactConfig(preset=preset)))
+    print(
+        f"free drop of contact_tool at {args.speed} m/s, time step {args.time_step} s, "
+        f"{args.approximation}"
+    )
+    for preset in presets:
+        r = MeasureRestitution(ContactConfig(preset=preset), plant, args.speed)
+        print(
+            f"  {preset:>8}: COR = {r.cor:.3f}  contact {r.contact_duration * 1e3:.1f} ms  "
+            f"peak force {r.peak_force:.1f} N"
+        )
+    return 0
+
+
 def _meshcat():
     from pydrake.geometry import StartMeshcat
 
@@ -114,6 +136,13 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--output-dir", default=None, help="where to write (default out/<scenario>)")
     run.add_argument("--html", action="store_true", help="also write replay.html (Meshcat)")
     run.set_defaults(handler=_run)
+
+    cor = sub.add_parser("restitution", help="free-drop COR of the contact presets")
+    cor.add_argument("--preset", default=None, help="one preset (default: all)")
+    cor.add_argument("--speed", type=float, default=0.5, help="impact speed, m/s (default 0.5)")
+    cor.add_argument("--time-step", type=float, default=1e-3, help="plant step, s (default 1e-3)")
+    cor.add_argument("--approximation", default="lagged", help="sap, lagged or similar")
+    cor.set_defaults(handler=_restitution)
 
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, not in tests)")
     bench.add_argument("what", choices=["law"])

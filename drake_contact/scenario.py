@@ -282,7 +282,21 @@ def validate_scenario(scenario: Scenario) -> None:
     _v.positive("duration", scenario.duration)
     if scenario.seed < 0:
         _v.fail("seed", scenario.seed, ">= 0")
-    p, c = scenario.plant, scenario.plant.contact
+    validate_plant(scenario.plant)
+    p = scenario.plant
+    k = scenario.controller
+    period = _v.positive("controller.period", k.period)
+    ratio = period / p.time_step
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        _v.fail(
+            "controller.period", k.period, f"a whole multiple of plant.time_step = {p.time_step}"
+        )
+    _v.positive("controller.servo_bandwidth", k.servo_bandwidth)
+
+
+def validate_plant(p: PlantConfig) -> None:
+    """The plant and contact blocks' checks (also used by runs that have no scenario)."""
+    c = p.contact
     _v.positive("plant.time_step", p.time_step)
     _v.choice(
         "plant.discrete_contact_approximation",
@@ -297,11 +311,3 @@ def validate_scenario(scenario: Scenario) -> None:
     _v.nonnegative("plant.contact.friction", c.friction)
     _v.nonnegative("plant.contact.margin", c.margin)
     _v.positive("plant.contact.resolution_hint", c.resolution_hint)
-    k = scenario.controller
-    period = _v.positive("controller.period", k.period)
-    ratio = period / p.time_step
-    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-        _v.fail(
-            "controller.period", k.period, f"a whole multiple of plant.time_step = {p.time_step}"
-        )
-    _v.positive("controller.servo_bandwidth", k.servo_bandwidth)
