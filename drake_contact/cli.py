@@ -82,6 +82,34 @@ def _run(args) -> int:
     return 0
 
 
+def _assess(args) -> int:
+    from drake_contact.assessment import write_assessment
+    from drake_contact.campaign import RunCampaign
+    from drake_contact.plotting import save_campaign_plots
+    from drake_contact.scenario import load_scenario
+
+    scenario = load_scenario(args.scenario, args.scenario_file, args.set or [])
+    out = Path(args.output_dir or Path("out") / f"assess_{scenario.name}")
+    records = RunCampaign(
+        scenario,
+        trials=args.trials,
+        output_dir=out,
+        seed=args.seed,
+        workers=args.workers,
+        baseline=args.baseline,
+        resume=args.resume,
+        dask_address=args.dask,
+    )
+    summary = write_assessment(records, scenario.name, out, scenario.modulation.delta)
+    save_campaign_plots(records, scenario, out)
+    for case, s in summary.items():
+        frac = "n/a" if s["stable_fraction"] is None else f"{s['stable_fraction']:.2f}"
+        print(f"{case:>9}: N={s['N']} failures={s['failures']} stable fraction={frac}")
+    print((out / "table.md").read_text())
+    print(f"wrote {out}/")
+    return 0
+
+
 def _restitution(args) -> int:
     from drake_contact.restitution import MeasureRestitution
     from drake_contact.scenario import CONTACT_PRESETS, ContactConfig, PlantConfig, validate_plant
@@ -136,6 +164,19 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--output-dir", default=None, help="where to write (default out/<scenario>)")
     run.add_argument("--html", action="store_true", help="also write replay.html (Meshcat)")
     run.set_defaults(handler=_run)
+
+    assess = sub.add_parser("assess", help="a randomised campaign (Tables I and II)")
+    assess.add_argument("scenario")
+    assess.add_argument("--trials", type=int, default=30, help="number of trials (default 30)")
+    assess.add_argument("--seed", type=int, default=0, help="campaign seed (default 0)")
+    assess.add_argument("--workers", type=int, default=1, help="local worker processes")
+    assess.add_argument("--baseline", choices=["identity"], default=None, help="paired baseline")
+    assess.add_argument("--output-dir", default=None, help="default out/assess_<scenario>")
+    assess.add_argument("--resume", action="store_true", help="run only the missing trials")
+    assess.add_argument("--dask", default=None, metavar="ADDRESS", help="a Dask scheduler")
+    assess.add_argument("--scenario-file", default=None)
+    assess.add_argument("--set", action="append", metavar="KEY=VALUE")
+    assess.set_defaults(handler=_assess)
 
     cor = sub.add_parser("restitution", help="free-drop COR of the contact presets")
     cor.add_argument("--preset", default=None, help="one preset (default: all)")

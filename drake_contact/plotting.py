@@ -171,3 +171,81 @@ def _save(fig, path: Path) -> Path:
     fig.savefig(path, dpi=110)
     plt.close(fig)
     return path
+
+
+# -- campaigns ----------------------------------------------------------------------------------
+
+_CASE_STYLE = {"modulated": ("tab:blue", "modulated"), "identity": ("tab:red", "M = I")}
+
+
+def _ok(records, case):
+    return [r for r in records if r["case"] == case and r["status"] == "ok"]
+
+
+def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list[Path]:
+    """Histogram of pre-contact vn (delta marked), all vn traces (Fig. 4), impacts per trial, and,
+    when the surface offset varies, contact error and impact velocity against eta."""
+    cases = [c for c in _CASE_STYLE if _ok(records, c)]
+    delta = scenario.modulation.delta
+    paths = []
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    values = [np.array([r["pre_contact_velocity"] for r in _ok(records, c)
+                        if r["pre_contact_velocity"] is not None]) for c in cases]  # fmt: skip
+    finite = np.concatenate([v for v in values if v.size] or [np.zeros(1)])
+    bins = np.linspace(min(finite.min(), delta) * 1.1, max(finite.max(), 0.0) + 1e-3, 40)
+    for case, v in zip(cases, values, strict=True):
+        color, label = _CASE_STYLE[case]
+        ax.hist(v, bins=bins, color=color, alpha=0.6, label=f"{label} (N={v.size})")
+    ax.axvline(delta, color="k", ls="--", label="δ")
+    ax.set_xlabel("pre-contact normal velocity [m/s]")
+    ax.set_ylabel("trials")
+    ax.legend(fontsize=8)
+    paths.append(_save(fig, output_dir / "pre_contact_velocity.png"))
+
+    fig, axes = plt.subplots(1, len(cases), figsize=(6.5 * len(cases), 4.5), squeeze=False)
+    for ax, case in zip(axes[0], cases, strict=True):
+        color, label = _CASE_STYLE[case]
+        for r in _ok(records, case):
+            trace = r.get("trace")
+            if trace:
+                ax.plot(trace["height"], trace["vn"], color=color, alpha=0.35, lw=0.8)
+        ax.axhline(delta, color="k", ls="--", lw=1, label="δ")
+        ax.axvline(scenario.modulation.rho, color="tab:orange", ls=":", lw=1, label="ρ")
+        ax.set_xlim(-0.005, scenario.modulation.rho * 1.5)
+        ax.set_xlabel("height above the believed surface [m]")
+        ax.set_ylabel("normal velocity [m/s]")
+        ax.set_title(f"{label}: every trial")
+        ax.legend(fontsize=8)
+    paths.append(_save(fig, output_dir / "normal_velocity_traces.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    width = 0.8 / max(len(cases), 1)
+    for k, case in enumerate(cases):
+        color, label = _CASE_STYLE[case]
+        rs = _ok(records, case)
+        ax.bar([r["trial"] + k * width for r in rs], [r["impacts"] for r in rs], width=width,
+               color=color, label=label)  # fmt: skip
+    ax.set_xlabel("trial")
+    ax.set_ylabel("impacts")
+    ax.legend(fontsize=8)
+    paths.append(_save(fig, output_dir / "impacts_per_trial.png"))
+
+    if scenario.surface_offset_range is not None:
+        fig, axes = plt.subplots(1, 2, figsize=(12, 4))
+        for case in cases:
+            color, label = _CASE_STYLE[case]
+            rs = [r for r in _ok(records, case) if r["contact_error"] is not None]
+            eta = [r["surface_offset"] for r in rs]
+            axes[0].plot(eta, [r["contact_error"] for r in rs], "o", color=color, label=label)
+            axes[1].plot(
+                eta, [r["pre_contact_velocity"] for r in rs], "o", color=color, label=label
+            )
+        axes[0].set_ylabel("contact error [m]")
+        axes[1].axhline(delta, color="k", ls="--", label="δ")
+        axes[1].set_ylabel("pre-contact normal velocity [m/s]")
+        for ax in axes:
+            ax.set_xlabel("η: true surface above the believed one [m]")
+            ax.legend(fontsize=8)
+        paths.append(_save(fig, output_dir / "versus_surface_offset.png"))
+    return paths

@@ -98,6 +98,13 @@ class Scenario:
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     initial_position: list[float] = field(default_factory=lambda: [0.0, 0.3])
     initial_velocity: list[float] | None = None
+    #: m: campaigns draw initial positions uniformly in initial_position +- this (per axis).
+    initial_position_range: list[float] | None = None
+    #: m: where the true surface is, along the normal, from the plane the law believes in
+    #: (Proposition 4's eta; 0 = known surface). The law always uses ``surface``.
+    surface_offset: float = 0.0
+    #: m: campaigns draw surface_offset uniformly in [low, high].
+    surface_offset_range: list[float] | None = None
     contact_point: list[float] | None = None
     leave_point: list[float] | None = None
     stop_point: list[float] | None = None
@@ -277,6 +284,17 @@ def validate_scenario(scenario: Scenario) -> None:
     _v.vector("initial_position", scenario.initial_position, d)
     if scenario.initial_velocity is not None:
         _v.vector("initial_velocity", scenario.initial_velocity, d)
+    if scenario.initial_position_range is not None:
+        spread = _v.vector("initial_position_range", scenario.initial_position_range, d)
+        if np.any(spread < 0):
+            _v.fail("initial_position_range", spread, "half-widths >= 0")
+    _v.finite_scalar("surface_offset", scenario.surface_offset)
+    if scenario.surface_offset_range is not None:
+        lo, hi = _v.vector("surface_offset_range", scenario.surface_offset_range, 2)
+        if not lo <= hi:
+            _v.fail(
+                "surface_offset_range", scenario.surface_offset_range, "[low, high], low <= high"
+            )
     if not law.surface.distance(np.array(scenario.initial_position, float)) > 0.0:
         _v.fail("initial_position", scenario.initial_position, "a point above the surface")
     _v.positive("duration", scenario.duration)

@@ -27,6 +27,14 @@ LOGGED = {
 }
 
 
+def true_surface_point(scenario: Scenario) -> np.ndarray:
+    """Where the physical surface is: the believed plane's point moved by ``surface_offset``."""
+    n = np.asarray(scenario.surface.normal, float)
+    return np.asarray(scenario.surface.point, float) + scenario.surface_offset * n / np.linalg.norm(
+        n
+    )
+
+
 def X_WSurface_planar(normal, point) -> RigidTransform:
     """The planar surface frame: its +y along the (x-y plane) normal, origin at the point."""
     n = np.asarray(normal, float) / np.linalg.norm(normal)
@@ -61,7 +69,7 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     plant.WeldFrames(
         plant.world_frame(),
         surface_body.body_frame(),
-        X_WSurface_planar(scenario.surface.normal, scenario.surface.point),
+        X_WSurface_planar(scenario.surface.normal, true_surface_point(scenario)),
     )
     tool_body = plant.GetBodyByName("tool", tool_instance)
     ApplyContactProperties(plant, scene_graph, tool_body, surface_body, scenario.plant.contact)

@@ -1,0 +1,117 @@
+"""Campaigns: worker-independent results, kill and resume, Dask, summaries that recompute."""
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+from drake_contact.assessment import summarize
+from drake_contact.campaign import RunCampaign, draw_trial, read_records
+from drake_contact.scenario import load_scenario
+
+# A short planar span still holds the whole approach and the touch (at ~3.9 s).
+SETS = ["duration=4.3", "initial_position_range=[0.05, 0.04]"]
+
+
+def key_metrics(records):
+    drop = {"wall_time", "realtime_factor", "trace"}
+    return {(r["trial"], r["case"]): {k: v for k, v in r.items() if k not in drop} for r in records}
+
+
+@pytest.fixture(scope="module")
+def scenario():
+    return load_scenario("planar", overrides=SETS)
+
+
+@pytest.fixture(scope="module")
+def one_worker(scenario, tmp_path_factory):
+    out = tmp_path_factory.mktemp("one")
+    return RunCampaign(scenario, 3, out, seed=5, workers=1, baseline="identity", progress=False)
+
+
+def test_draws_depend_only_on_seed_and_index(scenario):
+    a = draw_trial(scenario, 5, 2)
+    assert a == draw_trial(scenario, 5, 2)
+    assert a != draw_trial(scenario, 5, 3) and a != draw_trial(scenario, 6, 2)
+    center, spread = np.array(scenario.initial_position), np.array([0.05, 0.04])
+    assert np.all(np.abs(np.array(a[0]) - center) <= spread)
+
+
+def test_one_and_two_workers_give_identical_trials(scenario, one_worker, tmp_path):
+    two = RunCampaign(scenario, 3, tmp_path, seed=5, workers=2, baseline="identity", progress=False)
+    assert key_metrics(two) == key_metrics(one_worker)
+    assert len(one_worker) == 6 and all(r["status"] == "ok" for r in one_worker)
+    # Paired: the baseline ran on the same draws.
+    by_trial = {}
+    for r in one_worker:
+        by_trial.setdefault(r["trial"], []).append(r["initial_position"])
+    assert all(a == b for a, b in by_trial.values())
+
+
+def test_summary_matches_a_recomputation(one_worker):
+    summary = summarize(one_worker)
+    for case in ("modulated", "identity"):
+        rs = [r for r in one_worker if r["case"] == case]
+        vn = np.array([r["pre_contact_velocity"] for r in rs])
+        assert summary[case]["pre_contact_velocity"]["mean"] == pytest.approx(vn.mean())
+        assert summary[case]["pre_contact_velocity"]["std"] == pytest.approx(vn.std())
+        assert summary[case]["stable_fraction"] == np.mean([r["stable"] for r in rs])
+    assert summary["modulated"]["stable_fraction"] == 1.0
+    assert summary["identity"]["stable_fraction"] == 0.0
+
+
+def test_a_failing_trial_is_recorded_and_the_campaign_goes_on(tmp_path):
+    # Starts drawn up to 0.6 m below y = 0.3 put some inside the surface (seed 1: trial 3), which
+    # is rejected when that trial starts: it fails, the others run.
+    bad = load_scenario("planar", overrides=["duration=0.3", "initial_position_range=[0.0, 0.6]"])
+    records = RunCampaign(bad, 6, tmp_path, seed=1, workers=1, progress=False)
+    failed = [r for r in records if r["status"] == "failed"]
+    assert failed and len(failed) < len(records) == 6
+    assert all("initial_position" in r["error"] for r in failed)
+
+
+def test_killed_campaign_resumes_without_losing_or_repeating(tmp_path):
+    out = tmp_path / "killed"
+    args = [sys.executable, "-m", "drake_contact.cli", "assess", "planar", "--trials", "5",
+            "--workers", "1", "--output-dir", str(out)] + [a for s in SETS for a in ("--set", s)]  # fmt: skip
+    env = dict(os.environ)
+    proc = subprocess.Popen(args, env=env, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    path = out / "trials.jsonl"
+    deadline = time.time() + 240
+    while time.time() < deadline and len(read_records(path)) < 2:
+        time.sleep(0.2)
+    proc.send_signal(signal.SIGTERM)
+    proc.wait(timeout=60)
+    before = read_records(path)
+    assert 2 <= len(before) < 5, "the kill should land part-way"
+    done = subprocess.run(args + ["--resume"], env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-2000:]
+    after = read_records(path)
+    keys = [(r["trial"], r["case"]) for r in after]
+    assert sorted(keys) == [(i, "modulated") for i in range(5)]
+    first = {(r["trial"], r["case"]): r for r in after}
+    for r in before:
+        assert first[(r["trial"], r["case"])] == r  # earlier lines unchanged
+    assert (out / "assessment.json").exists() and (out / "table.md").exists()
+
+
+def test_dask_local_cluster_gives_the_same_trials(scenario, one_worker, tmp_path):
+    from dask.distributed import LocalCluster
+
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster:
+        records = RunCampaign(
+            scenario, 3, tmp_path, seed=5, baseline="identity", dask_address=cluster.scheduler_address,
+            progress=False,
+        )  # fmt: skip
+    assert key_metrics(records) == key_metrics(one_worker)
+
+
+def test_existing_output_needs_resume(scenario, tmp_path):
+    (tmp_path / "trials.jsonl").write_text(json.dumps({"trial": 0, "case": "modulated"}) + "\n")
+    with pytest.raises(ValueError, match=r"^output_dir = .*--resume"):
+        RunCampaign(scenario, 1, tmp_path, progress=False)
