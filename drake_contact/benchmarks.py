@@ -59,3 +59,51 @@ def print_law(result: dict) -> None:
         f"  vectorised, N = {result['batch']}: {rate:.3g} states/s "
         f"(target >= {result['target_states_per_s']:.0e}: {'met' if rate >= 1e6 else 'NOT met'})"
     )
+
+
+def bench_campaign(
+    scenario_name: str = "leave", trials: int = 8, output_dir: Path | None = None
+) -> dict:
+    """The same campaign on 1 and on 2 workers, in one run: wall times, speed-up, time per trial."""
+    import tempfile
+
+    from drake_contact.campaign import RunCampaign
+    from drake_contact.scenario import load_scenario
+
+    scenario = load_scenario(scenario_name)
+    walls = {}
+    for workers in (1, 2):
+        with tempfile.TemporaryDirectory() as folder:
+            start = time.perf_counter()
+            records = RunCampaign(scenario, trials, Path(folder), workers=workers, progress=False)
+            walls[workers] = time.perf_counter() - start
+            failures = sum(r["status"] != "ok" for r in records)
+    result = {
+        "benchmark": "campaign",
+        "scenario": scenario_name,
+        "trials": trials,
+        "wall_1_worker_s": walls[1],
+        "wall_2_workers_s": walls[2],
+        "speedup": walls[1] / walls[2],
+        "time_per_trial_1_worker_s": walls[1] / trials,
+        "time_per_trial_2_workers_s": walls[2] / trials,
+        "failures": failures,
+        "target_speedup": 1.8,
+    }
+    if output_dir is not None:
+        output_dir.mkdir(parents=True, exist_ok=True)
+        (output_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    return result
+
+
+def print_campaign(result: dict) -> None:
+    print(f"campaign '{result['scenario']}', {result['trials']} trials")
+    print(
+        f"  1 worker: {result['wall_1_worker_s']:.1f} s ({result['time_per_trial_1_worker_s']:.2f} s/trial)"
+    )
+    print(
+        f"  2 workers: {result['wall_2_workers_s']:.1f} s "
+        f"({result['time_per_trial_2_workers_s']:.2f} s/trial)"
+    )
+    met = "met" if result["speedup"] >= result["target_speedup"] else "NOT met"
+    print(f"  speed-up: {result['speedup']:.2f} (target >= {result['target_speedup']}: {met})")

@@ -20,6 +20,9 @@ def _bench(args) -> int:
     out = Path(args.output_dir) if args.output_dir else None
     if args.what == "law":
         benchmarks.print_law(benchmarks.bench_law(dim=args.dim, output_dir=out))
+    elif args.what == "campaign":
+        result = benchmarks.bench_campaign(args.scenario or "leave", args.trials, output_dir=out)
+        benchmarks.print_campaign(result)
     return 0
 
 
@@ -186,7 +189,9 @@ def build_parser() -> argparse.ArgumentParser:
     cor.set_defaults(handler=_restitution)
 
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, not in tests)")
-    bench.add_argument("what", choices=["law"])
+    bench.add_argument("what", choices=["law", "campaign"])
+    bench.add_argument("--scenario", default=None, help="scenario for 'campaign' (default leave)")
+    bench.add_argument("--trials", type=int, default=8, help="trials for 'campaign' (default 8)")
     bench.add_argument("--dim", type=int, default=3, help="state dimension for 'law' (default 3)")
     bench.add_argument("--output-dir", default=None, help="write bench.json here")
     bench.set_defaults(handler=_bench)

@@ -16,7 +16,13 @@ import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
 
 from drake_contact import validation as _v
-from drake_contact.modulation import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
+from drake_contact.modulation import (
+    ContactTransitionLaw,
+    ModulationParams,
+    PlaneSurface,
+    Task,
+    proposition4,
+)
 from drake_contact.nominal import LinearSecondOrderDS
 
 
@@ -36,6 +42,10 @@ class ModulationConfig:
     Sigma: list[list[float]] | None = None  # Eq 10, d x d; None = identity
     contact_tolerance: float = 0.0  # m
     contact_depth: float = 0.0  # m, penetration held once in contact
+    #: m and m/s: when both are set, v and omega are derived from Proposition 4 / Eq 16 with the
+    #: entry state (xn0 = rho, vn0 = entry_velocity) and the uncertainty bound eta_bar.
+    eta_bar: float | None = None
+    entry_velocity: float | None = None
     stop_tolerance: float = 2e-3  # m
     stop_speed: float = 5e-3  # m/s
 
@@ -212,9 +222,24 @@ def load_scenario(
         parts = key.split(".")
         field_type = {f.name: f.type for f in dataclasses.fields(_schema_at(parts[:-1]))}[parts[-1]]
         _from_data(alone, f"--set {key} = {value!r} (a {_type_name(field_type)})")
-    scenario = _from_data(data, f"scenario {name or scenario_file}")
+    scenario = derive_parameters(_from_data(data, f"scenario {name or scenario_file}"))
     validate_scenario(scenario)
     return scenario
+
+
+def derive_parameters(scenario: Scenario) -> Scenario:
+    """Fills v and omega from Proposition 4 when ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
+    m = scenario.modulation
+    if m.eta_bar is None and m.entry_velocity is None:
+        return scenario
+    if m.eta_bar is None or m.entry_velocity is None:
+        _v.fail(
+            "modulation.eta_bar/entry_velocity",
+            [m.eta_bar, m.entry_velocity],
+            "both set, or neither",
+        )
+    v, omega = proposition4(m.rho, m.entry_velocity, m.delta, m.eta_bar)
+    return dataclasses.replace(scenario, modulation=dataclasses.replace(m, v=v, omega=omega))
 
 
 def _type_name(field_type) -> str:
