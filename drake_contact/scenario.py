@@ -118,6 +118,10 @@ class Scenario:
     contact_point: list[float] | None = None
     leave_point: list[float] | None = None
     stop_point: list[float] | None = None
+    #: deg: rotates the whole task (surface, task points, start, nominal DS) about the surface
+    #: point: about z for the planar station, about the world y axis for the iiwa. Gravity stays.
+    #: Applied at load; the resolved scenario holds the rotated values and tilt_deg = 0.
+    tilt_deg: float = 0.0
     duration: float = 8.0  # s, simulated
     seed: int = 0
 
@@ -227,8 +231,53 @@ def load_scenario(
     return scenario
 
 
+def tilt_rotation(d: int, angle_deg: float) -> np.ndarray:
+    a = np.radians(angle_deg)
+    c, s = np.cos(a), np.sin(a)
+    if d == 2:
+        return np.array([[c, -s], [s, c]])
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+def apply_tilt(scenario: Scenario) -> Scenario:
+    """The scenario rotated by ``tilt_deg`` about its surface point (see ``Scenario.tilt_deg``)."""
+    angle = _v.finite_scalar("tilt_deg", scenario.tilt_deg)
+    if angle == 0.0:
+        return scenario
+    d = len(scenario.surface.normal)
+    R = tilt_rotation(d, angle)
+    pivot = np.asarray(scenario.surface.point, float)
+
+    def point(x):
+        return None if x is None else (pivot + R @ (np.asarray(x, float) - pivot)).tolist()
+
+    def vector(x):
+        return None if x is None else (R @ np.asarray(x, float)).tolist()
+
+    def matrix(m):
+        return None if m is None else (R @ np.asarray(m, float) @ R.T).tolist()
+
+    n = scenario.nominal
+    m = scenario.modulation
+    return dataclasses.replace(
+        scenario,
+        surface=SurfaceConfig(normal=vector(scenario.surface.normal), point=list(pivot)),
+        nominal=NominalConfig(D=matrix(n.D), K=matrix(n.K), target=point(n.target)),
+        modulation=dataclasses.replace(m, Sigma=matrix(m.Sigma)),
+        initial_position=point(scenario.initial_position),
+        initial_velocity=vector(scenario.initial_velocity),
+        contact_point=point(scenario.contact_point),
+        leave_point=point(scenario.leave_point),
+        stop_point=point(scenario.stop_point),
+        tilt_deg=0.0,
+        description=f"{scenario.description} [tilted by {angle:g} deg]".strip(),
+    )
+
+
 def derive_parameters(scenario: Scenario) -> Scenario:
-    """Fills v and omega from Proposition 4 when ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
+    """Applies ``tilt_deg``, then fills v and omega from Proposition 4 when
+    ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
+    scenario = apply_tilt(scenario)
     m = scenario.modulation
     if m.eta_bar is None and m.entry_velocity is None:
         return scenario

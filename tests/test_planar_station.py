@@ -80,3 +80,15 @@ def test_same_scenario_same_numbers(modulated, scenario):
         if key not in ("wall_time", "realtime_factor"):
             assert again.metrics[key] == value, key
     np.testing.assert_array_equal(again.logs["p_WT"], modulated.logs["p_WT"])
+
+
+@pytest.mark.parametrize("tilt", [20.0, 45.0])
+def test_tilted_surface_reaches_its_objectives(tilt):
+    scenario = load_scenario("planar", overrides=[f"tilt_deg={tilt}"])
+    n = np.asarray(scenario.surface.normal)
+    assert n @ [0.0, 1.0] == pytest.approx(np.cos(np.radians(tilt)))
+    m = RunScenario(scenario).metrics
+    assert m["impacts"] == 1 and m["stable"]
+    # The tool point is the sphere's point nearest the plane, so the law sees the tilted contact.
+    assert scenario.modulation.delta <= m["pre_contact_velocity"] <= 0.0
+    assert m["contact_error"] <= 0.01 and m["leave_error"] <= 0.02  # measured <= 2.6 mm

@@ -86,8 +86,13 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     plant.Finalize()
     plant.set_name("plant")
 
-    tip = plant.GetFrameByName("tool_tip", tool_instance)
-    tool_state = builder.AddNamedSystem("tool_state", FrameState(plant, tip, components=(0, 1)))
+    # The tool point is the sphere's point nearest the plane, centre - r n: on a tilted surface
+    # that is not the model's tool_tip (its lowest point along -y).
+    center = tool_body.body_frame()
+    offset_W = _tip_offset(plant, tool_instance, scenario)
+    tool_state = builder.AddNamedSystem(
+        "tool_state", FrameState(plant, center, components=(0, 1), offset_W=offset_W)
+    )
     builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
 
     ds = builder.AddNamedSystem(
@@ -104,7 +109,7 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
 
     # The joints are the tip's coordinates up to a constant offset (the tool does not rotate).
     context = plant.CreateDefaultContext()
-    p_tip0 = tip.CalcPoseInWorld(context).translation()[:2]
+    p_tip0 = center.CalcPoseInWorld(context).translation()[:2] + offset_W[:2]
     servo_command = builder.AddNamedSystem("servo_command", VelocityServoCommand(2, h, -p_tip0))
     hold_state = builder.AddNamedSystem("servo_hold", ZeroOrderHold(h, 4))
     builder.Connect(ds.GetOutputPort("x_cmd"), servo_command.GetInputPort("x_cmd"))
@@ -149,13 +154,23 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     return diagram
 
 
+def _tip_offset(plant, tool_instance, scenario: Scenario) -> np.ndarray:
+    """``-r n`` (3-D, world): from the sphere's centre to its point nearest the surface."""
+    tip = plant.GetFrameByName("tool_tip", tool_instance)
+    radius = np.linalg.norm(tip.GetFixedPoseInBodyFrame().translation())
+    n = np.zeros(3)
+    n[:2] = np.asarray(scenario.surface.normal, float) / np.linalg.norm(scenario.surface.normal)
+    return -radius * n
+
+
 def SetPlanarInitialState(diagram, context, scenario: Scenario) -> None:
     """Puts the tool tip at ``initial_position`` (x-y) with ``initial_velocity`` (default rest)."""
     plant = diagram.GetSubsystemByName("plant")
     plant_context = plant.GetMyMutableContextFromRoot(context)
     tool = plant.GetModelInstanceByName("planar_tool")
-    tip = plant.GetFrameByName("tool_tip", tool)
-    p_tip0 = tip.CalcPoseInWorld(plant.CreateDefaultContext()).translation()[:2]
+    center = plant.GetBodyByName("tool", tool).body_frame()
+    offset_W = _tip_offset(plant, tool, scenario)
+    p_tip0 = center.CalcPoseInWorld(plant.CreateDefaultContext()).translation()[:2] + offset_W[:2]
     q = np.asarray(scenario.initial_position, float) - p_tip0
     v = np.zeros(2) if scenario.initial_velocity is None else np.asarray(scenario.initial_velocity)
     plant.SetPositions(plant_context, tool, q)

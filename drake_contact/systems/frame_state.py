@@ -19,15 +19,18 @@ class FrameState(LeafSystem):
     ``state`` is the plant's full state ``[q, v]``. ``v_WF`` is the translational part of the
     frame's spatial velocity from the plant's kinematics (not a finite difference of positions,
     whose noise breaks the normal-velocity law). ``components`` picks the world axes to output
-    (e.g. ``[0, 1]`` for a planar station in the x-y plane).
+    (e.g. ``[0, 1]`` for a planar station in the x-y plane). ``offset_W`` (3) is a constant
+    world-frame vector added to the position, for a point fixed in a body that does not rotate
+    (the point of a sphere nearest a plane); the velocity is then the frame's.
     """
 
-    def __init__(self, plant, frame, components=(0, 1, 2)):
+    def __init__(self, plant, frame, components=(0, 1, 2), offset_W=None):
         super().__init__()
         self._plant = plant
         self._frame = frame
         self._world = plant.world_frame()
         self._rows = np.asarray(components, dtype=int)
+        self._offset_W = np.zeros(3) if offset_W is None else np.asarray(offset_W, float)
         # A context of our own, made once: callbacks only write the state into it.
         self._plant_context = plant.CreateDefaultContext()
         n = plant.num_multibody_states()
@@ -41,7 +44,7 @@ class FrameState(LeafSystem):
 
     def CalcPosition(self, context, output):
         self._set(context)
-        p = self._frame.CalcPoseInWorld(self._plant_context).translation()
+        p = self._frame.CalcPoseInWorld(self._plant_context).translation() + self._offset_W
         output.SetFromVector(p[self._rows])
 
     def CalcVelocity(self, context, output):
