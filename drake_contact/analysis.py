@@ -32,6 +32,7 @@ from drake_contact.modulation import Phase
 METRIC_KEYS = (
     "scenario",
     "modulated",
+    "law",
     "impacts",
     "stable",
     "pre_contact_velocity",

@@ -146,7 +146,8 @@ def _blank(stats) -> bool:
 
 
 def _case_title(case: str) -> str:
-    return {"modulated": "modulated (ours)", "identity": "M = I (ours)"}.get(case, case)
+    titles = {"modulated": "modulated", "identity": "M = I", "slowdown": "speed cap"}
+    return f"{titles.get(case, case)} (ours)"
 
 
 def write_assessment(records: list[dict], name: str, output_dir: Path, delta=None) -> dict:

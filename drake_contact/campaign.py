@@ -28,13 +28,14 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from drake_contact.scenario import Scenario, dump_scenario, validate_scenario
 
-CASES = {"modulated": True, "identity": False}
+#: Campaign cases: the law and the baselines it is compared with on the same draws.
+CASES = ("modulated", "identity", "slowdown")
 
 
 @dataclass(frozen=True)
 class TrialSpec:
     index: int
-    case: str  # "modulated" or "identity"
+    case: str  # one of CASES
     seed: list[int]
     initial_position: list[float]
     surface_offset: float
@@ -74,7 +75,10 @@ def trial_specs(
 
 def trial_scenario(spec: TrialSpec) -> Scenario:
     scenario = yaml_load_typed(schema=Scenario, data=spec.scenario_yaml)
-    modulation = dataclasses.replace(scenario.modulation, enabled=CASES[spec.case])
+    if spec.case == "modulated":
+        modulation = dataclasses.replace(scenario.modulation, enabled=True)
+    else:
+        modulation = dataclasses.replace(scenario.modulation, enabled=False, baseline=spec.case)
     return dataclasses.replace(
         scenario,
         modulation=modulation,
@@ -181,8 +185,8 @@ def RunCampaign(
         _v.fail("trials", trials, "a whole number >= 1")
     if not isinstance(workers, int) or workers < 1:
         _v.fail("workers", workers, "a whole number >= 1")
-    if baseline not in (None, "identity"):
-        _v.fail("baseline", baseline, "'identity' (or none)")
+    if baseline not in (None, "identity", "slowdown"):
+        _v.fail("baseline", baseline, "'identity' or 'slowdown' (or none)")
     output_dir.mkdir(parents=True, exist_ok=True)
     path = output_dir / "trials.jsonl"
     if path.exists() and not resume:

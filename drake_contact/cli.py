@@ -35,7 +35,7 @@ def _summary_line(metrics: dict) -> str:
 
     return "  ".join(
         [
-            f"{'modulated' if metrics['modulated'] else 'M = I':>9}:",
+            f"{ {'identity': 'M = I'}.get(metrics['law'], metrics['law']):>9}:",
             f"impacts={metrics['impacts']}",
             f"stable={str(metrics['stable']).lower()}",
             fmt("pre_contact_velocity", " m/s"),
@@ -53,15 +53,16 @@ def _run(args) -> int:
 
     from drake_contact.plotting import save_comparison_plots, save_run_plots
     from drake_contact.run import RunScenario, without_modulation, write_result
-    from drake_contact.scenario import load_scenario
+    from drake_contact.scenario import law_name, load_scenario
 
     scenario = load_scenario(args.scenario, args.scenario_file, args.set or [])
     if args.no_modulation and args.compare:
         raise CliError("--no-modulation and --compare exclude each other: --compare runs both")
     out = Path(args.output_dir or Path("out") / scenario.name)
     if args.no_modulation:
-        scenario = without_modulation(scenario)
-    cases = [scenario, without_modulation(scenario)] if args.compare else [scenario]
+        scenario = without_modulation(scenario, args.baseline)
+    baseline = without_modulation(scenario, args.baseline)
+    cases = [scenario, baseline] if args.compare else [scenario]
     meshcat = _meshcat() if args.html else None
     results = []
     for case in cases:
@@ -79,7 +80,7 @@ def _run(args) -> int:
         print(_summary_line(result.metrics))
     if args.compare:
         save_comparison_plots(results[0], results[1], out)
-        both = {"modulated": results[0].metrics, "identity": results[1].metrics}
+        both = {law_name(r.scenario): r.metrics for r in results}
         (out / "comparison.json").write_text(json.dumps(both, indent=2) + "\n")
     print(f"wrote {out}/")
     return 0
@@ -155,8 +156,12 @@ def build_parser() -> argparse.ArgumentParser:
 
     run = sub.add_parser("run", help="simulate one scenario and analyse its impacts")
     run.add_argument("scenario", help="a named scenario (planar, leave, stop, ...)")
-    run.add_argument("--no-modulation", action="store_true", help="M = I: the unmodulated DS")
-    run.add_argument("--compare", action="store_true", help="run modulated and M = I, side by side")
+    run.add_argument("--no-modulation", action="store_true", help="run the baseline (M = I) only")
+    run.add_argument("--compare", action="store_true", help="the law and its baseline side by side")
+    run.add_argument(
+        "--baseline", choices=["identity", "slowdown"], default="identity",
+        help="what runs without the law: M = I, or a uniform speed cap near the surface",
+    )  # fmt: skip
     run.add_argument("--scenario-file", default=None, help="a YAML file whose fields override")
     run.add_argument(
         "--set",
@@ -173,7 +178,9 @@ def build_parser() -> argparse.ArgumentParser:
     assess.add_argument("--trials", type=int, default=30, help="number of trials (default 30)")
     assess.add_argument("--seed", type=int, default=0, help="campaign seed (default 0)")
     assess.add_argument("--workers", type=int, default=1, help="local worker processes")
-    assess.add_argument("--baseline", choices=["identity"], default=None, help="paired baseline")
+    assess.add_argument(
+        "--baseline", choices=["identity", "slowdown"], default=None, help="paired baseline"
+    )
     assess.add_argument("--output-dir", default=None, help="default out/assess_<scenario>")
     assess.add_argument("--resume", action="store_true", help="run only the missing trials")
     assess.add_argument("--dask", default=None, metavar="ADDRESS", help="a Dask scheduler")

@@ -18,8 +18,13 @@ def _normal(scenario):
     return n / np.linalg.norm(n)
 
 
-def _label(scenario, modulated: bool) -> str:
-    return f"{scenario.name}: {'modulated' if modulated else 'M = I'}"
+def _label(scenario, law) -> str:
+    if isinstance(law, bool):
+        law = "modulated" if law else "identity"
+    return f"{scenario.name}: {_LAW_TITLES.get(law, law)}"
+
+
+_LAW_TITLES = {"modulated": "modulated", "identity": "M = I", "slowdown": "speed cap"}
 
 
 def plot_trajectory(ax, logs, scenario, title=None):
@@ -134,7 +139,7 @@ def plot_normal_force(ax, logs, title=None):
 def save_run_plots(result, output_dir: Path) -> list[Path]:
     """``trajectory.png`` and ``normal.png`` (velocity, velocity vs height, force) of one run."""
     scenario, logs = result.scenario, result.logs
-    label = _label(scenario, result.metrics["modulated"])
+    label = _label(scenario, result.metrics["law"])
     paths = []
     fig, ax = plt.subplots(figsize=(7, 4.5))
     plot_trajectory(ax, logs, scenario, title=label)
@@ -153,12 +158,12 @@ def save_comparison_plots(modulated, identity, output_dir: Path) -> list[Path]:
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
     for ax, result in zip(axes, (modulated, identity), strict=True):
         plot_trajectory(
-            ax, result.logs, result.scenario, _label(result.scenario, result.metrics["modulated"])
+            ax, result.logs, result.scenario, _label(result.scenario, result.metrics["law"])
         )
     paths.append(_save(fig, output_dir / "compare_trajectory.png"))
     fig, axes = plt.subplots(2, 2, figsize=(13, 7))
     for col, result in enumerate((modulated, identity)):
-        label = _label(result.scenario, result.metrics["modulated"])
+        label = _label(result.scenario, result.metrics["law"])
         plot_normal_velocity(axes[0, col], result.logs, result.scenario, label)
         plot_normal_force(axes[1, col], result.logs, label)
     paths.append(_save(fig, output_dir / "compare_normal.png"))
@@ -175,7 +180,11 @@ def _save(fig, path: Path) -> Path:
 
 # -- campaigns ----------------------------------------------------------------------------------
 
-_CASE_STYLE = {"modulated": ("tab:blue", "modulated"), "identity": ("tab:red", "M = I")}
+_CASE_STYLE = {
+    "modulated": ("tab:blue", "modulated"),
+    "identity": ("tab:red", "M = I"),
+    "slowdown": ("tab:green", "speed cap"),
+}
 
 
 def _ok(records, case):

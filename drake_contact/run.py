@@ -12,7 +12,7 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 
 from drake_contact.analysis import METRIC_KEYS, ImpactSpec, impact_metrics
-from drake_contact.scenario import Scenario, dump_scenario, validate_scenario
+from drake_contact.scenario import Scenario, dump_scenario, law_name, validate_scenario
 
 
 @dataclass
@@ -93,7 +93,11 @@ def RunScenario(scenario: Scenario, meshcat=None, recording: bool = False) -> Ru
         meshcat.StopRecording()
         meshcat.PublishRecording()
     logs = collect_logs(diagram, context, scenario)
-    metrics = {"scenario": scenario.name, "modulated": scenario.modulation.enabled}
+    metrics = {
+        "scenario": scenario.name,
+        "modulated": scenario.modulation.enabled,
+        "law": law_name(scenario),
+    }
     metrics.update(impact_metrics(logs, impact_spec(scenario)))
     metrics["sim_time"] = float(scenario.duration)
     metrics["wall_time"] = wall
@@ -102,9 +106,11 @@ def RunScenario(scenario: Scenario, meshcat=None, recording: bool = False) -> Ru
     return RunResult(scenario, logs, metrics)
 
 
-def without_modulation(scenario: Scenario) -> Scenario:
-    """The same scenario with M = I."""
-    modulation = dataclasses.replace(scenario.modulation, enabled=False)
+def without_modulation(scenario: Scenario, baseline: str | None = None) -> Scenario:
+    """The same scenario with the law off: its baseline (M = I unless ``baseline`` says else)."""
+    modulation = dataclasses.replace(
+        scenario.modulation, enabled=False, baseline=baseline or scenario.modulation.baseline
+    )
     return dataclasses.replace(scenario, modulation=modulation)
 
 

@@ -30,7 +30,8 @@ from drake_contact.nominal import LinearSecondOrderDS
 class ModulationConfig:
     """The law's parameters (``drake_contact.modulation.ModulationParams``) and the M = I switch."""
 
-    enabled: bool = True  # False: M = I, the unmodulated baseline
+    enabled: bool = True  # False: run the baseline instead of the law
+    baseline: str = "identity"  # when enabled is false: "identity" (M = I) or "slowdown"
     rho: float = 0.1  # m
     sigma: float = 0.01  # m
     omega: float = 10.0  # 1/s
@@ -311,6 +312,12 @@ def resolved_contact(contact: ContactConfig) -> ContactConfig:
     return contact
 
 
+def law_name(scenario: Scenario) -> str:
+    """ "modulated", or the baseline that runs instead ("identity", "slowdown")."""
+    m = scenario.modulation
+    return "modulated" if m.enabled else m.baseline
+
+
 def dimension(scenario: Scenario) -> int:
     return len(scenario.surface.normal)
 
@@ -346,6 +353,7 @@ def make_nominal(scenario: Scenario) -> LinearSecondOrderDS:
 def validate_scenario(scenario: Scenario) -> None:
     """Every check that can fail, run before any simulation starts."""
     _v.choice("station", scenario.station, ("planar", "iiwa"))
+    _v.choice("modulation.baseline", scenario.modulation.baseline, ("identity", "slowdown"))
     law = make_law(scenario)
     d = law.dim
     if scenario.station == "planar" and d != 2:

@@ -325,3 +325,15 @@ def test_departure_by_bump_alone_follows_eq10():
     assert law.gamma(x) == pytest.approx(expected)
     # No DEPARTED latch in this mode.
     assert law.next_phase(Phase.CONTACT, [0.05, 0.0], [0.1, 0.0]) == Phase.CONTACT
+
+
+def test_speed_cap_baseline_brakes_only_the_excess_speed():
+    from drake_contact.modulation import speed_cap_acceleration
+
+    f = np.array([[0.3, -0.2], [0.3, -0.2], [0.3, -0.2]])
+    v = np.array([[0.0, -0.5], [0.0, -0.01], [0.3, -0.4]])
+    a = speed_cap_acceleration(f, v, np.array([1.0, 1.0, 0.5]), v_cap=0.02, rate=10.0)
+    np.testing.assert_allclose(a[0], f[0] - 10.0 * 0.48 * np.array([0.0, -1.0]))
+    np.testing.assert_allclose(a[1], f[1])  # below the cap: the nominal DS alone
+    # Along the velocity only (no change of direction), scaled by the fade.
+    np.testing.assert_allclose(a[2], f[2] - 0.5 * 10.0 * 0.48 * np.array([0.6, -0.8]))

@@ -92,3 +92,15 @@ def test_tilted_surface_reaches_its_objectives(tilt):
     # The tool point is the sphere's point nearest the plane, so the law sees the tilted contact.
     assert scenario.modulation.delta <= m["pre_contact_velocity"] <= 0.0
     assert m["contact_error"] <= 0.01 and m["leave_error"] <= 0.02  # measured <= 2.6 mm
+
+
+def test_speed_cap_baseline_touches_slower_than_identity_but_misses_the_contact_point(
+    modulated, identity, scenario
+):
+    slow = RunScenario(without_modulation(scenario, "slowdown")).metrics
+    assert slow["law"] == "slowdown"
+    # Braking the speed alone helps the impact ...
+    assert abs(identity.metrics["pre_contact_velocity"]) > 3 * abs(slow["pre_contact_velocity"])
+    # ... but without the law's direction control it neither meets delta nor x^c.
+    assert abs(slow["pre_contact_velocity"]) > abs(scenario.modulation.delta)
+    assert slow["contact_error"] > 10 * modulated.metrics["contact_error"]

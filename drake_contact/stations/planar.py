@@ -102,6 +102,7 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
             make_nominal(scenario),
             period=h,
             modulated=scenario.modulation.enabled,
+            baseline=scenario.modulation.baseline,
         ),
     )
     builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))

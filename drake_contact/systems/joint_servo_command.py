@@ -49,13 +49,19 @@ class JointServoCommand(LeafSystem):
             "desired_state",
             2 * n,
             self.CalcDesiredState,
-            prerequisites_of_calc={self.input_port_ticket(self._q_cmd.get_index()), self.xd_ticket()},
+            prerequisites_of_calc={
+                self.input_port_ticket(self._q_cmd.get_index()),
+                self.xd_ticket(),
+            },
         )
         self.DeclareVectorOutputPort(
             "desired_acceleration",
             n,
             self.CalcDesiredAcceleration,
-            prerequisites_of_calc={self.input_port_ticket(self._q_cmd.get_index()), self.xd_ticket()},
+            prerequisites_of_calc={
+                self.input_port_ticket(self._q_cmd.get_index()),
+                self.xd_ticket(),
+            },
         )
 
     def Sample(self, context, discrete_state):

@@ -6,7 +6,12 @@ import numpy as np
 from pydrake.common.value import AbstractValue
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem, ValueProducer
 
-from drake_contact.modulation import ContactTransitionLaw, Phase, PlaneSurface
+from drake_contact.modulation import (
+    ContactTransitionLaw,
+    Phase,
+    PlaneSurface,
+    speed_cap_acceleration,
+)
 from drake_contact.nominal import NominalDS
 
 
@@ -41,7 +46,10 @@ class ModulatedDS(LeafSystem):
     The phase is discrete state, latched by a periodic update every ``period`` seconds (and an
     initialization event). The outputs are computed from the current inputs and that phase, so a
     discrete consumer ticking at the same instants (a zero-order hold, DiffIK) sees this tick's
-    command, not the last one's. ``modulated=False`` makes ``M = I`` with every other part the same.
+    command, not the last one's. ``modulated=False`` runs a baseline with every other part the
+    same: ``baseline="identity"`` is ``M = I`` (``a = f``); ``"slowdown"`` caps the speed at
+    ``|delta|`` near the surface with no modulation of direction
+    (``drake_contact.modulation.speed_cap_acceleration``, braking gain omega).
     """
 
     def __init__(
@@ -50,12 +58,16 @@ class ModulatedDS(LeafSystem):
         nominal: NominalDS,
         period: float = 0.005,
         modulated: bool = True,
+        baseline: str = "identity",
     ):
         super().__init__()
         self._law = law
         self._nominal = nominal
         self._h = float(period)
         self._modulated = bool(modulated)
+        if baseline not in ("identity", "slowdown"):
+            raise ValueError(f"baseline = {baseline!r} is invalid: allowed 'identity', 'slowdown'")
+        self._baseline = baseline
         d = law.dim
         self._d = d
         self._p = self.DeclareVectorInputPort("p_WT", d)
@@ -104,7 +116,13 @@ class ModulatedDS(LeafSystem):
         phase = int(law.next_phase(phase, x, xdot))
         f = np.asarray(self._nominal(x, xdot), dtype=float)
         out = law.evaluate(x, xdot, f, phase)
-        a = out.acceleration if self._modulated else f
+        if self._modulated:
+            a = out.acceleration
+        elif self._baseline == "slowdown":
+            p = law.params
+            a = speed_cap_acceleration(f, xdot, out.fade, abs(p.delta), p.omega)
+        else:
+            a = f
         h = self._h
         cache.set_value(
             {

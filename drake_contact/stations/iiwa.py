@@ -1,0 +1,302 @@
+"""The iiwa 14 station: the contact tool on a KUKA LBR iiwa 14 above a table top (Section IV)."""
+
+from __future__ import annotations
+
+import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.multibody.inverse_kinematics import (
+    DifferentialInverseKinematicsIntegrator,
+    DifferentialInverseKinematicsParameters,
+    InverseKinematics,
+)
+from pydrake.multibody.plant import MultibodyPlant
+from pydrake.multibody.tree import JacobianWrtVariable, PdControllerGains
+from pydrake.solvers import Solve
+from pydrake.systems.controllers import InverseDynamics
+from pydrake.systems.framework import DiagramBuilder
+from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
+
+from drake_contact import validation as _v
+from drake_contact.resources import MakeParser, model_url
+from drake_contact.scenario import Scenario, make_law, make_nominal, validate_scenario
+from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
+from drake_contact.stations.planar import LOGGED
+from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce
+from drake_contact.systems.joint_servo_command import JointServoCommand
+from drake_contact.systems.tool_pose_command import ToolPoseCommand
+
+ARM = "iiwa14"
+TOOL = "contact_tool"
+SURFACE = "surface"
+JOINTS = [f"iiwa_joint_{i}" for i in range(1, 8)]
+
+#: rad: elbow up, the tool pointing straight down (pitches q2 - q4 + q6 = pi) with its tip at about
+#: (0.56, 0, 0.36) m. The DiffIK null-space target, the IK seed and the posture of the servo gains.
+NOMINAL_POSTURE = np.array([0.0, 0.45, 0.0, -1.45, 0.0, np.pi - 1.9, 0.0])
+
+#: 1/s: DiffIK's null-space pull toward NOMINAL_POSTURE (the arm is redundant by one joint).
+JOINT_CENTERING_GAIN = 2.0
+
+#: How the arm holds its tool: the tool_tip frame tracks the DS; the tool's +z points into the
+#: surface (along -normal).
+TIP_FRAME = "tool_tip"
+
+
+def X_WSurface(normal, point) -> RigidTransform:
+    """The surface frame: its +z along ``normal``, its origin (the top face's centre) at ``point``."""
+    return RigidTransform(RotationMatrix.MakeFromOneVector(np.asarray(normal, float), 2), point)
+
+
+def _add_models(plant, scenario: Scenario):
+    parser = MakeParser(plant)
+    (arm,) = parser.AddModels(url=model_url("iiwa14.sdf"))
+    (tool,) = parser.AddModels(url=model_url("contact_tool.sdf"))
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName("iiwa_link_0", arm))
+    plant.WeldFrames(
+        plant.GetFrameByName("iiwa_flange", arm), plant.GetFrameByName("tool_mount", tool)
+    )
+    surface = None
+    if scenario is not None:
+        (surface,) = parser.AddModels(url=model_url("surface.sdf"))
+        plant.WeldFrames(
+            plant.world_frame(),
+            plant.GetBodyByName(SURFACE, surface).body_frame(),
+            X_WSurface(scenario.surface.normal, scenario.surface.point),
+        )
+    return arm, tool, surface
+
+
+def nominal_mass_matrix_diagonal() -> np.ndarray:
+    """``M_jj`` (kg m^2) of the arm with its tool at ``NOMINAL_POSTURE``, reflected rotor inertia
+    included: the servo's damping is ``2 M_jj omega_s`` per joint."""
+    plant = MultibodyPlant(0.0)
+    _add_models(plant, None)
+    plant.Finalize()
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, NOMINAL_POSTURE)
+    return np.diag(plant.CalcMassMatrix(context)).copy()
+
+
+def tool_orientation(plant, tip_frame, normal) -> RotationMatrix:
+    """``R_WE`` of the tool tip held normal to the surface: its +z along ``-normal``.
+
+    The tool's orientation at ``NOMINAL_POSTURE`` turned by the smallest rotation that takes its
+    +z to ``-normal`` (so the spin about the tool axis is the nominal posture's).
+    """
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, plant.GetModelInstanceByName(ARM), NOMINAL_POSTURE)
+    R_nominal = tip_frame.CalcPoseInWorld(context).rotation()
+    z = R_nominal.col(2)
+    target = -np.asarray(normal, float) / np.linalg.norm(normal)
+    axis = np.cross(z, target)
+    s, c = np.linalg.norm(axis), float(z @ target)
+    if s < 1e-12:
+        if c > 0.0:
+            return R_nominal
+        axis, s = R_nominal.col(0), 0.0  # a half turn about the tool's x axis
+    from pydrake.common.eigen_geometry import AngleAxis
+
+    angle = np.arctan2(s, c)
+    turn = RotationMatrix(AngleAxis(angle, axis / np.linalg.norm(axis)))
+    return turn @ R_nominal
+
+
+def MakeContactStation(scenario: Scenario, meshcat=None):
+    """Builds the iiwa 14 closed loop of ``scenario``; returns the Diagram.
+
+    Plant: the iiwa 14 welded to the world at identity, ``contact_tool`` welded at ``iiwa_flange``,
+    the table top ``surface`` welded with its top-face frame at ``surface.point`` and +z along
+    ``surface.normal``; compliant-hydroelastic tool tip on a rigid surface, properties from
+    ``plant.contact``.
+
+    Control (a stand-in for KUKA's dynamics-compensated position control at 200 Hz):
+
+    ``tool_state`` (FrameState of ``tool_tip``) -> ``ds`` (ModulatedDS) -> ``tool_pose``
+    (ToolPoseCommand: ``p_WT + h (v + h a)``, the tool normal to the surface) -> ``diff_ik``
+    (DifferentialInverseKinematicsIntegrator, period h, integrating from the measured state) ->
+    ``servo_command`` (JointServoCommand: ``v_d = (q_cmd - q(t_k)) / h`` held for the period) ->
+    the plant's joint PD with ``Kp = 0``, ``Kd = 2 M_jj omega_s`` (a velocity servo; ``M_jj`` the
+    mass-matrix diagonal at ``NOMINAL_POSTURE``, rotor inertia included,
+    ``omega_s = controller.servo_bandwidth``), plus ``feedforward`` (InverseDynamics of the desired
+    joint acceleration ``(v_d - v(t_k)) / h``, gravity and Coriolis terms included) into the
+    actuation input. So the tool's velocity tracks the DS's velocity one period ahead, ``v + h a``.
+
+    Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
+    tip, m and m/s, world frame), ``tool.F_T_W`` (net contact force on the tool, N), ``ds.a_cmd``,
+    ``ds.x_cmd``, ``ds.phase``, ``ds.gamma``, ``diff_ik.joint_positions`` (q_cmd, rad),
+    ``plant.state`` ([q, v] of the 7 joints), ``plant.contact_results``. Each logged signal also has
+    a VectorLogSink named ``"logger.<name>"`` (see ``drake_contact.stations.planar.LOGGED``),
+    sampled every controller period.
+    """
+    validate_scenario(scenario)
+    if scenario.station != "iiwa":
+        raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'iiwa' here")
+    h = scenario.controller.period
+    omega_s = scenario.controller.servo_bandwidth
+    M_jj = nominal_mass_matrix_diagonal()
+
+    builder = DiagramBuilder()
+    plant, scene_graph = AddStationPlant(builder, scenario.plant)
+    arm, tool, surface = _add_models(plant, scenario)
+    tool_body = plant.GetBodyByName("tool", tool)
+    surface_body = plant.GetBodyByName(SURFACE, surface)
+    ApplyContactProperties(plant, scene_graph, tool_body, surface_body, scenario.plant.contact)
+    for name, m in zip(JOINTS, M_jj, strict=True):
+        plant.GetJointActuatorByName(name, arm).set_controller_gains(
+            PdControllerGains(p=0.0, d=2.0 * m * omega_s)
+        )
+    plant.Finalize()
+    plant.set_name("plant")
+
+    tip = plant.GetFrameByName(TIP_FRAME, tool)
+    tool_state = builder.AddNamedSystem("tool_state", FrameState(plant, tip, components=(0, 1, 2)))
+    builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
+
+    ds = builder.AddNamedSystem(
+        "ds",
+        ModulatedDS(
+            make_law(scenario),
+            make_nominal(scenario),
+            period=h,
+            modulated=scenario.modulation.enabled,
+        ),
+    )
+    builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
+    builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
+
+    R_WE = tool_orientation(plant, tip, scenario.surface.normal)
+    tool_pose = builder.AddNamedSystem("tool_pose", ToolPoseCommand(R_WE, h))
+    builder.Connect(ds.GetOutputPort("x_cmd"), tool_pose.GetInputPort("x_cmd"))
+    builder.Connect(tool_state.GetOutputPort("p_WF"), tool_pose.GetInputPort("p_WT"))
+
+    params = DifferentialInverseKinematicsParameters(plant.num_positions(), plant.num_velocities())
+    params.set_nominal_joint_position(NOMINAL_POSTURE)
+    params.set_joint_centering_gain(JOINT_CENTERING_GAIN * np.eye(plant.num_positions()))
+    params.set_joint_position_limits(
+        (plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits())
+    )
+    params.set_joint_velocity_limits(
+        (plant.GetVelocityLowerLimits(), plant.GetVelocityUpperLimits())
+    )
+    diff_ik = builder.AddNamedSystem(
+        "diff_ik",
+        DifferentialInverseKinematicsIntegrator(
+            plant, tip, h, params, log_only_when_result_state_changes=True
+        ),
+    )
+    builder.Connect(tool_pose.get_output_port(), diff_ik.GetInputPort("X_AE_desired"))
+    builder.Connect(plant.get_state_output_port(), diff_ik.GetInputPort("robot_state"))
+    use_state = builder.AddNamedSystem(
+        "use_robot_state", ConstantValueSource(AbstractValue.Make(True))
+    )
+    builder.Connect(use_state.get_output_port(), diff_ik.GetInputPort("use_robot_state"))
+
+    servo = builder.AddNamedSystem("servo_command", JointServoCommand(7, h))
+    builder.Connect(diff_ik.GetOutputPort("joint_positions"), servo.GetInputPort("q_cmd"))
+    builder.Connect(plant.get_state_output_port(arm), servo.GetInputPort("state"))
+    builder.Connect(servo.GetOutputPort("desired_state"), plant.get_desired_state_input_port(arm))
+    feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(plant))
+    builder.Connect(
+        servo.GetOutputPort("desired_acceleration"),
+        feedforward.get_input_port_desired_acceleration(),
+    )
+    builder.Connect(plant.get_state_output_port(), feedforward.get_input_port_estimated_state())
+    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port())
+
+    force = builder.AddNamedSystem("tool_force", ToolContactForce(plant, tool_body))
+    builder.Connect(plant.get_contact_results_output_port(), force.get_input_port())
+
+    ports = {
+        "tool.p_WT": tool_state.GetOutputPort("p_WF"),
+        "tool.v_WT": tool_state.GetOutputPort("v_WF"),
+        "tool.F_T_W": force.get_output_port(),
+        "ds.a_cmd": ds.GetOutputPort("a_cmd"),
+        "ds.x_cmd": ds.GetOutputPort("x_cmd"),
+        "ds.phase": ds.GetOutputPort("phase"),
+        "ds.gamma": ds.GetOutputPort("gamma"),
+        "diff_ik.joint_positions": diff_ik.GetOutputPort("joint_positions"),
+        "plant.state": plant.get_state_output_port(),
+        "plant.contact_results": plant.get_contact_results_output_port(),
+    }
+    for name, port in ports.items():
+        builder.ExportOutput(port, name)
+    for name, port_name in LOGGED.items():
+        logger = LogVectorOutput(ports[port_name], builder, publish_period=h)
+        logger.set_name(f"logger.{name}")
+
+    if meshcat is not None:
+        from pydrake.visualization import AddDefaultVisualization
+
+        AddDefaultVisualization(builder, meshcat=meshcat)
+
+    diagram = builder.Build()
+    diagram.set_name(f"iiwa_station[{scenario.name}]")
+    return diagram
+
+
+def SolveToolIK(plant, p_WT, normal, q_seed=NOMINAL_POSTURE) -> np.ndarray | None:
+    """Joint positions putting the tool tip at ``p_WT`` with the tool normal to the surface.
+
+    Deterministic: the IK is seeded with ``q_seed`` and prefers postures near it. Returns None when
+    no such posture exists within the joint limits.
+    """
+    tip = plant.GetFrameByName(TIP_FRAME, plant.GetModelInstanceByName(TOOL))
+    R_WE = tool_orientation(plant, tip, normal)
+    p_WT = np.asarray(p_WT, float)
+    ik = InverseKinematics(plant)
+    ik.AddPositionConstraint(tip, np.zeros(3), plant.world_frame(), p_WT, p_WT)
+    ik.AddOrientationConstraint(tip, RotationMatrix(), plant.world_frame(), R_WE, 1e-6)
+    q = ik.q()
+    prog = ik.get_mutable_prog()
+    prog.AddQuadraticErrorCost(np.eye(len(q_seed)), q_seed, q)
+    prog.SetInitialGuess(q, q_seed)
+    result = Solve(prog)
+    if not result.is_success():
+        return None
+    q_sol = result.GetSolution(q)
+    # Check the solution itself: a solver may report success within its own tolerances only.
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q_sol)
+    X = tip.CalcPoseInWorld(context)
+    if np.linalg.norm(X.translation() - p_WT) > 1e-6:
+        return None
+    if X.rotation().col(2) @ R_WE.col(2) < np.cos(1e-5):
+        return None
+    return q_sol
+
+
+def SetIiwaInitialState(diagram, context, scenario: Scenario) -> None:
+    """Puts the tool tip at ``initial_position``, normal to the surface, at ``initial_velocity``.
+
+    The posture comes from ``SolveToolIK`` (seeded with ``NOMINAL_POSTURE``); the joint velocity is
+    the least-squares one giving the tool tip ``initial_velocity`` (default rest) without rotation.
+    The differential IK and the servo start from that state. Raises ValueError naming
+    ``initial_position`` when the arm cannot reach it with the tool normal to the surface.
+    """
+    plant = diagram.GetSubsystemByName("plant")
+    q0 = SolveToolIK(plant, scenario.initial_position, scenario.surface.normal)
+    if q0 is None:
+        _v.fail(
+            "initial_position",
+            scenario.initial_position,
+            "a point the arm reaches with the tool normal to the surface",
+        )
+    plant_context = plant.GetMyMutableContextFromRoot(context)
+    plant.SetPositions(plant_context, q0)
+    v0 = np.zeros(plant.num_velocities())
+    if scenario.initial_velocity is not None:
+        tip = plant.GetFrameByName(TIP_FRAME, plant.GetModelInstanceByName(TOOL))
+        J = plant.CalcJacobianSpatialVelocity(
+            plant_context,
+            JacobianWrtVariable.kV,
+            tip,
+            np.zeros(3),
+            plant.world_frame(),
+            plant.world_frame(),
+        )
+        V = np.concatenate([np.zeros(3), np.asarray(scenario.initial_velocity, float)])
+        v0 = np.linalg.lstsq(J, V, rcond=None)[0]
+    plant.SetVelocities(plant_context, v0)
+    diff_ik = diagram.GetSubsystemByName("diff_ik")
+    diff_ik.SetPositions(diff_ik.GetMyMutableContextFromRoot(context), q0)
