@@ -78,6 +78,20 @@ def _run(args) -> int:
             meshcat.DeleteRecording()
         results.append(result)
         print(_summary_line(result.metrics))
+    if args.check_convergence:
+        from drake_contact.run import RunScenario as _Run
+        from drake_contact.run import convergence_report, refined
+
+        for result in results:
+            where = out / law_name(result.scenario) if args.compare else out
+            fine = _Run(refined(result.scenario))
+            report = convergence_report(result.metrics, fine.metrics)
+            (where / "convergence.json").write_text(json.dumps(report, indent=2) + "\n")
+            print(f"convergence ({law_name(result.scenario)}): time step / 2, resolution / 2")
+            for key, row in report.items():
+                change = row["relative_change"]
+                text = "n/a" if change is None else f"{100 * change:.2f} %"
+                print(f"  {key:>24}: {row['base']} -> {row['refined']}  ({text})")
     if args.compare:
         save_comparison_plots(results[0], results[1], out)
         both = {law_name(r.scenario): r.metrics for r in results}
@@ -171,6 +185,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     run.add_argument("--output-dir", default=None, help="where to write (default out/<scenario>)")
     run.add_argument("--html", action="store_true", help="also write replay.html (Meshcat)")
+    run.add_argument(
+        "--check-convergence", action="store_true",
+        help="rerun with the plant step halved and the contact mesh refined; report the changes",
+    )  # fmt: skip
     run.set_defaults(handler=_run)
 
     assess = sub.add_parser("assess", help="a randomised campaign (Tables I and II)")

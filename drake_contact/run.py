@@ -120,3 +120,46 @@ def write_result(result: RunResult, output_dir: Path) -> None:
     (output_dir / "metrics.json").write_text(json.dumps(result.metrics, indent=2) + "\n")
     np.savez_compressed(output_dir / "logs.npz", **result.logs)
     dump_scenario(result.scenario, output_dir / "scenario.yaml")
+
+
+#: Headline metrics of a convergence check, with the scale below which a change is measured
+#: against that scale instead of the value (a 0.6 mm error changing by 0.1 mm is not 17 %).
+CONVERGENCE_METRICS = {
+    "impacts": 1.0,
+    "pre_contact_velocity": 1e-3,  # m/s
+    "pre_transition_velocity": 1e-3,  # m/s
+    "peak_normal_force": 0.1,  # N
+    "contact_error": 1e-3,  # m
+    "leave_error": 1e-3,  # m
+    "stop_error": 1e-3,  # m
+}
+
+
+def refined(scenario: Scenario) -> Scenario:
+    """The same scenario with the plant step halved and the hydroelastic mesh twice as fine."""
+    contact = dataclasses.replace(
+        scenario.plant.contact, resolution_hint=scenario.plant.contact.resolution_hint / 2
+    )
+    plant = dataclasses.replace(
+        scenario.plant, time_step=scenario.plant.time_step / 2, contact=contact
+    )
+    return dataclasses.replace(scenario, plant=plant)
+
+
+def convergence_report(base: dict, fine: dict) -> dict:
+    """Per headline metric: both values and the relative change (None where a value is missing)."""
+    report = {}
+    for key, scale in CONVERGENCE_METRICS.items():
+        a, b = base.get(key), fine.get(key)
+        change = None
+        if a is not None and b is not None:
+            change = abs(b - a) / max(abs(a), scale)
+        report[key] = {"base": a, "refined": b, "relative_change": change}
+    return report
+
+
+def CheckConvergence(scenario: Scenario) -> tuple[RunResult, RunResult, dict]:
+    """Runs ``scenario`` and its refinement; returns both results and the report."""
+    base = RunScenario(scenario)
+    fine = RunScenario(refined(scenario))
+    return base, fine, convergence_report(base.metrics, fine.metrics)
