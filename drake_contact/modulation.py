@@ -129,6 +129,77 @@ class PlaneSurface:
         x = np.asarray(x, dtype=float)
         return x - np.multiply.outer(self.distance(x), self.q1)
 
+    def local_frame(self, X) -> tuple[np.ndarray, np.ndarray]:
+        """``(xn, Q)`` at N points (N, d): distances (N,) and the basis, (N, d, d) (a view)."""
+        X = np.asarray(X, dtype=float)
+        return self.distance(X), np.broadcast_to(self.Q, (X.shape[0], *self.Q.shape))
+
+
+def orthonormal_bases(normals) -> np.ndarray:
+    """``orthonormal_basis`` of N unit normals at once: (N, d) -> (N, d, d)."""
+    q1 = np.asarray(normals, dtype=float)
+    n, d = q1.shape
+    w = -q1.copy()
+    w[:, 0] += 1.0
+    ww = np.einsum("ni,ni->n", w, w)
+    flat = ww < 1e-24
+    Q = np.eye(d) - 2.0 * np.einsum("ni,nj->nij", w, w) / np.where(flat, 1.0, ww)[:, None, None]
+    Q[flat] = np.eye(d)
+    return Q
+
+
+@dataclass(frozen=True)
+class CurvedSurface:
+    """A sphere (``axis=None``) or a cylinder (``axis`` its direction) of ``radius`` about ``point``.
+
+    ``Gamma``'s distance is the signed distance to the surface (positive outside, where the tool
+    is), ``q1`` its gradient, the outward normal at the nearest point; the basis is rebuilt at every
+    state, so the normal-velocity law acts along the local normal. In 2-D both are a circle.
+    """
+
+    point: np.ndarray
+    radius: float
+    axis: np.ndarray | None = None
+
+    def __post_init__(self):
+        point = _v.vector("surface.point", self.point)
+        object.__setattr__(self, "point", point)
+        object.__setattr__(self, "radius", _v.positive("surface.radius", self.radius))
+        if self.axis is not None:
+            axis = _v.vector("surface.axis", self.axis, point.shape[0])
+            norm = np.linalg.norm(axis)
+            if not norm > 0.0:
+                _v.fail("surface.axis", self.axis, "a non-zero vector")
+            object.__setattr__(self, "axis", axis / norm)
+
+    @property
+    def dim(self) -> int:
+        return self.point.shape[0]
+
+    def _radial(self, X) -> np.ndarray:
+        r = np.asarray(X, dtype=float) - self.point
+        if self.axis is not None:
+            r = r - np.multiply.outer(r @ self.axis, self.axis)
+        return r
+
+    def distance(self, x) -> np.ndarray:
+        return np.linalg.norm(self._radial(x), axis=-1) - self.radius
+
+    def normal_at(self, x) -> np.ndarray:
+        r = self._radial(x)
+        norm = np.linalg.norm(r, axis=-1, keepdims=True)
+        if np.any(norm == 0.0):
+            _v.fail("x", x, "a point off the surface's centre (axis), where the normal is defined")
+        return r / norm
+
+    def project(self, x) -> np.ndarray:
+        x = np.asarray(x, dtype=float)
+        return x - self.distance(x)[..., None] * self.normal_at(x)
+
+    def local_frame(self, X) -> tuple[np.ndarray, np.ndarray]:
+        X = np.asarray(X, dtype=float)
+        return self.distance(X), orthonormal_bases(self.normal_at(X))
+
 
 @dataclass(frozen=True)
 class ModulationParams:
@@ -265,7 +336,8 @@ class ContactTransitionLaw:
     (arrays of shape (d,)) or N states (shape (N, d), phases of shape (N,)).
     """
 
-    def __init__(self, surface: PlaneSurface, params: ModulationParams, task: Task = Task()):
+    def __init__(self, surface, params: ModulationParams, task: Task = Task()):
+        """``surface`` is a ``PlaneSurface`` or a ``CurvedSurface``."""
         self.surface = surface
         self.params = params
         d = surface.dim
@@ -282,6 +354,8 @@ class ContactTransitionLaw:
         if xl is not None and not np.linalg.norm(xl - xc) > 0.0:
             _v.fail("leave_point", xl, "a point different from contact_point")
         self._use_bump = xl is not None and params.departure == "bump"
+        if self._use_bump and not isinstance(surface, PlaneSurface):
+            _v.fail("modulation.departure", "bump", "'latch' on a curved surface (Eq 10 is planar)")
         if self._use_bump:
             # Eq 10 puts the origin on the surface: its points are taken relative to the plane's.
             self._bump_task = Task(xc - surface.point, xl - surface.point)
@@ -299,7 +373,7 @@ class ContactTransitionLaw:
     def dim(self) -> int:
         return self.surface.dim
 
-    def with_surface(self, surface: PlaneSurface) -> ContactTransitionLaw:
+    def with_surface(self, surface) -> ContactTransitionLaw:
         """The same parameters and task points on another plane (a moving or re-oriented surface)."""
         return ContactTransitionLaw(surface, self.params, self.task)
 
@@ -353,17 +427,17 @@ class ContactTransitionLaw:
             _v.fail("x/xdot/f shapes", [X.shape, V.shape, F.shape], f"equal shapes (N, {d})")
         phases = np.broadcast_to(np.asarray(phase, dtype=np.int64), X.shape[:1])
         p = self.params
-        Q = self.surface.Q
-
-        xn = self.surface.distance(X)
-        vn = V @ Q[:, 0]
+        # The surface's local frame at every state: Q[n] = [q1 ... qd] with q1 the normal there
+        # (constant for a plane, rebuilt per state for a curved surface).
+        xn, Q = self.surface.local_frame(X)
+        vn = np.einsum("ni,ni->n", V, Q[:, :, 0])
         gamma = self.gamma(X)
         x_star = self._x_star[phases]
         in_contact = (phases == Phase.CONTACT) | (phases == Phase.STOPPED)
         h = normal_gain(xn + np.where(in_contact, p.contact_depth, 0.0), vn, p)
 
         # f_j = f^T q_j / f^T f (Eq 4); zero where f vanishes, handled below.
-        c = F @ Q
+        c = np.einsum("ni,nij->nj", F, Q)
         ff = np.einsum("ni,ni->n", F, F)
         f_zero = ff < F_ZERO * F_ZERO
         fj = c / np.where(f_zero, 1.0, ff)[:, None]
@@ -372,7 +446,10 @@ class ContactTransitionLaw:
         Lam = np.zeros((X.shape[0], d, d))
         Lam[:, 0, :] = h[:, None] * fj
         if p.tangential == "attractor":
-            g = -2.0 * p.omega * (V @ Q[:, 1:]) - p.omega**2 * ((X - x_star) @ Q[:, 1:])
+            Qt = Q[:, :, 1:]
+            g = -2.0 * p.omega * np.einsum("ni,nij->nj", V, Qt) - p.omega**2 * np.einsum(
+                "ni,nij->nj", X - x_star, Qt
+            )
             Lam[:, 1:, :] = g[:, :, None] * fj[:, None, :]
         else:
             g = None
@@ -382,7 +459,7 @@ class ContactTransitionLaw:
         s = np.where(phases == Phase.DEPARTED, 0.0, s)
         eye = np.eye(d)
         Lam = eye + s[:, None, None] * (Lam - eye)
-        M = Q @ Lam @ Q.T
+        M = Q @ Lam @ np.swapaxes(Q, 1, 2)
         a = np.einsum("nij,nj->ni", M, F)
         if np.any(f_zero):
             # The limit of M f as f -> 0: the rank-one rows give h and g regardless of |f|.
@@ -390,7 +467,7 @@ class ContactTransitionLaw:
             u[:, 0] = h
             if g is not None:
                 u[:, 1:] = g
-            a_lim = s[:, None] * (u @ Q.T)
+            a_lim = s[:, None] * np.einsum("nij,nj->ni", Q, u)
             a = np.where(f_zero[:, None], a_lim, a)
 
         out = LawEvaluation(a, M, Lam, gamma, xn, vn, s, x_star)
