@@ -55,8 +55,6 @@ METRIC_KEYS = (
 class ImpactSpec:
     """What the analysis needs to know of the scenario (SI units)."""
 
-    normal: np.ndarray
-    point: np.ndarray
     rho: float
     contact_point: np.ndarray | None = None
     leave_point: np.ndarray | None = None
@@ -124,17 +122,19 @@ def _error(a, b):
 
 
 def impact_metrics(logs: dict, spec: ImpactSpec) -> dict:
-    """Metrics of one run from its logs (``t, p_WT, v_WT, phase, gamma, f_normal``)."""
+    """Metrics of one run from its logs (``t, p_WT, xn, vn, phase, gamma, f_normal``).
+
+    ``xn`` and ``vn`` are the tool's distance to the (believed) surface and its velocity along the
+    surface's local normal at each tick; ``f_normal`` the contact force along that normal.
+    """
     t = np.asarray(logs["t"], float)
     p = np.asarray(logs["p_WT"], float)
-    v = np.asarray(logs["v_WT"], float)
-    n = np.asarray(spec.normal, float) / np.linalg.norm(spec.normal)
-    vn = v @ n
+    vn = np.asarray(logs["vn"], float)
     f = np.asarray(logs["f_normal"], float)
     phase = np.asarray(logs["phase"]).astype(int)
     gamma = np.asarray(logs["gamma"], float)
 
-    height = p @ n
+    height = np.asarray(logs["xn"], float)
     intervals = contact_intervals(
         t, f, spec.force_threshold, spec.min_separation, height, spec.min_lift
     )

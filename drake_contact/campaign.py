@@ -106,14 +106,11 @@ def run_trial(spec: TrialSpec) -> dict:
         record["traceback"] = traceback.format_exc(limit=5)
         return record
     record.update(status="ok", **result.metrics)
-    n = np.asarray(result.scenario.surface.normal, float)
-    n /= np.linalg.norm(n)
     logs = result.logs
-    point = np.asarray(result.scenario.surface.point, float)
     record["trace"] = {
         "t": logs["t"].tolist(),
-        "height": ((logs["p_WT"] - point) @ n).tolist(),
-        "vn": (logs["v_WT"] @ n).tolist(),
+        "height": logs["xn"].tolist(),
+        "vn": logs["vn"].tolist(),
         "f_normal": logs["f_normal"].tolist(),
     }
     return record

@@ -24,7 +24,8 @@ Normal law (first row of Lambda, ``lambda_1j = h(xn, vn) * f_j`` with ``f_j = f^
     - ``delta <= vn <= 0``:    ``h = (omega^2 xn + v omega) vn / delta - omega^2 xn``  (Eq 23)
     - ``0 < vn``:              ``h = -2 omega vn - omega^2 xn``                        (Eq 24)
 
-so that ``q1^T (M f) = h`` whenever the modulation is fully active. Tangential rows (i >= 2) either
+so that ``q1^T (M f) = h`` whenever the modulation is fully active (on a curved surface
+``q1^T (M f) = h - xdot^T (d q1/dx) xdot``, so that ``d vn / dt = h`` in the local frame). Tangential rows (i >= 2) either
 steer toward the attractor ``x*`` (Eq 6, ``lambda_ij = g_i f_j`` with
 ``g_i = -2 omega q_i^T xdot - omega^2 q_i^T (x - x*)``) or leave the nominal DS alone (Eq 7, identity
 rows). Outside the transition region (``Gamma > rho``) Eq 3 fades ``Lambda`` toward the identity:
@@ -134,6 +135,10 @@ class PlaneSurface:
         X = np.asarray(X, dtype=float)
         return self.distance(X), np.broadcast_to(self.Q, (X.shape[0], *self.Q.shape))
 
+    def normal_rate(self, X, V) -> np.ndarray:
+        """``xdot^T (d q1 / dx) xdot``: zero, the normal of a plane does not turn."""
+        return np.zeros(np.asarray(X).shape[0])
+
 
 def orthonormal_bases(normals) -> np.ndarray:
     """``orthonormal_basis`` of N unit normals at once: (N, d) -> (N, d, d)."""
@@ -199,6 +204,20 @@ class CurvedSurface:
     def local_frame(self, X) -> tuple[np.ndarray, np.ndarray]:
         X = np.asarray(X, dtype=float)
         return self.distance(X), orthonormal_bases(self.normal_at(X))
+
+    def normal_rate(self, X, V) -> np.ndarray:
+        """``xdot^T (d q1 / dx) xdot = |v_perp|^2 / r``: how fast the normal turns under the tool.
+
+        ``v_perp`` is the velocity across the normal (and, for a cylinder, across the axis) and
+        ``r`` the distance to the centre (axis). ``d vn / dt = q1^T xddot + normal_rate``.
+        """
+        V = np.asarray(V, dtype=float)
+        r = self._radial(X)
+        dist = np.linalg.norm(r, axis=-1)
+        if self.axis is not None:
+            V = V - np.multiply.outer(V @ self.axis, self.axis)
+        vn = np.einsum("ni,ni->n", V, r) / dist
+        return (np.einsum("ni,ni->n", V, V) - vn * vn) / dist
 
 
 @dataclass(frozen=True)
@@ -435,6 +454,9 @@ class ContactTransitionLaw:
         x_star = self._x_star[phases]
         in_contact = (phases == Phase.CONTACT) | (phases == Phase.STOPPED)
         h = normal_gain(xn + np.where(in_contact, p.contact_depth, 0.0), vn, p)
+        # On a curved surface the normal turns under a moving tool: d vn/dt = q1^T xddot + rate.
+        # Commanding q1^T xddot = h - rate makes the distance itself obey Eqs 17 / 22-24.
+        h = h - self.surface.normal_rate(X, V)
 
         # f_j = f^T q_j / f^T f (Eq 4); zero where f vanishes, handled below.
         c = np.einsum("ni,nij->nj", F, Q)

@@ -32,7 +32,14 @@ def plot_trajectory(ax, logs, scenario, title=None):
     p = np.asarray(logs["p_WT"])
     n = _normal(scenario)
     point = np.asarray(scenario.surface.point, float)
-    if p.shape[1] == 2:
+    if p.shape[1] == 2 and scenario.surface.shape != "plane":
+        angle = np.linspace(0.0, 2.0 * np.pi, 361)
+        r = scenario.surface.radius
+        circle = point + r * np.stack([np.cos(angle), np.sin(angle)], axis=1)
+        ring = point + (r + scenario.modulation.rho) * np.stack([np.cos(angle), np.sin(angle)], 1)
+        ax.plot(*circle.T, "k-", lw=2, label="surface")
+        ax.fill(*np.vstack([ring, circle[::-1]]).T, color="tab:orange", alpha=0.15, label="Γ ≤ ρ")
+    elif p.shape[1] == 2:
         u = np.array([n[1], -n[0]])  # the surface's tangent in the plane
         along = (p - point) @ u
         s = np.array([min(along.min(), -0.1) - 0.1, max(along.max(), 0.1) + 0.1])
@@ -42,6 +49,7 @@ def plot_trajectory(ax, logs, scenario, title=None):
         ax.fill(
             *np.vstack([surface, region[::-1]]).T, color="tab:orange", alpha=0.15, label="Γ ≤ ρ"
         )
+    if p.shape[1] == 2:
         ax.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.5, label="tool")
         for key, marker, name in (
             ("contact_point", "o", "x^c"),
@@ -56,7 +64,7 @@ def plot_trajectory(ax, logs, scenario, title=None):
         ax.set_aspect("equal", adjustable="datalim")
     else:
         # 3-D: the path seen along the surface (tangent distance) and across it (height).
-        height = (p - point) @ n
+        height = np.asarray(logs["xn"])
         ax.plot(p[:, 0], height, "-", color="tab:blue", lw=1.5, label="tool height")
         ax.axhline(0.0, color="k", lw=2, label="surface")
         ax.axhspan(0.0, scenario.modulation.rho, color="tab:orange", alpha=0.15, label="Γ ≤ ρ")
@@ -67,9 +75,7 @@ def plot_trajectory(ax, logs, scenario, title=None):
         ):
             value = getattr(scenario, key)
             if value is not None:
-                ax.plot(
-                    value[0], (np.asarray(value) - point) @ n, marker, color="tab:red", label=name
-                )
+                ax.plot(value[0], 0.0, marker, color="tab:red", label=name)  # on the surface
         ax.set_xlabel("x [m]")
         ax.set_ylabel("height above the surface [m]")
     ax.legend(loc="best", fontsize=8)
@@ -79,7 +85,7 @@ def plot_trajectory(ax, logs, scenario, title=None):
 def plot_normal_velocity(ax, logs, scenario, title=None):
     """The normal velocity with delta marked, shaded where the law is in its transition region."""
     t = np.asarray(logs["t"])
-    vn = np.asarray(logs["v_WT"]) @ _normal(scenario)
+    vn = np.asarray(logs["vn"])
     phase = np.asarray(logs["phase"]).astype(int)
     ax.plot(t, vn, color="tab:blue", lw=1.2, label="vn")
     ax.axhline(scenario.modulation.delta, color="tab:red", ls="--", lw=1, label="δ")
@@ -105,10 +111,7 @@ def plot_normal_velocity(ax, logs, scenario, title=None):
 
 def plot_normal_velocity_vs_height(ax, logs, scenario, title=None):
     """Fig. 4 view: vn against the height above the surface, through the transition region."""
-    p = np.asarray(logs["p_WT"])
-    n = _normal(scenario)
-    height = (p - np.asarray(scenario.surface.point, float)) @ n
-    vn = np.asarray(logs["v_WT"]) @ n
+    height, vn = np.asarray(logs["xn"]), np.asarray(logs["vn"])
     ax.plot(height, vn, color="tab:blue", lw=1.2)
     ax.axhline(scenario.modulation.delta, color="tab:red", ls="--", lw=1, label="δ")
     ax.axvline(scenario.modulation.rho, color="tab:orange", ls=":", lw=1, label="ρ")

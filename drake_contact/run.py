@@ -12,7 +12,13 @@ import numpy as np
 from pydrake.systems.analysis import Simulator
 
 from drake_contact.analysis import METRIC_KEYS, ImpactSpec, impact_metrics
-from drake_contact.scenario import Scenario, dump_scenario, law_name, validate_scenario
+from drake_contact.scenario import (
+    Scenario,
+    dump_scenario,
+    law_name,
+    make_law,
+    validate_scenario,
+)
 
 
 @dataclass
@@ -49,8 +55,6 @@ def impact_spec(scenario: Scenario) -> ImpactSpec:
         return None if x is None else np.asarray(x, float)
 
     return ImpactSpec(
-        normal=np.asarray(scenario.surface.normal, float),
-        point=np.asarray(scenario.surface.point, float),
         rho=scenario.modulation.rho,
         contact_point=arr(scenario.contact_point),
         leave_point=arr(scenario.leave_point),
@@ -69,11 +73,22 @@ def collect_logs(diagram, context, scenario: Scenario) -> dict:
         logs[name] = log.data().T.copy()
     logs["phase"] = logs["phase"][:, 0]
     logs["gamma"] = logs["gamma"][:, 0]
-    n = np.zeros(3)
-    normal = np.asarray(scenario.surface.normal, float)
-    n[: normal.size] = normal / np.linalg.norm(normal)
-    logs["f_normal"] = logs["F_T_W"] @ n
+    add_surface_kinematics(logs, make_law(scenario).surface)
     return logs
+
+
+def add_surface_kinematics(logs: dict, surface) -> None:
+    """``xn``, ``vn``, ``n_W`` and ``f_normal``: the tool's distance, normal velocity, the local
+    normal and the contact force along it, at every tick, from the surface the law believes in."""
+    p, v = logs["p_WT"], logs["v_WT"]
+    xn, Q = surface.local_frame(p)
+    n = Q[:, :, 0]
+    logs["xn"] = xn
+    logs["n_W"] = np.ascontiguousarray(n)
+    logs["vn"] = np.einsum("ni,ni->n", v, n)
+    n3 = np.zeros((n.shape[0], 3))
+    n3[:, : n.shape[1]] = n
+    logs["f_normal"] = np.einsum("ni,ni->n", logs["F_T_W"], n3)
 
 
 def RunScenario(scenario: Scenario, meshcat=None, recording: bool = False) -> RunResult:

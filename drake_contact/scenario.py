@@ -18,6 +18,7 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load, yaml_load_typed
 from drake_contact import validation as _v
 from drake_contact.modulation import (
     ContactTransitionLaw,
+    CurvedSurface,
     ModulationParams,
     PlaneSurface,
     Task,
@@ -53,8 +54,15 @@ class ModulationConfig:
 
 @dataclass
 class SurfaceConfig:
+    """A plane (``normal``, ``point`` on it) or a curved surface: a sphere or a cylinder of
+    ``radius`` about ``point`` (the centre; for a cylinder a point of its ``axis``). In 2-D both
+    curved shapes are a circle; ``normal`` then only fixes the dimension."""
+
+    shape: str = "plane"  # "plane", "sphere" or "cylinder"
     normal: list[float] = field(default_factory=lambda: [0.0, 1.0])
     point: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    radius: float = 0.0  # m, curved shapes
+    axis: list[float] | None = None  # cylinder axis (3-D)
 
 
 @dataclass
@@ -245,6 +253,8 @@ def apply_tilt(scenario: Scenario) -> Scenario:
     angle = _v.finite_scalar("tilt_deg", scenario.tilt_deg)
     if angle == 0.0:
         return scenario
+    if scenario.surface.shape != "plane":
+        _v.fail("tilt_deg", angle, "0 for a curved surface (rotate its axis instead)")
     d = len(scenario.surface.normal)
     R = tilt_rotation(d, angle)
     pivot = np.asarray(scenario.surface.point, float)
@@ -262,7 +272,9 @@ def apply_tilt(scenario: Scenario) -> Scenario:
     m = scenario.modulation
     return dataclasses.replace(
         scenario,
-        surface=SurfaceConfig(normal=vector(scenario.surface.normal), point=list(pivot)),
+        surface=dataclasses.replace(
+            scenario.surface, normal=vector(scenario.surface.normal), point=list(pivot)
+        ),
         nominal=NominalConfig(D=matrix(n.D), K=matrix(n.K), target=point(n.target)),
         modulation=dataclasses.replace(m, Sigma=matrix(m.Sigma)),
         initial_position=point(scenario.initial_position),
@@ -322,10 +334,26 @@ def dimension(scenario: Scenario) -> int:
     return len(scenario.surface.normal)
 
 
+def make_surface(config: SurfaceConfig, offset: float = 0.0):
+    """The law's surface; ``offset`` (m) moves it outward along its normal (a plane's point, a
+    curved surface's radius)."""
+    _v.choice("surface.shape", config.shape, ("plane", "sphere", "cylinder"))
+    if config.shape == "plane":
+        plane = PlaneSurface(config.normal, config.point)
+        return PlaneSurface(plane.normal, plane.point + offset * plane.normal)
+    d = len(config.normal)
+    axis = None
+    if config.shape == "cylinder" and d == 3:
+        if config.axis is None:
+            _v.fail("surface.axis", None, "a 3-D direction for a cylinder")
+        axis = config.axis
+    return CurvedSurface(config.point, _v.positive("surface.radius", config.radius) + offset, axis)
+
+
 def make_law(scenario: Scenario) -> ContactTransitionLaw:
     """The law the scenario describes (raises ValueError naming any bad field)."""
     m = scenario.modulation
-    surface = PlaneSurface(scenario.surface.normal, scenario.surface.point)
+    surface = make_surface(scenario.surface)
     params = ModulationParams(
         rho=m.rho,
         sigma=m.sigma,
@@ -377,7 +405,9 @@ def validate_scenario(scenario: Scenario) -> None:
             _v.fail(
                 "surface_offset_range", scenario.surface_offset_range, "[low, high], low <= high"
             )
-    if not law.surface.distance(np.array(scenario.initial_position, float)) > 0.0:
+    true_surface = make_surface(scenario.surface, scenario.surface_offset)
+    start = np.array(scenario.initial_position, float)
+    if not (law.surface.distance(start) > 0.0 and true_surface.distance(start) > 0.0):
         _v.fail("initial_position", scenario.initial_position, "a point above the surface")
     _v.positive("duration", scenario.duration)
     if scenario.seed < 0:

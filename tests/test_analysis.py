@@ -8,8 +8,6 @@ from drake_contact.modulation import Phase
 
 H = 0.005  # s, one controller tick
 SPEC = ImpactSpec(
-    normal=np.array([0.0, 1.0]),
-    point=np.zeros(2),
     rho=0.1,
     contact_point=np.array([-0.3, 0.0]),
     leave_point=np.array([0.0, 0.0]),
@@ -41,6 +39,8 @@ def synthetic(touch_at=1.0, v_touch=-0.01, bounce=None, chatter=None, depart_at=
         "t": t,
         "p_WT": np.stack([x, y], axis=1),
         "v_WT": np.stack([np.zeros_like(t), vy], axis=1),
+        "xn": y,
+        "vn": vy,
         "f_normal": f,
         "gamma": gamma,
         "phase": phase.astype(float),

@@ -65,7 +65,13 @@ def test_normal_velocity_identities_hold_in_the_local_frame(name):
         -2 * w * vn - w**2 * xn,
     )
     MF = np.einsum("nij,nj->ni", out.M, F)
-    np.testing.assert_allclose(np.einsum("ni,ni->n", MF, q1), expected, rtol=1e-9, atol=1e-9)
+    # d vn / dt = q1^T xddot + xdot^T (d q1/dx) xdot; the latter by finite differences of q1.
+    eps = 1e-6
+    turn = np.einsum(
+        "ni,ni->n", V, (surface.normal_at(X + eps * V) - surface.normal_at(X - eps * V)) / (2 * eps)
+    )
+    dvn_dt = np.einsum("ni,ni->n", MF, q1) + turn
+    np.testing.assert_allclose(dvn_dt, expected, rtol=1e-6, atol=1e-6)
     # Eq 19 along the local tangents (the basis at each state).
     _, Q = surface.local_frame(X)
     for i in range(1, surface.dim):
@@ -87,3 +93,34 @@ def test_bad_curved_surfaces_are_named():
         CurvedSurface(point=[0.0, 0.0, 0.0], radius=0.0)
     with pytest.raises(ValueError, match=r"^surface.axis = "):
         CurvedSurface(point=[0.0, 0.0, 0.0], radius=1.0, axis=[0.0, 0.0, 0.0])
+
+
+def test_distance_to_a_sphere_follows_eq18_in_the_local_frame():
+    """Integrated in 3-D while sliding around the sphere, the distance obeys the elastic closed form."""
+    surface = SURFACES["sphere"]
+    w = 5.0
+    top = surface.point + np.array([0.0, 0.0, surface.radius])
+    law = ContactTransitionLaw(
+        surface, ModulationParams(rho=0.5, omega=w, elastic=True), Task(contact_point=top)
+    )
+    x = top + np.array([0.0, 0.0, 0.2])
+    v = np.array([0.8, -0.5, -0.6])  # |vn0| / xn0 = 3 <= omega; fast tangential motion
+    xn0, vn0 = surface.distance(x), v @ surface.normal_at(x)
+    dt, T = 1e-4, 1.0
+
+    def acc(x, v):
+        return law.evaluate(x, v, -v - (x - 5.0), Phase.TRANSITION).acceleration
+
+    ts, xs = [0.0], [xn0]
+    for k in range(int(T / dt)):
+        k1x, k1v = v, acc(x, v)
+        k2x, k2v = v + 0.5 * dt * k1v, acc(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v)
+        k3x, k3v = v + 0.5 * dt * k2v, acc(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v)
+        k4x, k4v = v + dt * k3v, acc(x + dt * k3x, v + dt * k3v)
+        x = x + dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
+        v = v + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        ts.append((k + 1) * dt)
+        xs.append(surface.distance(x))
+    t = np.array(ts)
+    eq18 = np.exp(-w * t) * (xn0 + (xn0 * w + vn0) * t)
+    np.testing.assert_allclose(xs, eq18, atol=1e-8)

@@ -104,3 +104,15 @@ def test_speed_cap_baseline_touches_slower_than_identity_but_misses_the_contact_
     # ... but without the law's direction control it neither meets delta nor x^c.
     assert abs(slow["pre_contact_velocity"]) > abs(scenario.modulation.delta)
     assert slow["contact_error"] > 10 * modulated.metrics["contact_error"]
+
+
+def test_curved_surface_touches_once_and_identity_chatters():
+    scenario = load_scenario("planar_circle")
+    m = RunScenario(scenario).metrics
+    assert m["impacts"] == 1 and m["stable"]
+    assert scenario.modulation.delta <= m["pre_contact_velocity"] <= 0.0
+    # x^c on the circle; measured 4.6 mm (the tangential attractor is a straight-line pull, the
+    # surface curves away under it).
+    assert m["contact_error"] <= 0.01 and m["leave_error"] <= 0.02
+    identity = RunScenario(without_modulation(scenario)).metrics
+    assert identity["impacts"] >= 3  # measured 7 bounces down the side of the circle

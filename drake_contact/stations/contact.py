@@ -57,7 +57,8 @@ def ApplyContactProperties(plant, scene_graph, tool_body, surface_body, contact:
     _replace(plant, scene_graph, tool_body, tip)
 
     surface = ProximityProperties()
-    AddRigidHydroelasticProperties(surface)
+    # The hint sizes a curved rigid surface's mesh (a box ignores it).
+    AddRigidHydroelasticProperties(c.resolution_hint, surface)
     AddContactMaterial(c.hunt_crossley_dissipation, None, friction, surface)
     surface.AddProperty("material", "relaxation_time", 0.0)
     surface.AddProperty("hydroelastic", "margin", c.margin)

@@ -3,14 +3,21 @@
 from __future__ import annotations
 
 import numpy as np
+from pydrake.geometry import Cylinder, ProximityProperties
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.tree import PdControllerGains
+from pydrake.multibody.tree import PdControllerGains, SpatialInertia
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
 
 from drake_contact.resources import MakeParser, model_url
-from drake_contact.scenario import Scenario, make_law, make_nominal, validate_scenario
+from drake_contact.scenario import (
+    Scenario,
+    make_law,
+    make_nominal,
+    make_surface,
+    validate_scenario,
+)
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce, VelocityServoCommand
 
@@ -64,13 +71,16 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     plant, scene_graph = AddStationPlant(builder, scenario.plant)
     parser = MakeParser(plant)
     (tool_instance,) = parser.AddModels(url=model_url("planar_tool.sdf"))
-    (surface_instance,) = parser.AddModels(url=model_url("planar_surface.sdf"))
-    surface_body = plant.GetBodyByName("surface", surface_instance)
-    plant.WeldFrames(
-        plant.world_frame(),
-        surface_body.body_frame(),
-        X_WSurface_planar(scenario.surface.normal, true_surface_point(scenario)),
-    )
+    if scenario.surface.shape == "plane":
+        (surface_instance,) = parser.AddModels(url=model_url("planar_surface.sdf"))
+        surface_body = plant.GetBodyByName("surface", surface_instance)
+        plant.WeldFrames(
+            plant.world_frame(),
+            surface_body.body_frame(),
+            X_WSurface_planar(scenario.surface.normal, true_surface_point(scenario)),
+        )
+    else:
+        surface_body = AddCurvedSurfaceBody(plant, scenario)
     tool_body = plant.GetBodyByName("tool", tool_instance)
     ApplyContactProperties(plant, scene_graph, tool_body, surface_body, scenario.plant.contact)
     carriage = plant.GetBodyByName("carriage_x", tool_instance)
@@ -86,8 +96,8 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     plant.Finalize()
     plant.set_name("plant")
 
-    # The tool point is the sphere's point nearest the plane, centre - r n: on a tilted surface
-    # that is not the model's tool_tip (its lowest point along -y).
+    # The tool point is the sphere's point nearest the surface, centre - r n: on a tilted or curved
+    # surface that is not the model's tool_tip (its lowest point along -y).
     center = tool_body.body_frame()
     offset_W = _tip_offset(plant, tool_instance, scenario)
     tool_state = builder.AddNamedSystem(
@@ -110,7 +120,8 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
 
     # The joints are the tip's coordinates up to a constant offset (the tool does not rotate).
     context = plant.CreateDefaultContext()
-    p_tip0 = center.CalcPoseInWorld(context).translation()[:2] + offset_W[:2]
+    p_center0 = center.CalcPoseInWorld(context).translation()
+    p_tip0 = (p_center0 + (offset_W(p_center0) if callable(offset_W) else offset_W))[:2]
     servo_command = builder.AddNamedSystem("servo_command", VelocityServoCommand(2, h, -p_tip0))
     hold_state = builder.AddNamedSystem("servo_hold", ZeroOrderHold(h, 4))
     builder.Connect(ds.GetOutputPort("x_cmd"), servo_command.GetInputPort("x_cmd"))
@@ -155,13 +166,41 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     return diagram
 
 
-def _tip_offset(plant, tool_instance, scenario: Scenario) -> np.ndarray:
-    """``-r n`` (3-D, world): from the sphere's centre to its point nearest the surface."""
+def _tip_offset(plant, tool_instance, scenario: Scenario):
+    """``-r n`` (3-D, world) from the sphere's centre to its point nearest the surface: a constant
+    for a plane, a function of the centre's position for a curved surface."""
     tip = plant.GetFrameByName("tool_tip", tool_instance)
     radius = np.linalg.norm(tip.GetFixedPoseInBodyFrame().translation())
-    n = np.zeros(3)
-    n[:2] = np.asarray(scenario.surface.normal, float) / np.linalg.norm(scenario.surface.normal)
-    return -radius * n
+    surface = make_surface(scenario.surface)
+
+    def offset(p_center):
+        n = np.zeros(3)
+        n[:2] = surface.local_frame(np.asarray(p_center, float)[None, :2])[1][0, :, 0]
+        return -radius * n
+
+    return offset if scenario.surface.shape != "plane" else offset(np.zeros(3))
+
+
+def AddCurvedSurfaceBody(plant, scenario: Scenario):
+    """A welded rigid cylinder along z (a circle in the x-y plane) of the scenario's radius.
+
+    Its proximity properties are set by ``ApplyContactProperties`` like the plane's.
+    """
+    c = scenario.surface
+    radius = c.radius + scenario.surface_offset
+    body = plant.AddRigidBody(
+        "surface", plant.AddModelInstance("planar_curved_surface"),
+        SpatialInertia.SolidCylinderWithMass(10.0, radius, 0.2, [0.0, 0.0, 1.0]),
+    )  # fmt: skip
+    plant.WeldFrames(plant.world_frame(), body.body_frame(), RigidTransform([*c.point, 0.0]))
+    shape = Cylinder(radius, 0.2)
+    plant.RegisterCollisionGeometry(
+        body, RigidTransform(), shape, "surface_collision", ProximityProperties()
+    )
+    plant.RegisterVisualGeometry(
+        body, RigidTransform(), shape, "surface_visual", [0.6, 0.6, 0.6, 1.0]
+    )
+    return body
 
 
 def SetPlanarInitialState(diagram, context, scenario: Scenario) -> None:
@@ -170,9 +209,15 @@ def SetPlanarInitialState(diagram, context, scenario: Scenario) -> None:
     plant_context = plant.GetMyMutableContextFromRoot(context)
     tool = plant.GetModelInstanceByName("planar_tool")
     center = plant.GetBodyByName("tool", tool).body_frame()
-    offset_W = _tip_offset(plant, tool, scenario)
-    p_tip0 = center.CalcPoseInWorld(plant.CreateDefaultContext()).translation()[:2] + offset_W[:2]
-    q = np.asarray(scenario.initial_position, float) - p_tip0
+    p_center0 = center.CalcPoseInWorld(plant.CreateDefaultContext()).translation()[:2]
+    # Solve p_WT = centre - r n(centre) for the centre: the nearest point's normal is the centre's.
+    radius = np.linalg.norm(
+        plant.GetFrameByName("tool_tip", tool).GetFixedPoseInBodyFrame().translation()
+    )
+    start = np.asarray(scenario.initial_position, float)
+    law_surface = make_surface(scenario.surface)
+    n = law_surface.local_frame(start[None, :])[1][0, :, 0]
+    q = start + radius * n - p_center0
     v = np.zeros(2) if scenario.initial_velocity is None else np.asarray(scenario.initial_velocity)
     plant.SetPositions(plant_context, tool, q)
     plant.SetVelocities(plant_context, tool, v)

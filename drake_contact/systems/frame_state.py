@@ -21,7 +21,8 @@ class FrameState(LeafSystem):
     whose noise breaks the normal-velocity law). ``components`` picks the world axes to output
     (e.g. ``[0, 1]`` for a planar station in the x-y plane). ``offset_W`` (3) is a constant
     world-frame vector added to the position, for a point fixed in a body that does not rotate
-    (the point of a sphere nearest a plane); the velocity is then the frame's.
+    (the point of a sphere nearest a plane), or a function of the frame's position (nearest a
+    curved surface); the velocity is then the frame's.
     """
 
     def __init__(self, plant, frame, components=(0, 1, 2), offset_W=None):
@@ -30,7 +31,9 @@ class FrameState(LeafSystem):
         self._frame = frame
         self._world = plant.world_frame()
         self._rows = np.asarray(components, dtype=int)
-        self._offset_W = np.zeros(3) if offset_W is None else np.asarray(offset_W, float)
+        if offset_W is None:
+            offset_W = np.zeros(3)
+        self._offset_W = offset_W if callable(offset_W) else np.asarray(offset_W, float)
         # A context of our own, made once: callbacks only write the state into it.
         self._plant_context = plant.CreateDefaultContext()
         n = plant.num_multibody_states()
@@ -44,8 +47,9 @@ class FrameState(LeafSystem):
 
     def CalcPosition(self, context, output):
         self._set(context)
-        p = self._frame.CalcPoseInWorld(self._plant_context).translation() + self._offset_W
-        output.SetFromVector(p[self._rows])
+        p = self._frame.CalcPoseInWorld(self._plant_context).translation()
+        offset = self._offset_W(p) if callable(self._offset_W) else self._offset_W
+        output.SetFromVector((p + offset)[self._rows])
 
     def CalcVelocity(self, context, output):
         self._set(context)
