@@ -26,7 +26,7 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
-from drake_contact.scenario import Scenario, dump_scenario, validate_scenario
+from drake_contact.scenario import Scenario, apply_overrides, dump_scenario, validate_scenario
 
 #: Campaign cases: the law and the baselines it is compared with on the same draws.
 CASES = ("modulated", "identity", "slowdown")
@@ -40,6 +40,8 @@ class TrialSpec:
     initial_position: list[float]
     surface_offset: float
     scenario_yaml: str  # the campaign's scenario; the trial applies its draws to it
+    #: dotted ``KEY=VALUE`` overrides of this trial (a stability map's cell), applied first
+    overrides: tuple[str, ...] = ()
 
     @property
     def key(self) -> tuple[int, str]:
@@ -75,6 +77,8 @@ def trial_specs(
 
 def trial_scenario(spec: TrialSpec) -> Scenario:
     scenario = yaml_load_typed(schema=Scenario, data=spec.scenario_yaml)
+    if spec.overrides:
+        scenario = apply_overrides(scenario, spec.overrides)
     if spec.case == "modulated":
         modulation = dataclasses.replace(scenario.modulation, enabled=True)
     else:
@@ -95,6 +99,7 @@ def run_trial(spec: TrialSpec) -> dict:
     record = {
         "trial": spec.index,
         "case": spec.case,
+        "overrides": list(spec.overrides),
         "seed": spec.seed,
         "initial_position": spec.initial_position,
         "surface_offset": spec.surface_offset,
@@ -184,21 +189,43 @@ def RunCampaign(
         _v.fail("workers", workers, "a whole number >= 1")
     if baseline not in (None, "identity", "slowdown"):
         _v.fail("baseline", baseline, "'identity' or 'slowdown' (or none)")
+    specs = trial_specs(scenario, trials, seed, baseline)
+    about = {"trials": trials, "seed": seed, "baseline": baseline}
+    return RunTrials(scenario, specs, output_dir, about, workers, resume, dask_address, progress)
+
+
+def RunTrials(
+    scenario: Scenario,
+    specs: list[TrialSpec],
+    output_dir: Path,
+    about: dict,
+    workers: int = 1,
+    resume: bool = False,
+    dask_address: str | None = None,
+    progress: bool = True,
+) -> list[dict]:
+    """Runs the specs not yet in ``output_dir/trials.jsonl``; returns all its records, in order.
+
+    The one path every campaign (``assess``, ``map``) takes: the executor, the append-at-once
+    file, the failure records, ``resume``. ``about`` is written to ``campaign.json``.
+    """
+    from drake_contact import validation as _v
+
+    if not isinstance(workers, int) or workers < 1:
+        _v.fail("workers", workers, "a whole number >= 1")
     output_dir.mkdir(parents=True, exist_ok=True)
     path = output_dir / "trials.jsonl"
     if path.exists() and not resume:
         _v.fail("output_dir", str(output_dir), "a folder without trials.jsonl, or use --resume")
     _repair(path)
     done = {(r["trial"], r["case"]) for r in read_records(path)}
-    specs = [s for s in trial_specs(scenario, trials, seed, baseline) if s.key not in done]
+    todo = [s for s in specs if s.key not in done]
     dump_scenario(scenario, output_dir / "scenario.yaml")
-    (output_dir / "campaign.json").write_text(
-        json.dumps({"trials": trials, "seed": seed, "baseline": baseline}, indent=2) + "\n"
-    )
-    if specs:
-        _execute(specs, path, workers, dask_address, progress, total=len(specs) + len(done))
+    (output_dir / "campaign.json").write_text(json.dumps(about, indent=2) + "\n")
+    if todo:
+        _execute(todo, path, workers, dask_address, progress, total=len(specs))
     records = read_records(path)
-    records.sort(key=lambda r: (r["trial"], r["case"] != "modulated"))
+    records.sort(key=lambda r: (r["trial"], r["case"] != "modulated", r["case"]))
     return records
 
 

@@ -128,6 +128,42 @@ def _assess(args) -> int:
     return 0
 
 
+def _floats(name, text):
+    try:
+        return [float(x) for x in text.split(",") if x.strip()]
+    except ValueError:
+        raise CliError(f"--{name} = {text!r} is invalid: allowed comma-separated numbers") from None
+
+
+def _map(args) -> int:
+    from drake_contact.plotting import save_map_plots
+    from drake_contact.scenario import load_scenario
+    from drake_contact.stability_map import MapGrid, RunStabilityMap
+
+    scenario = load_scenario(args.scenario, args.scenario_file, args.set or [])
+    grid = MapGrid(
+        dissipation=_floats("dissipation", args.dissipation),
+        delta=_floats("delta", args.delta),
+        time_scale=_floats("time-scale", args.time_scale),
+    )
+    out = Path(args.output_dir or Path("out") / f"map_{scenario.name}")
+    result = RunStabilityMap(
+        scenario, grid, out, baseline=args.baseline, trials_per_cell=args.trials_per_cell,
+        seed=args.seed, workers=args.workers, resume=args.resume, dask_address=args.dask,
+    )  # fmt: skip
+    save_map_plots(result, out)
+    for cell in result["cells"]:
+        m, b = cell["modulated"], cell[result["baseline"]]
+        print(
+            f"d={cell['dissipation']:<6g} delta={cell['delta']:<7g} c={cell['time_scale']:<5g} "
+            f"COR={cell['cor'] if cell['cor'] is None else round(cell['cor'], 3)} "
+            f"(at |delta|: {cell['cor_at_delta']:.3f})  "
+            f"stable: law {m['stable_fraction']} / {result['baseline']} {b['stable_fraction']}"
+        )
+    print(f"wrote {out}/")
+    return 0
+
+
 def _restitution(args) -> int:
     from drake_contact.restitution import MeasureRestitution
     from drake_contact.scenario import CONTACT_PRESETS, ContactConfig, PlantConfig, validate_plant
@@ -205,6 +241,24 @@ def build_parser() -> argparse.ArgumentParser:
     assess.add_argument("--scenario-file", default=None)
     assess.add_argument("--set", action="append", metavar="KEY=VALUE")
     assess.set_defaults(handler=_assess)
+
+    smap = sub.add_parser("map", help="a stability map over restitution, delta and entry speed")
+    smap.add_argument("scenario")
+    smap.add_argument("--dissipation", default="0,5,20", help="contact dissipation values")
+    smap.add_argument(
+        "--delta", default="-0.01,-0.02,-0.05", help="delta values, m/s (write --delta=-0.01,...)"
+    )
+    smap.add_argument("--time-scale", default="0.5,1,1.5", help="nominal DS time scales c")
+    smap.add_argument("--trials-per-cell", type=int, default=1)
+    smap.add_argument("--baseline", choices=["identity", "slowdown"], default="identity")
+    smap.add_argument("--seed", type=int, default=0)
+    smap.add_argument("--workers", type=int, default=1)
+    smap.add_argument("--output-dir", default=None, help="default out/map_<scenario>")
+    smap.add_argument("--resume", action="store_true")
+    smap.add_argument("--dask", default=None, metavar="ADDRESS")
+    smap.add_argument("--scenario-file", default=None)
+    smap.add_argument("--set", action="append", metavar="KEY=VALUE")
+    smap.set_defaults(handler=_map)
 
     cor = sub.add_parser("restitution", help="free-drop COR of the contact presets")
     cor.add_argument("--preset", default=None, help="one preset (default: all)")

@@ -11,13 +11,18 @@ NominalDS = Callable[[np.ndarray, np.ndarray], np.ndarray]
 
 
 class LinearSecondOrderDS:
-    """``f(x, xdot) = -D xdot - K (x - x_target)`` with full (possibly coupled) D and K."""
+    """``f(x, xdot) = -c D xdot - c^2 K (x - x_target)`` with full (possibly coupled) D and K.
 
-    def __init__(self, D, K, target):
+    ``c = time_scale`` runs the same paths ``c`` times faster (x(t) -> x(c t)): every speed,
+    the entry speed into the transition region among them, scales by ``c``.
+    """
+
+    def __init__(self, D, K, target, time_scale: float = 1.0):
         self.target = _v.vector("nominal.target", target)
         d = self.target.shape[0]
-        self.D = _matrix("nominal.D", D, d)
-        self.K = _matrix("nominal.K", K, d)
+        c = _v.positive("nominal.time_scale", time_scale)
+        self.D = c * _matrix("nominal.D", D, d)
+        self.K = c * c * _matrix("nominal.K", K, d)
 
     def __call__(self, x, xdot):
         return -self.D @ xdot - self.K @ (np.asarray(x) - self.target)

@@ -261,3 +261,70 @@ def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list
             ax.legend(fontsize=8)
         paths.append(_save(fig, output_dir / "versus_surface_offset.png"))
     return paths
+
+
+# -- stability maps -----------------------------------------------------------------------------
+
+
+def save_map_plots(result: dict, output_dir: Path) -> list[Path]:
+    """Heat maps of stable fraction, peak force and impacts: one row per law, one panel per delta;
+    x the dissipation (labelled with its COR), y the nominal time scale (labelled with the
+    unmodulated entry speed)."""
+    grid = result["grid"]
+    laws = ["modulated", result["baseline"]]
+    cells = {(c["dissipation"], c["delta"], c["time_scale"]): c for c in result["cells"]}
+    paths = []
+    for metric, cmap, label in (
+        ("stable_fraction", "RdYlGn", "stable fraction"),
+        ("peak_normal_force", "viridis", "peak normal force [N]"),
+        ("impacts", "magma_r", "impacts"),
+    ):
+        fig, axes = plt.subplots(
+            len(laws), len(grid["delta"]), figsize=(4.2 * len(grid["delta"]), 3.6 * len(laws)),
+            squeeze=False,
+        )  # fmt: skip
+        values = [
+            cells[(d, delta, c)][law][metric]
+            for law in laws for d in grid["dissipation"] for delta in grid["delta"]
+            for c in grid["time_scale"]
+        ]  # fmt: skip
+        finite = [v for v in values if v is not None]
+        vmin, vmax = (0.0, 1.0) if metric == "stable_fraction" else (0.0, max(finite or [1.0]))
+        for row, law in enumerate(laws):
+            for col, delta in enumerate(grid["delta"]):
+                ax = axes[row, col]
+                image = np.array(
+                    [[_nan(cells[(d, delta, c)][law][metric]) for d in grid["dissipation"]]
+                     for c in grid["time_scale"]]
+                )  # fmt: skip
+                mesh = ax.imshow(
+                    image, origin="lower", cmap=cmap, vmin=vmin, vmax=vmax, aspect="auto"
+                )
+                for (i, j), value in np.ndenumerate(image):
+                    if np.isfinite(value):
+                        ax.text(j, i, f"{value:.2g}", ha="center", va="center", fontsize=8)
+                cors = [
+                    cells[(d, delta, grid["time_scale"][0])]["cor"] for d in grid["dissipation"]
+                ]
+                ax.set_xticks(range(len(grid["dissipation"])))
+                ax.set_xticklabels(
+                    [f"d={d:g}\nCOR={'?' if e is None else f'{e:.2f}'}"
+                     for d, e in zip(grid["dissipation"], cors, strict=True)], fontsize=7
+                )  # fmt: skip
+                speeds = [
+                    cells[(grid["dissipation"][0], delta, c)]["impact_speed"]
+                    for c in grid["time_scale"]
+                ]
+                ax.set_yticks(range(len(grid["time_scale"])))
+                ax.set_yticklabels(
+                    [f"c={c:g}\n{'?' if s is None else f'{s:.2f} m/s'}"
+                     for c, s in zip(grid["time_scale"], speeds, strict=True)], fontsize=7
+                )  # fmt: skip
+                ax.set_title(f"{_LAW_TITLES.get(law, law)}, δ = {delta:g} m/s", fontsize=9)
+                fig.colorbar(mesh, ax=ax, label=label)
+        paths.append(_save(fig, output_dir / f"map_{metric}.png"))
+    return paths
+
+
+def _nan(value):
+    return np.nan if value is None else value

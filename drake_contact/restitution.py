@@ -24,9 +24,11 @@ from drake_contact.scenario import ContactConfig, PlantConfig, validate_plant
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.systems import ToolContactForce
 
-#: The tools a drop can use: model file, body, tip frame.
+#: The tools a drop can use: model file, body, tip frame. The contact tool falls free (6 DoF),
+#: the planar tool on its prismatic joints onto the planar surface (normal +y).
 TOOLS = {
     "contact_tool": ("contact_tool.sdf", "tool", "tool_tip"),
+    "planar_tool": ("planar_tool.sdf", "tool", "tool_tip"),
 }
 
 
@@ -45,7 +47,7 @@ def MeasureRestitution(
     plant: PlantConfig | None = None,
     impact_speed: float = 0.5,
     tool: str = "contact_tool",
-    duration: float = 0.1,
+    duration: float = 0.5,
 ) -> DropResult:
     """Drops the tool onto the surface at ``impact_speed`` (m/s) and measures the restitution."""
     speed = _v.positive("impact_speed", impact_speed)
@@ -59,7 +61,8 @@ def MeasureRestitution(
     parser = MakeParser(mbp)
     filename, body_name, tip_name = TOOLS[tool]
     parser.AddModels(url=model_url(filename))
-    parser.AddModels(url=model_url("surface.sdf"))
+    planar = tool == "planar_tool"
+    parser.AddModels(url=model_url("planar_surface.sdf" if planar else "surface.sdf"))
     tool_body = mbp.GetBodyByName(body_name)
     surface_body = mbp.GetBodyByName("surface")
     mbp.WeldFrames(mbp.world_frame(), surface_body.body_frame(), RigidTransform())
@@ -75,23 +78,30 @@ def MeasureRestitution(
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     plant_context = mbp.GetMyMutableContextFromRoot(context)
-    # Tip down (the tool's +z along world -z), the tip 1 mm above the plane.
-    R = RotationMatrix.MakeXRotation(np.pi)
     tip = mbp.GetFrameByName(tip_name)
     p_BT = tip.GetFixedPoseInBodyFrame().translation()
-    p_WB = np.array([0.0, 0.0, 1e-3]) - R.multiply(p_BT)
-    mbp.SetFreeBodyPose(plant_context, tool_body, RigidTransform(R, p_WB))
-    mbp.SetFreeBodySpatialVelocity(
-        plant_context, tool_body, SpatialVelocity(np.zeros(3), np.array([0.0, 0.0, -speed]))
-    )
+    gap = min(1e-3, 0.01 * speed)  # m: it touches within 10 ms at any speed
+    if planar:
+        # On its joints: the tip (the sphere's lowest point) just above y = 0, falling along -y.
+        mbp.SetPositions(plant_context, [0.0, gap - p_BT[1]])
+        mbp.SetVelocities(plant_context, [0.0, -speed])
+        normal_velocity_index = mbp.num_positions() + 1
+    else:
+        # Free, tip down (the tool's +z along world -z), the tip just above the plane.
+        R = RotationMatrix.MakeXRotation(np.pi)
+        p_WB = np.array([0.0, 0.0, gap]) - R.multiply(p_BT)
+        mbp.SetFreeBodyPose(plant_context, tool_body, RigidTransform(R, p_WB))
+        mbp.SetFreeBodySpatialVelocity(
+            plant_context, tool_body, SpatialVelocity(np.zeros(3), np.array([0.0, 0.0, -speed]))
+        )
+        # A free body's velocity is [w, v]: the normal velocity is its last component.
+        normal_velocity_index = mbp.num_positions() + 5
     simulator.AdvanceTo(duration)
 
-    f = force_log.FindLog(context).data()[2]
+    f = force_log.FindLog(context).data()[1 if planar else 2]
     t = force_log.FindLog(context).sample_times()
     states = state_log.FindLog(context).data()
-    nq = mbp.num_positions()
-    # A free body's velocity is [w, v]: the normal velocity is its last translational component.
-    vz = states[nq + 5]
+    vz = states[normal_velocity_index]
     touching = np.flatnonzero(f > 1e-4)
     if touching.size == 0:
         raise RuntimeError("the tool never touched the surface in the drop")

@@ -72,6 +72,7 @@ class NominalConfig:
     D: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
     K: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
     target: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    time_scale: float = 1.0  # c: f = -c D xdot - c^2 K (x - target), all speeds times c
 
 
 @dataclass
@@ -275,7 +276,7 @@ def apply_tilt(scenario: Scenario) -> Scenario:
         surface=dataclasses.replace(
             scenario.surface, normal=vector(scenario.surface.normal), point=list(pivot)
         ),
-        nominal=NominalConfig(D=matrix(n.D), K=matrix(n.K), target=point(n.target)),
+        nominal=dataclasses.replace(n, D=matrix(n.D), K=matrix(n.K), target=point(n.target)),
         modulation=dataclasses.replace(m, Sigma=matrix(m.Sigma)),
         initial_position=point(scenario.initial_position),
         initial_velocity=vector(scenario.initial_velocity),
@@ -285,6 +286,15 @@ def apply_tilt(scenario: Scenario) -> Scenario:
         tilt_deg=0.0,
         description=f"{scenario.description} [tilted by {angle:g} deg]".strip(),
     )
+
+
+def apply_overrides(scenario: Scenario, overrides) -> Scenario:
+    """``scenario`` with dotted ``KEY=VALUE`` overrides applied, derived fields refreshed."""
+    data = scenario_to_dict(scenario)
+    for text in overrides:
+        key, value = parse_override(text)
+        _set_dotted(data, key, value)
+    return derive_parameters(_from_data(data, f"scenario {scenario.name}"))
 
 
 def derive_parameters(scenario: Scenario) -> Scenario:
@@ -375,7 +385,7 @@ def make_law(scenario: Scenario) -> ContactTransitionLaw:
 
 def make_nominal(scenario: Scenario) -> LinearSecondOrderDS:
     n = scenario.nominal
-    return LinearSecondOrderDS(n.D, n.K, n.target)
+    return LinearSecondOrderDS(n.D, n.K, n.target, n.time_scale)
 
 
 def validate_scenario(scenario: Scenario) -> None:

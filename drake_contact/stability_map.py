@@ -1,0 +1,155 @@
+"""Stability maps: where M = I fails and the law holds, over restitution, delta and entry speed.
+
+A grid over the contact's dissipation (Hunt-Crossley d for the "lagged"/"similar" approximations,
+the relaxation time for "sap"), the velocity band delta and the nominal DS's time scale c (every
+speed of the nominal DS, the entry speed among them, scales by c). Every cell runs the law and a
+baseline on the same draws, through the campaign machinery (parallel, resumable, Dask). Each
+dissipation is labelled with the coefficient of restitution of a free drop of the tool at the
+speed the unmodulated tool hits with, so the axis reads in COR, not only in solver parameters.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump_typed
+
+from drake_contact import validation as _v
+from drake_contact.campaign import RunTrials, TrialSpec, draw_trial
+from drake_contact.scenario import ContactConfig, Scenario, validate_scenario
+
+
+@dataclass
+class MapGrid:
+    dissipation: list[float] = field(default_factory=lambda: [0.0, 5.0, 20.0])
+    delta: list[float] = field(default_factory=lambda: [-0.01, -0.02, -0.05])
+    time_scale: list[float] = field(default_factory=lambda: [0.5, 1.0, 1.5])
+
+    def __post_init__(self):
+        for name in ("dissipation", "delta", "time_scale"):
+            values = getattr(self, name)
+            if not values:
+                _v.fail(f"map.{name}", values, "at least one value")
+        for d in self.dissipation:
+            _v.nonnegative("map.dissipation", d)
+        for d in self.delta:
+            if not _v.nonpositive("map.delta", d) < 0.0:
+                _v.fail("map.delta", d, "< 0")
+        for c in self.time_scale:
+            _v.positive("map.time_scale", c)
+
+    def cells(self):
+        return list(itertools.product(self.dissipation, self.delta, self.time_scale))
+
+
+def dissipation_key(scenario: Scenario) -> str:
+    """The contact field the dissipation axis sets for the scenario's discrete approximation."""
+    if scenario.plant.discrete_contact_approximation == "sap":
+        return "relaxation_time"
+    return "hunt_crossley_dissipation"
+
+
+def cell_overrides(scenario: Scenario, dissipation: float, delta: float, scale: float):
+    # Theorem 2 needs 0 < v <= -delta (Appendix E): v follows a smaller band down.
+    v = min(scenario.modulation.v, -delta)
+    return (
+        "plant.contact.preset=custom",
+        f"plant.contact.{dissipation_key(scenario)}={dissipation!r}",
+        f"modulation.delta={delta!r}",
+        f"modulation.v={v!r}",
+        f"nominal.time_scale={scale!r}",
+    )
+
+
+def map_specs(scenario, grid: MapGrid, baseline: str, trials_per_cell: int, seed: int):
+    text = yaml_dump_typed(scenario)
+    specs = []
+    for cell, (d, delta, c) in enumerate(grid.cells()):
+        overrides = cell_overrides(scenario, d, delta, c)
+        for k in range(trials_per_cell):
+            index = cell * trials_per_cell + k
+            position, offset = draw_trial(scenario, seed, index)
+            for case in ("modulated", baseline):
+                specs.append(
+                    TrialSpec(index, case, [seed, index], position, offset, text, overrides)
+                )
+    return specs
+
+
+def RunStabilityMap(
+    scenario: Scenario,
+    grid: MapGrid,
+    output_dir: Path,
+    baseline: str = "identity",
+    trials_per_cell: int = 1,
+    seed: int = 0,
+    workers: int = 1,
+    resume: bool = False,
+    dask_address: str | None = None,
+    progress: bool = True,
+) -> dict:
+    """Runs the map's trials and writes ``map.json``; returns its content."""
+    validate_scenario(scenario)
+    _v.choice("baseline", baseline, ("identity", "slowdown"))
+    if not isinstance(trials_per_cell, int) or trials_per_cell < 1:
+        _v.fail("trials_per_cell", trials_per_cell, "a whole number >= 1")
+    specs = map_specs(scenario, grid, baseline, trials_per_cell, seed)
+    about = {"map": vars(grid), "baseline": baseline, "trials_per_cell": trials_per_cell}
+    records = RunTrials(scenario, specs, output_dir, about, workers, resume, dask_address, progress)
+    result = summarize_map(scenario, grid, records, baseline, trials_per_cell)
+    (output_dir / "map.json").write_text(json.dumps(result, indent=2) + "\n")
+    return result
+
+
+def summarize_map(scenario, grid, records, baseline, trials_per_cell) -> dict:
+    from drake_contact.restitution import MeasureRestitution
+
+    by_key = {(r["trial"], r["case"]): r for r in records}
+    tool = "planar_tool" if scenario.station == "planar" else "contact_tool"
+    cells = []
+    for cell, (d, delta, c) in enumerate(grid.cells()):
+        entry = {"dissipation": d, "delta": delta, "time_scale": c}
+        indices = range(cell * trials_per_cell, (cell + 1) * trials_per_cell)
+        for case in ("modulated", baseline):
+            rs = [by_key.get((i, case)) for i in indices]
+            ok = [r for r in rs if r is not None and r["status"] == "ok"]
+            entry[case] = {
+                "trials": len(ok),
+                "failures": sum(r is not None and r["status"] != "ok" for r in rs),
+                "stable_fraction": float(np.mean([r["stable"] for r in ok])) if ok else None,
+                "peak_normal_force": _mean(r["peak_normal_force"] for r in ok),
+                "impacts": _mean(r["impacts"] for r in ok),
+                "pre_contact_velocity": _mean(r["pre_contact_velocity"] for r in ok),
+                "pre_transition_velocity": _mean(r["pre_transition_velocity"] for r in ok),
+            }
+        speed = (
+            entry[baseline]["pre_contact_velocity"] or entry["modulated"]["pre_transition_velocity"]
+        )
+        entry["impact_speed"] = abs(speed) if speed else None
+        contact = ContactConfig(**(vars(scenario.plant.contact) | {"preset": "custom"}))
+        setattr(contact, dissipation_key(scenario), d)
+        entry["cor"] = None
+        if entry["impact_speed"]:
+            drop = MeasureRestitution(contact, scenario.plant, entry["impact_speed"], tool=tool)
+            entry["cor"] = drop.cor
+        # Hunt-Crossley restitution depends on speed (about 1 - 2 d v / 3): at the law's |delta|
+        # a dissipative contact is nearly elastic again.
+        entry["cor_at_delta"] = MeasureRestitution(contact, scenario.plant, -delta, tool=tool).cor
+        cells.append(entry)
+    return {
+        "scenario": scenario.name,
+        "baseline": baseline,
+        "dissipation_key": dissipation_key(scenario),
+        "grid": vars(grid),
+        "trials_per_cell": trials_per_cell,
+        "cells": cells,
+    }
+
+
+def _mean(values):
+    values = [v for v in values if v is not None]
+    return float(np.mean(values)) if values else None
