@@ -64,7 +64,7 @@ def impact_spec(scenario: Scenario) -> ImpactSpec:
 
 def collect_logs(diagram, context, scenario: Scenario) -> dict:
     """Every ``logger.<name>`` as an array with one row per controller tick, plus derived signals."""
-    from drake_contact.stations.planar import LOGGED
+    from drake_contact.stations.common import LOGGED
 
     logs = {}
     for name in LOGGED:

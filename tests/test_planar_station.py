@@ -5,7 +5,8 @@ import pytest
 
 from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_scenario, make_law, make_nominal
-from drake_contact.stations.planar import LOGGED, MakePlanarStation
+from drake_contact.stations.common import LOGGED
+from drake_contact.stations.planar import MakePlanarStation
 
 
 @pytest.fixture(scope="module")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
+from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.inverse_kinematics import (
@@ -15,13 +16,13 @@ from pydrake.multibody.tree import JacobianWrtVariable, PdControllerGains
 from pydrake.solvers import Solve
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
+from pydrake.systems.primitives import ConstantValueSource
 
 from drake_contact import validation as _v
 from drake_contact.resources import MakeParser, model_url
 from drake_contact.scenario import Scenario, make_law, make_nominal, validate_scenario
+from drake_contact.stations.common import AddMeshcat, ExportAndLog
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
-from drake_contact.stations.planar import LOGGED
 from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce
 from drake_contact.systems.joint_servo_command import JointServoCommand
 from drake_contact.systems.tool_pose_command import ToolPoseCommand
@@ -41,6 +42,20 @@ JOINT_CENTERING_GAIN = 2.0
 #: How the arm holds its tool: the tool_tip frame tracks the DS; the tool's +z points into the
 #: surface (along -normal).
 TIP_FRAME = "tool_tip"
+
+#: m and rad: how far the initial-state IK may miss the requested tool pose (SNOPT meets its
+#: orientation constraint to ~1e-4 rad; the first DiffIK tick corrects what remains).
+IK_POSITION_TOLERANCE = 1e-6
+IK_ANGLE_TOLERANCE = 1e-3
+
+
+def true_surface_point(scenario: Scenario) -> np.ndarray:
+    """Where the physical table top is: the believed plane's point moved by ``surface_offset``
+    along its normal (the law keeps the believed plane)."""
+    n = np.asarray(scenario.surface.normal, float)
+    return np.asarray(scenario.surface.point, float) + scenario.surface_offset * n / np.linalg.norm(
+        n
+    )
 
 
 def X_WSurface(normal, point) -> RigidTransform:
@@ -62,7 +77,7 @@ def _add_models(plant, scenario: Scenario):
         plant.WeldFrames(
             plant.world_frame(),
             plant.GetBodyByName(SURFACE, surface).body_frame(),
-            X_WSurface(scenario.surface.normal, scenario.surface.point),
+            X_WSurface(scenario.surface.normal, true_surface_point(scenario)),
         )
     return arm, tool, surface
 
@@ -95,8 +110,6 @@ def tool_orientation(plant, tip_frame, normal) -> RotationMatrix:
         if c > 0.0:
             return R_nominal
         axis, s = R_nominal.col(0), 0.0  # a half turn about the tool's x axis
-    from pydrake.common.eigen_geometry import AngleAxis
-
     angle = np.arctan2(s, c)
     turn = RotationMatrix(AngleAxis(angle, axis / np.linalg.norm(axis)))
     return turn @ R_nominal
@@ -105,33 +118,41 @@ def tool_orientation(plant, tip_frame, normal) -> RotationMatrix:
 def MakeContactStation(scenario: Scenario, meshcat=None):
     """Builds the iiwa 14 closed loop of ``scenario``; returns the Diagram.
 
-    Plant: the iiwa 14 welded to the world at identity, ``contact_tool`` welded at ``iiwa_flange``,
-    the table top ``surface`` welded with its top-face frame at ``surface.point`` and +z along
-    ``surface.normal``; compliant-hydroelastic tool tip on a rigid surface, properties from
-    ``plant.contact``.
+    Plant (``plant``, discrete at ``plant.time_step``): the iiwa 14 welded to the world at identity,
+    ``contact_tool`` welded at ``iiwa_flange``, the table top ``surface`` welded with its top-face
+    frame at ``surface.point`` (moved by ``surface_offset`` along the normal: the physical table; the
+    law keeps the believed plane) and its +z along ``surface.normal``; a compliant-hydroelastic
+    tool tip on a rigid surface, properties from ``plant.contact``. Only planes are supported.
 
-    Control (a stand-in for KUKA's dynamics-compensated position control at 200 Hz):
+    Control, a stand-in for KUKA's dynamics-compensated joint position control at 200 Hz
+    (``h = controller.period``):
 
-    ``tool_state`` (FrameState of ``tool_tip``) -> ``ds`` (ModulatedDS) -> ``tool_pose``
-    (ToolPoseCommand: ``p_WT + h (v + h a)``, the tool normal to the surface) -> ``diff_ik``
-    (DifferentialInverseKinematicsIntegrator, period h, integrating from the measured state) ->
-    ``servo_command`` (JointServoCommand: ``v_d = (q_cmd - q(t_k)) / h`` held for the period) ->
-    the plant's joint PD with ``Kp = 0``, ``Kd = 2 M_jj omega_s`` (a velocity servo; ``M_jj`` the
-    mass-matrix diagonal at ``NOMINAL_POSTURE``, rotor inertia included,
-    ``omega_s = controller.servo_bandwidth``), plus ``feedforward`` (InverseDynamics of the desired
-    joint acceleration ``(v_d - v(t_k)) / h``, gravity and Coriolis terms included) into the
-    actuation input. So the tool's velocity tracks the DS's velocity one period ahead, ``v + h a``.
+    ``tool_state`` (FrameState of ``tool_tip``: position and body spatial velocity from the plant
+    state) -> ``ds`` (ModulatedDS) -> ``tool_pose`` (ToolPoseCommand: the tool tip aimed at
+    ``p + h (v_cmd - h Jdot v)`` with ``v_cmd = v + h a``, the tool's +z along ``-normal``) ->
+    ``diff_ik`` (DifferentialInverseKinematicsIntegrator at period h, integrating from the measured
+    state, joint position and velocity limits, null-space pull to ``NOMINAL_POSTURE``) ->
+    ``servo_command`` (JointServoCommand: ``v_ik = (q_cmd - q(t_k)) / h``, the joint velocity for
+    the next tick) -> the plant's joint PD with ``Kp = 0``, ``Kd = 2 M_jj omega_s`` (a velocity
+    servo: ``M_jj`` the mass-matrix diagonal at ``NOMINAL_POSTURE``, reflected rotor inertia
+    included, ``omega_s = controller.servo_bandwidth``) toward ``v(t_k) + beta (v_ik - v(t_k))``,
+    plus ``feedforward`` (InverseDynamics of the joint acceleration ``(v_ik - v(t_k)) / h``: inertia,
+    Coriolis and gravity) into the actuation input. ``beta`` (0.70 at 100 rad/s, h = 5 ms, 1 ms
+    plant step) makes the two land on ``v_ik`` at the next tick, so the tool's velocity tracks the
+    DS's velocity one period ahead, ``v + h a``: its acceleration is the DS's.
 
     Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
     tip, m and m/s, world frame), ``tool.F_T_W`` (net contact force on the tool, N), ``ds.a_cmd``,
     ``ds.x_cmd``, ``ds.phase``, ``ds.gamma``, ``diff_ik.joint_positions`` (q_cmd, rad),
     ``plant.state`` ([q, v] of the 7 joints), ``plant.contact_results``. Each logged signal also has
-    a VectorLogSink named ``"logger.<name>"`` (see ``drake_contact.stations.planar.LOGGED``),
+    a VectorLogSink named ``"logger.<name>"`` (see ``drake_contact.stations.common.LOGGED``),
     sampled every controller period.
     """
     validate_scenario(scenario)
     if scenario.station != "iiwa":
         raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'iiwa' here")
+    if scenario.surface.shape != "plane":
+        _v.fail("surface.shape", scenario.surface.shape, "'plane' for the iiwa station")
     h = scenario.controller.period
     omega_s = scenario.controller.servo_bandwidth
     M_jj = nominal_mass_matrix_diagonal()
@@ -160,15 +181,16 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
             make_nominal(scenario),
             period=h,
             modulated=scenario.modulation.enabled,
+            baseline=scenario.modulation.baseline,
         ),
     )
     builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
     builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
 
     R_WE = tool_orientation(plant, tip, scenario.surface.normal)
-    tool_pose = builder.AddNamedSystem("tool_pose", ToolPoseCommand(R_WE, h))
+    tool_pose = builder.AddNamedSystem("tool_pose", ToolPoseCommand(plant, tip, R_WE, h))
     builder.Connect(ds.GetOutputPort("x_cmd"), tool_pose.GetInputPort("x_cmd"))
-    builder.Connect(tool_state.GetOutputPort("p_WF"), tool_pose.GetInputPort("p_WT"))
+    builder.Connect(plant.get_state_output_port(), tool_pose.GetInputPort("state"))
 
     params = DifferentialInverseKinematicsParameters(plant.num_positions(), plant.num_velocities())
     params.set_nominal_joint_position(NOMINAL_POSTURE)
@@ -192,7 +214,9 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     )
     builder.Connect(use_state.get_output_port(), diff_ik.GetInputPort("use_robot_state"))
 
-    servo = builder.AddNamedSystem("servo_command", JointServoCommand(7, h))
+    servo = builder.AddNamedSystem(
+        "servo_command", JointServoCommand(7, h, omega_s, scenario.plant.time_step)
+    )
     builder.Connect(diff_ik.GetOutputPort("joint_positions"), servo.GetInputPort("q_cmd"))
     builder.Connect(plant.get_state_output_port(arm), servo.GetInputPort("state"))
     builder.Connect(servo.GetOutputPort("desired_state"), plant.get_desired_state_input_port(arm))
@@ -219,16 +243,10 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
         "plant.state": plant.get_state_output_port(),
         "plant.contact_results": plant.get_contact_results_output_port(),
     }
-    for name, port in ports.items():
-        builder.ExportOutput(port, name)
-    for name, port_name in LOGGED.items():
-        logger = LogVectorOutput(ports[port_name], builder, publish_period=h)
-        logger.set_name(f"logger.{name}")
+    ExportAndLog(builder, ports, h)
 
     if meshcat is not None:
-        from pydrake.visualization import AddDefaultVisualization
-
-        AddDefaultVisualization(builder, meshcat=meshcat)
+        AddMeshcat(builder, plant, scene_graph, meshcat)
 
     diagram = builder.Build()
     diagram.set_name(f"iiwa_station[{scenario.name}]")
@@ -259,9 +277,8 @@ def SolveToolIK(plant, p_WT, normal, q_seed=NOMINAL_POSTURE) -> np.ndarray | Non
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, q_sol)
     X = tip.CalcPoseInWorld(context)
-    if np.linalg.norm(X.translation() - p_WT) > 1e-6:
-        return None
-    if X.rotation().col(2) @ R_WE.col(2) < np.cos(1e-5):
+    angle = RotationMatrix(X.rotation().inverse() @ R_WE).ToAngleAxis().angle()
+    if np.linalg.norm(X.translation() - p_WT) > IK_POSITION_TOLERANCE or angle > IK_ANGLE_TOLERANCE:
         return None
     return q_sol
 

@@ -8,7 +8,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import PdControllerGains, SpatialInertia
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import LogVectorOutput, ZeroOrderHold
+from pydrake.systems.primitives import ZeroOrderHold
 
 from drake_contact.resources import MakeParser, model_url
 from drake_contact.scenario import (
@@ -18,20 +18,9 @@ from drake_contact.scenario import (
     make_surface,
     validate_scenario,
 )
+from drake_contact.stations.common import AddMeshcat, ExportAndLog
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce, VelocityServoCommand
-
-#: Logged signals, each sampled once per controller tick: name -> exported output port.
-LOGGED = {
-    "p_WT": "tool.p_WT",
-    "v_WT": "tool.v_WT",
-    "a_cmd": "ds.a_cmd",
-    "x_cmd": "ds.x_cmd",
-    "phase": "ds.phase",
-    "gamma": "ds.gamma",
-    "F_T_W": "tool.F_T_W",
-    "state": "plant.state",
-}
 
 
 def true_surface_point(scenario: Scenario) -> np.ndarray:
@@ -55,7 +44,7 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
     point, x-y), ``tool.F_T_W`` (net contact force on the tool, N, 3-D), ``ds.a_cmd``, ``ds.x_cmd``,
     ``ds.phase``, ``ds.gamma``, ``plant.state``, ``plant.contact_results``. Each logged signal also
-    has a VectorLogSink named ``"logger.<name>"`` (see ``LOGGED``), sampled every controller period.
+    has a VectorLogSink named ``"logger.<name>"`` (see ``common.LOGGED``), sampled every controller period.
 
     The servo is velocity-resolved: the plant's joint PD with ``Kp = 0`` and
     ``Kd = 2 m omega_s`` (m the moved mass, ``omega_s = controller.servo_bandwidth``) drives the joints
@@ -150,16 +139,10 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
         "plant.state": plant.get_state_output_port(),
         "plant.contact_results": plant.get_contact_results_output_port(),
     }
-    for name, port in ports.items():
-        builder.ExportOutput(port, name)
-    for name, port_name in LOGGED.items():
-        logger = LogVectorOutput(ports[port_name], builder, publish_period=h)
-        logger.set_name(f"logger.{name}")
+    ExportAndLog(builder, ports, h)
 
     if meshcat is not None:
-        from pydrake.visualization import AddDefaultVisualization
-
-        AddDefaultVisualization(builder, meshcat=meshcat)
+        AddMeshcat(builder, plant, scene_graph, meshcat)
 
     diagram = builder.Build()
     diagram.set_name(f"planar_station[{scenario.name}]")

@@ -4,6 +4,33 @@ import numpy as np
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem
 
 
+def servo_target_fraction(servo_bandwidth: float, period: float, delay: float = 0.0) -> float:
+    """``beta``: where in the period's velocity change the servo's target must sit.
+
+    Each period of length ``h`` the joints must go from their measured velocity ``v_k`` to the
+    commanded ``v_next``. The feed-forward is ``a = (v_next - v_k) / h`` and a first-order servo
+    ``dv/dt = a + omega_s (v_d - v)`` pulls toward the held target ``v_d = v_k + beta (v_next - v_k)``.
+    The plant sees each new command ``delay`` seconds late (one plant step: the plant's update at the
+    tick itself still reads the previous command, whose target is ``v_k - (1 - beta) (v_next - v_k)``
+    on a steady ramp). ``beta`` is the value that lands the velocity exactly on ``v_next`` at the next
+    tick. With ``x = omega_s h`` and no delay it is ``(1 - (1 - e^-x) / x) / (1 - e^-x)`` (0.541 at
+    x = 0.5; 1/2 as x -> 0, the period's mid-point); a 1 ms delay in a 5 ms period at 100 rad/s
+    makes it 0.703 (0.541 would then realize only 94 % of each tick's velocity change). The landing
+    is insensitive to the servo's true bandwidth: 50 to 150 rad/s land within 0.2 % with the
+    ``beta`` of 100 rad/s, where scaling the feed-forward to land on ``v_d = v_next`` instead would
+    be off by 3.5 % for a 20 % error in ``omega_s``.
+    """
+    w, h, d = float(servo_bandwidth), float(period), float(delay)
+    if not 0.0 <= d < h:
+        raise ValueError(f"delay = {delay!r} is invalid: allowed 0 <= delay < period = {period!r}")
+    if w * h < 1e-6:  # no servo to speak of: the feed-forward alone lands on v_next
+        return 0.5
+    lag = 1.0 / w  # the servo's steady-state lag behind a ramp, per unit acceleration (s)
+    e1, e2 = np.exp(-w * d), np.exp(-w * (h - d))
+    numerator = h - lag * (1.0 - e2) - (lag - h) * (1.0 - e1) * e2
+    return numerator / (h * -np.expm1(-w * h))
+
+
 class JointServoCommand(LeafSystem):
     """Desired joint state and acceleration for a velocity-resolved joint servo.
 
@@ -20,63 +47,70 @@ class JointServoCommand(LeafSystem):
     Ports (n joints; rad, rad/s, rad/s^2):
 
     - ``q_cmd`` (n): the position the joints should reach at the next tick, as a differential-IK
-      integrator running from the measured state produces it: ``q_cmd = q(t_k) + h v_ik``.
+      integrator running from the measured state produces it: ``q_cmd = q(t_k) + h v_ik``, where
+      ``v_ik`` is the joint velocity the joints should have at the next tick.
     - ``state`` (2n): the measured joint state ``[q, v]``.
-    - ``desired_state`` (2n): ``[q_cmd, v_d]`` with ``v_d = (q_cmd - q(t_k)) / h = v_ik``.
-    - ``desired_acceleration`` (n): ``(v_d - v(t_k)) / h``, the constant joint acceleration that
-      takes the joints from their measured velocity to ``v_d`` in one period.
+    - ``desired_acceleration`` (n): ``(v_ik - v(t_k)) / h``, the constant joint acceleration that
+      takes the joints from their measured velocity to ``v_ik`` in one period (the feed-forward).
+    - ``desired_state`` (2n): ``[q_cmd, v_d]`` with ``v_d = v(t_k) + beta (v_ik - v(t_k))``, the
+      servo's target: with ``beta`` from ``servo_target_fraction(servo_bandwidth, period,
+      command_delay)`` the servo's correction and the feed-forward together land on ``v_ik`` at
+      the next tick (``command_delay``: how late the plant sees a new command, one plant step for
+      a discrete plant). The servo still rejects any disturbance (a contact force, a model error)
+      at its bandwidth.
 
     ``q(t_k)`` and ``v(t_k)`` are the measured state sampled at the controller ticks (every
-    ``period`` seconds, and at initialization) and held in discrete state, so ``v_d`` stays the
-    velocity the IK asked for during the whole period, instead of shrinking as the joints move
-    toward ``q_cmd``. Both halves of the sample are taken at the same instants as the IK's update,
-    so ``q_cmd`` and the sample belong to the same tick. Used with ``Kp = 0`` (a velocity servo):
-    the position half of ``desired_state`` then has no effect; it is there because the plant's
-    desired-state port is ``[q, v]``.
+    ``period`` seconds, and at initialization) and held in discrete state, so the command stays the
+    one the IK asked for during the whole period, instead of shrinking as the joints move toward
+    ``q_cmd``. The samples are taken at the same instants as the IK's update, so ``q_cmd`` and the
+    sample belong to the same tick. Used with ``Kp = 0`` (a velocity servo): the position half of
+    ``desired_state`` then has no effect; it is there because the plant's desired-state port is
+    ``[q, v]``.
     """
 
-    def __init__(self, num_joints: int, period: float):
+    def __init__(
+        self, num_joints: int, period: float, servo_bandwidth: float, command_delay: float = 0.0
+    ):
         super().__init__()
         n = int(num_joints)
         self._n = n
         self._h = float(period)
+        self._beta = servo_target_fraction(servo_bandwidth, period, command_delay)
         self._q_cmd = self.DeclareVectorInputPort("q_cmd", n)
         self._state = self.DeclareVectorInputPort("state", 2 * n)
         self._sample = self.DeclareDiscreteState(BasicVector(np.zeros(2 * n)))
         self.DeclarePeriodicDiscreteUpdateEvent(self._h, 0.0, self.Sample)
         self.DeclareInitializationDiscreteUpdateEvent(self.Sample)
+        # Neither output depends on the state input directly: only on q_cmd and the held sample.
+        prerequisites = {self.input_port_ticket(self._q_cmd.get_index()), self.xd_ticket()}
         self.DeclareVectorOutputPort(
-            "desired_state",
-            2 * n,
-            self.CalcDesiredState,
-            prerequisites_of_calc={
-                self.input_port_ticket(self._q_cmd.get_index()),
-                self.xd_ticket(),
-            },
+            "desired_state", 2 * n, self.CalcDesiredState, prerequisites_of_calc=prerequisites
         )
         self.DeclareVectorOutputPort(
             "desired_acceleration",
             n,
             self.CalcDesiredAcceleration,
-            prerequisites_of_calc={
-                self.input_port_ticket(self._q_cmd.get_index()),
-                self.xd_ticket(),
-            },
+            prerequisites_of_calc=prerequisites,
         )
+
+    @property
+    def beta(self) -> float:
+        return self._beta
 
     def Sample(self, context, discrete_state):
         discrete_state.get_mutable_vector(self._sample).SetFromVector(self._state.Eval(context))
         return EventStatus.Succeeded()
 
-    def _velocity(self, context):
+    def _command(self, context):
         sample = context.get_discrete_state(self._sample).get_value()
         q_cmd = self._q_cmd.Eval(context)
-        return q_cmd, (q_cmd - sample[: self._n]) / self._h, sample[self._n :]
+        v_ik = (q_cmd - sample[: self._n]) / self._h
+        return q_cmd, v_ik, sample[self._n :]
 
     def CalcDesiredState(self, context, output):
-        q_cmd, v_d, _ = self._velocity(context)
-        output.SetFromVector(np.concatenate([q_cmd, v_d]))
+        q_cmd, v_ik, v_k = self._command(context)
+        output.SetFromVector(np.concatenate([q_cmd, v_k + self._beta * (v_ik - v_k)]))
 
     def CalcDesiredAcceleration(self, context, output):
-        _, v_d, v_sample = self._velocity(context)
-        output.SetFromVector((v_d - v_sample) / self._h)
+        _, v_ik, v_k = self._command(context)
+        output.SetFromVector((v_ik - v_k) / self._h)

@@ -1,0 +1,63 @@
+# Section IV, Scenario 1 (Fig. 1a) on the iiwa 14: touch x^c, slide, leave the table at x^l.
+#
+# Layout. The paper's Table I starts are around [-0.5 +- 0.2, 0.0 +- 0.4, 0.8 +- 0.1] in its robot's
+# base frame, its arm reaching along -x. Here the arm reaches forward along +x over a table top at
+# z = 0.3 m (its 1.2 x 1.2 m top centred at x = 0.8 m, clear of the robot's base), and the task runs
+# along +y at x = 0.45 m. With the tool held vertical the iiwa 14 reaches z = 0.6 m only within a
+# radius of about 0.6 m of its base axis (joint 6 is limited to 120 deg), so the start
+# [0.45, -0.35, 0.6] is 0.3 m above the table (0.1 m outside the transition region), about where the
+# paper's starts are relative to their surface.
+#
+# Measured on this arm (1 ms lagged plant, 200 Hz DS): the tool enters the transition region at
+# vn = -0.26 m/s (Table I: 0.24 +- 0.14 m/s), creeps at about delta, touches x^c at about -0.001 m/s
+# after ~7.4 s, slides 0.25 m and departs at x^l at ~8.6 s; then the nominal DS lifts it away.
+# With M = I (modulation.enabled: false) it hits the table at -0.18 m/s with ~320 N and bounces.
+name: leave
+station: iiwa
+description: >-
+  Scenario 1 (Fig. 1a): the iiwa 14 holds its tool normal to a table top, approaches under a coupled
+  nominal DS, the inelastic law (Theorem 2) brings the normal velocity to delta before the touch at
+  x^c, the tool slides toward 2 x^l - x^c and departs at x^l; the nominal DS then lifts it away.
+modulation:
+  enabled: true
+  # delta and rho as in the paper (Table I); v = -delta (Eq. 16, ERRATA item 2).
+  rho: 0.2
+  sigma: 0.01
+  # Proposition 1 (ERRATA item 1) with the normal limits vn_max = 0.28 m/s, an_max = 1.18 m/s^2:
+  # rho = 3 vn_max^2 / an_max = 0.2 m, omega = an_max / (3 vn_max) = 1.4 1/s. Condition (5) holds at
+  # the measured entry: |vn0| / rho = 0.262 / 0.2 = 1.31 <= omega. A larger omega brings vn to delta
+  # higher above the table and the creep at delta = 1 cm/s takes longer (omega = 1.5: +1.3 s).
+  omega: 1.4
+  v: 0.01
+  delta: -0.01
+  elastic: false
+  tangential: attractor
+  departure: latch
+surface:
+  normal: [0.0, 0.0, 1.0]
+  point: [0.8, 0.0, 0.3]   # the centre of the table top (the plane z = 0.3 m)
+nominal:
+  # f = -8 xdot - K (x - x^t): coupled like the paper's [[400,0,0],[0,400,0],[4000,4000,400]] (the
+  # normal row is driven by the tangential error), scaled to the arm's limits: peak tool speed
+  # 0.32 m/s, peak |f| 2.5 m/s^2, joint 4 (the elbow) at 76 % of its 75 deg/s limit. While
+  # y < y^t the -6 (y - y^t) term pulls the tool down, so the unmodulated DS hits the table although
+  # its target is 0.1 m above it; after departure at x^l (y - y^t = +0.25 m) it pulls the tool up.
+  D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
+  K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
+  target: [0.45, 0.0, 0.4]   # x^t: 0.1 m above x^c
+initial_position: [0.45, -0.35, 0.6]
+contact_point: [0.45, 0.0, 0.3]
+leave_point: [0.45, 0.25, 0.3]
+duration: 9.5   # s: departure at ~8.6 s, then ~0.9 s of the nominal DS lifting the tool
+seed: 0
+plant:
+  time_step: 0.001
+  discrete_contact_approximation: lagged
+  gravity: [0.0, 0.0, -9.81]
+  contact:
+    preset: elastic   # no dissipation: an unmodulated impact bounces
+controller:
+  period: 0.005   # 200 Hz, as on the paper's robot
+  # rad/s: the joint velocity servo, Kd = 2 M_jj omega_s. The unmodulated impact bounces at 50, 100
+  # and 200 (restitution ~0.6 at 100); the peak force grows with it (280, 320, 400 N).
+  servo_bandwidth: 100.0

@@ -1,0 +1,178 @@
+"""Section IV on the iiwa 14: the law touches the table once and leaves or stops; M = I bounces.
+
+The full runs simulate 9.5 s (leave), 13 s (stop) and 3 s (leave with M = I); at the station's
+real-time factor of ~2.7 on a 2-core machine the whole file takes about 12 s.
+"""
+
+import numpy as np
+import pytest
+
+import drake_contact.run as run_module
+from drake_contact.analysis import contact_intervals
+from drake_contact.modulation import Phase
+from drake_contact.run import RunScenario, without_modulation
+from drake_contact.scenario import load_scenario
+from drake_contact.stations.common import LOGGED
+from drake_contact.stations.iiwa import MakeContactStation
+
+#: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s, the 10 % the servo's lag
+#: may cost (measured -0.0015 m/s: below xn ~ v / omega the law creeps in at vn ~ -omega xn).
+PRE_CONTACT_SPEED = 0.011
+#: m: Objectives 2 and 3 (Table I reports errors of a few mm on the real robot). Measured: contact
+#: 0.2 mm, leave 1.0 mm (the departure latches on the first tick past x^l: sliding at ~0.3 m/s the
+#: tool moves 1.5 mm a tick), stop 0.7 mm.
+POSITION_ERROR = 0.005
+
+SMOKE_YAML = """
+name: smoke
+station: iiwa
+modulation: {rho: 0.2, sigma: 0.01, omega: 1.4, v: 0.01, delta: -0.01}
+surface: {normal: [0.0, 0.0, 1.0], point: [0.8, 0.0, 0.35]}
+nominal:
+  D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
+  K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [-6.0, 0.0, 2.0]]
+  target: [0.5, 0.1, 0.45]
+initial_position: [0.4, 0.1, 0.6]
+contact_point: [0.5, 0.1, 0.35]
+duration: 0.5
+plant:
+  time_step: 0.001
+  discrete_contact_approximation: lagged
+  gravity: [0.0, 0.0, -9.81]
+  contact: {preset: elastic}
+controller: {period: 0.005, servo_bandwidth: 100.0}
+"""
+
+
+@pytest.fixture(scope="module")
+def smoke(tmp_path_factory):
+    path = tmp_path_factory.mktemp("iiwa") / "smoke.yaml"
+    path.write_text(SMOKE_YAML)
+    scenario = load_scenario(scenario_file=path)
+    return scenario, RunScenario(scenario)
+
+
+@pytest.fixture(scope="module")
+def leave():
+    return RunScenario(load_scenario("leave"))
+
+
+@pytest.fixture(scope="module")
+def stop():
+    return RunScenario(load_scenario("stop"))
+
+
+@pytest.fixture(scope="module")
+def leave_identity():
+    # The unmodulated impact happens at ~1.35 s and the bounce is over by ~1.6 s.
+    return RunScenario(without_modulation(load_scenario("leave", overrides=["duration=3.0"])))
+
+
+def test_station_builds_with_named_ports_and_loggers(smoke):
+    scenario, _ = smoke
+    diagram = MakeContactStation(scenario)
+    names = {diagram.get_output_port(i).get_name() for i in range(diagram.num_output_ports())}
+    assert set(LOGGED.values()) | {"plant.contact_results", "diff_ik.joint_positions"} <= names
+    for name in LOGGED:
+        assert diagram.HasSubsystemNamed(f"logger.{name}")
+
+
+def test_logs_have_one_row_per_controller_tick(smoke):
+    scenario, result = smoke
+    h, logs = scenario.controller.period, smoke[1].logs
+    ticks = round(scenario.duration / h) + 1  # t = 0, h, ..., duration
+    assert len(logs["t"]) == ticks
+    np.testing.assert_allclose(np.diff(logs["t"]), h, rtol=1e-9)
+    for name in LOGGED:
+        assert logs[name].shape[0] == ticks
+    assert logs["state"].shape[1] == 14  # [q, v] of the 7 joints: everything else is welded
+
+
+def test_initial_state_is_the_requested_tool_pose_at_rest(smoke):
+    scenario, result = smoke
+    logs = result.logs
+    # The initial-state IK is solved to SNOPT's tolerance (~1e-11 m measured); 1 um is far below
+    # anything the law resolves.
+    np.testing.assert_allclose(logs["p_WT"][0], scenario.initial_position, atol=1e-6)
+    np.testing.assert_array_equal(logs["v_WT"][0], np.zeros(3))
+
+
+def test_tool_velocity_follows_the_integral_of_the_commanded_acceleration(smoke):
+    """In free motion the arm realises the DS: v(t_k+1) = v + h a of tick k, the velocity one period
+    ahead, not the period's mean (which would realise only half of each tick's acceleration)."""
+    scenario, result = smoke
+    logs, h = result.logs, scenario.controller.period
+    assert (logs["f_normal"] == 0.0).all()  # 0.5 s of free motion
+    v, x_cmd, a = logs["v_WT"], logs["x_cmd"], logs["a_cmd"]
+    # Per tick: the first command (from rest to 0.9 m/s^2) reaches the plant one 1 ms plant step
+    # late; after that the servo lands on v + h a to ~0.04 mm/s rms. Measured at most 0.55 mm/s
+    # (h a is up to 4.5 mm/s here); 2 mm/s would be ~half of the largest h a.
+    np.testing.assert_allclose(v[1:], x_cmd[:-1, 3:], atol=2e-3)
+    # The velocity is the integral of the commands: measured within 1.4 mm/s after 0.5 s (0.1 m/s
+    # reached). Realising only v + h a / 2 would leave it at half the integral, 50 mm/s off.
+    v_integral = h * np.cumsum(a[:-1], axis=0)
+    np.testing.assert_allclose(v[1:], v_integral, atol=5e-3)
+    assert np.linalg.norm(v, axis=1).max() > 0.08  # the checks above are not vacuous
+
+
+def test_leave_touches_once_slowly_at_xc_and_leaves_at_xl(leave):
+    m = leave.metrics
+    assert m["impacts"] == 1 and m["stable"]
+    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
+    # Table I: the tool enters the transition region at a few tenths of m/s (measured -0.26).
+    assert m["pre_transition_velocity"] < -0.2
+    assert m["contact_error"] <= POSITION_ERROR
+    assert m["leave_error"] <= POSITION_ERROR
+
+
+def test_after_leaving_the_nominal_ds_lifts_the_tool_away(leave):
+    logs = leave.logs
+    t, xn, phase = logs["t"], logs["xn"], logs["phase"].astype(int)
+    departed = np.flatnonzero(phase == Phase.DEPARTED)[0]
+    # x^t is 0.1 m above the table and the coupling pulls up at x^l: measured 8 cm 0.5 s after the
+    # departure and 15 cm at the end (0.9 s after).
+    half_second = departed + round(0.5 / (t[1] - t[0]))
+    assert xn[half_second] > 0.04 and xn[-1] > 0.1
+    # No new contact after the departure: the last contact interval is the slide itself.
+    intervals = contact_intervals(t, logs["f_normal"], 1e-4, 0.01, xn, 5e-4)
+    assert all(start < departed for start, _ in intervals)
+
+
+def test_stop_touches_once_slowly_at_xc_and_stops_at_xs(stop):
+    m = stop.metrics
+    assert m["impacts"] == 1 and m["stable"]
+    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
+    assert m["contact_error"] <= POSITION_ERROR
+    assert m["stop_error"] <= POSITION_ERROR
+    # The law latched STOPPED: within stop_tolerance (2 mm) of x^s, slower than 5 mm/s.
+    assert stop.logs["phase"][-1] == Phase.STOPPED
+
+
+def test_without_modulation_the_tool_bounces_with_a_large_force(leave, leave_identity):
+    m, modulated = leave_identity.metrics, leave.metrics
+    # Contact is lost after the first touch (measured: 0.1 s off the table, 1.4 mm up).
+    assert m["impacts"] >= 2 and not m["stable"]
+    # The unmodulated tool hits at -0.18 m/s (the modulated at -0.0014): 320 N against 0.27 N.
+    assert m["pre_contact_velocity"] < -0.1
+    assert m["peak_normal_force"] > 100.0
+    assert m["peak_normal_force"] > 100 * modulated["peak_normal_force"]
+
+
+def test_unreachable_start_is_rejected_before_any_simulation(monkeypatch):
+    scenario = load_scenario("leave", overrides=["initial_position=[1.5, 0.0, 0.6]"])
+    simulated = []
+
+    class Simulator(run_module.Simulator):
+        def Initialize(self, *args):
+            simulated.append("Initialize")
+            return super().Initialize(*args)
+
+        def AdvanceTo(self, *args):
+            simulated.append("AdvanceTo")
+            return super().AdvanceTo(*args)
+
+    monkeypatch.setattr(run_module, "Simulator", Simulator)
+    with pytest.raises(ValueError, match=r"^initial_position = \[1\.5, 0\. *, 0\.6\]") as error:
+        RunScenario(scenario)
+    assert "a point the arm reaches with the tool normal to the surface" in str(error.value)
+    assert simulated == []  # rejected while setting the initial state, before Initialize
