@@ -1,6 +1,8 @@
 """The drake-contact command: exit codes, files written, bad input rejected in one line."""
 
+import base64
 import json
+import re
 import subprocess
 import sys
 
@@ -90,3 +92,19 @@ def test_compare_writes_both_cases(tmp_path):
     assert (out / "modulated" / "metrics.json").exists()
     assert (out / "identity" / "logs.npz").exists()
     assert (out / "compare_trajectory.png").exists() and (out / "compare_normal.png").exists()
+
+
+def test_html_replay_is_a_standalone_recording(tmp_path):
+    out = tmp_path / "html"
+    code = main(["run", "leave", "--html", "--set", "duration=0.3", "--output-dir", str(out)])
+    assert code == 0
+    html = (out / "replay.html").read_text()
+    assert html.lstrip().startswith("<!DOCTYPE html>")
+    # A static Meshcat page embeds its scene commands as base64 msgpack: the arm's geometry and
+    # one animation (the recording), so it plays in a browser without a server.
+    blobs = [
+        base64.b64decode(b)
+        for b in re.findall(r"data:application/octet-binary;base64,([A-Za-z0-9+/=]+)", html)
+    ]
+    assert sum(b"set_animation" in b for b in blobs) == 1
+    assert any(b"iiwa_link_7" in b for b in blobs)
