@@ -46,9 +46,12 @@ nominal:
   K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
   target: [0.45, 0.0, 0.4]   # x^t: 0.1 m above x^c
 initial_position: [0.45, -0.35, 0.6]
+# m, campaigns: starts drawn in initial_position +- this. Table I's spread (+-0.2/0.4/0.1 m) does not
+# fit this arm's reach with the tool vertical: +-5 cm along the table and +-2 cm in height.
+initial_position_range: [0.05, 0.05, 0.02]
 contact_point: [0.45, 0.0, 0.3]
 leave_point: [0.45, 0.25, 0.3]
-duration: 9.5   # s: departure at ~8.6 s, then ~0.9 s of the nominal DS lifting the tool
+duration: 12.0  # s: departure at ~8.6 s from the nominal start, later from the campaign's farther ones
 seed: 0
 plant:
   time_step: 0.001

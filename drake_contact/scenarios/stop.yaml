@@ -29,9 +29,12 @@ nominal:
   K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
   target: [0.45, 0.0, 0.4]   # x^t: 0.1 m above x^c
 initial_position: [0.45, -0.35, 0.6]
+# m, campaigns: starts drawn in initial_position +- this. Table I's spread (+-0.2/0.4/0.1 m) does not
+# fit this arm's reach with the tool vertical: +-5 cm along the table and +-2 cm in height.
+initial_position_range: [0.05, 0.05, 0.02]
 contact_point: [0.45, 0.0, 0.3]
 stop_point: [0.45, 0.25, 0.3]
-duration: 13.0   # s: the touch at ~7.4 s, then ~5 s for the critically damped slide to x^s
+duration: 15.0   # s: the touch at ~7.4 s (later from farther starts), ~5 s of slide to x^s
 seed: 0
 plant:
   time_step: 0.001
