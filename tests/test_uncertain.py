@@ -42,6 +42,6 @@ def test_surface_below_the_believed_one_is_never_touched():
     assert result.metrics["impacts"] == 0
     # The law's equilibrium is the believed plane: the tool approaches it ever more slowly and
     # stays |eta| above the true surface (given long enough it latches "contact" at xn = 0 and does
-    # its task in the air: with eta = -0.03 m, departing at x^l after ~15 s).
+    # its task in the air: with eta = -0.03 m it latched at 18.1 s and departed at x^l at 18.4 s).
     height_above_true = result.logs["xn"] - eta
     assert height_above_true.min() > 0.9 * abs(eta)

@@ -82,6 +82,25 @@ def _add_models(plant, scenario: Scenario):
     return arm, tool, surface
 
 
+def AddIiwaPlant(builder, scenario: Scenario):
+    """The station's plant and scene graph in ``builder``, not finalized: the arm, its tool and the
+    table top of ``scenario`` with the scenario's plant and contact configuration (no actuator
+    gains). Returns ``(plant, scene_graph, arm, tool_body)``; also what ``bench station`` times."""
+    plant, scene_graph = AddStationPlant(builder, scenario.plant)
+    arm, tool, surface = _add_models(plant, scenario)
+    tool_body = plant.GetBodyByName("tool", tool)
+    surface_body = plant.GetBodyByName(SURFACE, surface)
+    ApplyContactProperties(
+        plant,
+        scene_graph,
+        tool_body,
+        surface_body,
+        scenario.plant.contact,
+        surface_geometry=scenario.plant.surface_geometry,
+    )
+    return plant, scene_graph, arm, tool_body
+
+
 def nominal_mass_matrix_diagonal() -> np.ndarray:
     """``M_jj`` (kg m^2) of the arm with its tool at ``NOMINAL_POSTURE``, reflected rotor inertia
     included: the servo's damping is ``2 M_jj omega_s`` per joint."""
@@ -158,11 +177,8 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     M_jj = nominal_mass_matrix_diagonal()
 
     builder = DiagramBuilder()
-    plant, scene_graph = AddStationPlant(builder, scenario.plant)
-    arm, tool, surface = _add_models(plant, scenario)
-    tool_body = plant.GetBodyByName("tool", tool)
-    surface_body = plant.GetBodyByName(SURFACE, surface)
-    ApplyContactProperties(plant, scene_graph, tool_body, surface_body, scenario.plant.contact)
+    plant, scene_graph, arm, tool_body = AddIiwaPlant(builder, scenario)
+    tool = tool_body.model_instance()
     for name, m in zip(JOINTS, M_jj, strict=True):
         plant.GetJointActuatorByName(name, arm).set_controller_gains(
             PdControllerGains(p=0.0, d=2.0 * m * omega_s)
