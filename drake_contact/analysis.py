@@ -125,10 +125,12 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> dict:
     """Metrics of one run from its logs (``t, p_WT, xn, vn, phase, gamma, f_normal``).
 
     ``xn`` and ``vn`` are the tool's distance to the (believed) surface and its velocity along the
-    surface's local normal at each tick; ``f_normal`` the contact force along that normal.
+    surface's local normal (relative to a moving surface) at each tick; ``f_normal`` the contact
+    force along that normal; ``p_task`` (optional) the tool's position in the task's frame.
     """
     t = np.asarray(logs["t"], float)
-    p = np.asarray(logs["p_WT"], float)
+    # Points are measured in the task's frame (the moving surface's, when it moves).
+    p = np.asarray(logs.get("p_task", logs["p_WT"]), float)
     vn = np.asarray(logs["vn"], float)
     f = np.asarray(logs["f_normal"], float)
     phase = np.asarray(logs["phase"]).astype(int)

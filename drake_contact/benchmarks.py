@@ -107,3 +107,268 @@ def print_campaign(result: dict) -> None:
     )
     met = "met" if result["speedup"] >= result["target_speedup"] else "NOT met"
     print(f"  speed-up: {result['speedup']:.2f} (target >= {result['target_speedup']}: {met})")
+
+
+#: s: the simulated time of each timed run of the plant alone (a) and of the closed loop (b).
+STATION_SIM_TIME = 3.0
+#: m: how far the resting tool tip is set into the table top at the start of (a) and (b).
+STATION_REST_DEPTH = 1e-4
+#: The physics that a faster configuration must keep (``tests/test_iiwa_station.py``'s bounds).
+STATION_CHECKS = {"pre_contact_velocity": 0.011, "contact_error": 0.005, "leave_error": 0.005}
+
+
+def _rest_posture(plant, scenario, in_contact: bool = True) -> np.ndarray:
+    """The arm's joint positions with the tool normal to the table, its tip at the contact point
+    moved onto the physical table top and ``STATION_REST_DEPTH`` into it (or, ``in_contact``
+    false, at the scenario's ``initial_position``, clear of the table)."""
+    from drake_contact.stations.iiwa import SolveToolIK, true_surface_point
+
+    n = np.asarray(scenario.surface.normal, float)
+    n = n / np.linalg.norm(n)
+    c = np.asarray(scenario.contact_point, float)
+    p = c + (n @ (true_surface_point(scenario) - c) - STATION_REST_DEPTH) * n
+    if not in_contact:
+        p = np.asarray(scenario.initial_position, float)
+    q0 = SolveToolIK(plant, p, n)
+    if q0 is None:
+        raise ValueError(
+            f"{p.tolist()} is out of the arm's reach with the tool normal to the table"
+        )
+    return q0
+
+
+def _plant_alone(scenario, in_contact: bool = True):
+    """(a): the station's plant and scene graph (``AddIiwaPlant``) alone, the tool resting on the
+    table: the joint servo (the station's ``Kd = 2 M_jj omega_s`` with ``Kp = M_jj omega_s^2``)
+    holds the rest posture, a constant actuation cancels gravity there. No controller systems.
+    ``in_contact`` false: the same, the tool held at ``initial_position`` instead."""
+    from pydrake.multibody.tree import PdControllerGains
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import ConstantVectorSource
+
+    from drake_contact.stations.iiwa import JOINTS, AddIiwaPlant, nominal_mass_matrix_diagonal
+
+    builder = DiagramBuilder()
+    plant, _, arm, tool_body = AddIiwaPlant(builder, scenario)
+    w = scenario.controller.servo_bandwidth
+    for name, m in zip(JOINTS, nominal_mass_matrix_diagonal(), strict=True):
+        plant.GetJointActuatorByName(name, arm).set_controller_gains(
+            PdControllerGains(p=m * w * w, d=2.0 * m * w)
+        )
+    plant.Finalize()
+    plant.set_name("plant")
+    q0 = _rest_posture(plant, scenario, in_contact)
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, q0)
+    tau = -plant.CalcGravityGeneralizedForces(context)
+    u = np.linalg.lstsq(plant.MakeActuationMatrix(), tau, rcond=None)[0]
+    desired = builder.AddNamedSystem(
+        "desired_state", ConstantVectorSource(np.concatenate([q0, np.zeros_like(q0)]))
+    )
+    builder.Connect(desired.get_output_port(), plant.get_desired_state_input_port(arm))
+    actuation = builder.AddNamedSystem("gravity_compensation", ConstantVectorSource(u))
+    builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port())
+    diagram = builder.Build()
+    diagram.set_name(f"plant_alone[{scenario.name}]")
+    return diagram, q0, tool_body
+
+
+def _timed_advance(diagram, set_state, sim_time: float):
+    """Simulates ``diagram`` from ``set_state`` for ``sim_time`` s; returns (wall, cpu, context)."""
+    from pydrake.systems.analysis import Simulator
+
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    set_state(context)
+    simulator.Initialize()
+    wall, cpu = time.perf_counter(), time.process_time()
+    simulator.AdvanceTo(sim_time)
+    return time.perf_counter() - wall, time.process_time() - cpu, context
+
+
+def _tool_contact(diagram, context, tool_body) -> dict:
+    """Where the tool tip ended and the contact force on it at the end of a plant-alone run."""
+    from drake_contact.stations.iiwa import TIP_FRAME
+
+    plant = diagram.GetSubsystemByName("plant")
+    plant_context = plant.GetMyContextFromRoot(context)
+    tip = plant.GetFrameByName(TIP_FRAME, tool_body.model_instance())
+    results = plant.get_contact_results_output_port().Eval(plant_context)
+    force = np.zeros(3)
+    for i in range(results.num_hydroelastic_contacts()):
+        force += np.abs(results.hydroelastic_contact_info(i).F_Ac_W().translational())
+    return {
+        "p_tip": tip.CalcPoseInWorld(plant_context).translation().tolist(),
+        "contact_force_N": float(np.linalg.norm(force)),
+        "hydroelastic_contacts": results.num_hydroelastic_contacts(),
+        "point_contacts": results.num_point_pair_contacts(),
+    }
+
+
+def _timing(samples: list[tuple[float, float]], sim_time: float) -> dict:
+    walls = [w for w, _ in samples]
+    best = int(np.argmin(walls))
+    return {
+        "wall_s": walls[best],
+        "cpu_s": samples[best][1],
+        "walls_s": walls,
+        "spread": max(walls) / min(walls) - 1.0,
+        "sim_time_s": sim_time,
+        "realtime_factor": sim_time / walls[best],
+    }
+
+
+def bench_station(
+    scenario_name: str = "leave",
+    overrides=(),
+    sim_time: float = STATION_SIM_TIME,
+    repeats: int = 3,
+    full_run: bool = True,
+    output_dir: Path | None = None,
+) -> dict:
+    """The iiwa station's cost over its plant's, in one process, best of ``repeats``.
+
+    (a) the plant alone (``_plant_alone``) and (b) the full closed loop (``MakeContactStation``),
+    both from the same state: at rest, the tool tip ``STATION_REST_DEPTH`` into the table at the
+    contact point, for ``sim_time`` s; in (b) the law slides the tool to x^l and lifts it off. With
+    ``full_run`` also the scenario as ``RunScenario`` runs it (its own start and duration), whose
+    metrics, with those of a 3 s M = I run, check that the configuration keeps the physics.
+    Wall times are of ``Simulator.AdvanceTo`` alone (not building nor initializing).
+    """
+    import dataclasses
+
+    from drake_contact.run import RunScenario, collect_logs, without_modulation
+    from drake_contact.scenario import load_scenario, scenario_to_dict
+    from drake_contact.stations.iiwa import MakeContactStation
+
+    scenario = load_scenario(scenario_name, overrides=list(overrides))
+    if scenario.station != "iiwa":
+        raise ValueError(f"--scenario = {scenario_name!r} is invalid: allowed an iiwa scenario")
+    plant_alone, q0, tool_body = _plant_alone(scenario)
+    plant_free, q_free, _ = _plant_alone(scenario, in_contact=False)
+    station = MakeContactStation(scenario)
+
+    def rest(diagram, q=q0):
+        def set_state(context):
+            plant = diagram.GetSubsystemByName("plant")
+            plant_context = plant.GetMyMutableContextFromRoot(context)
+            plant.SetPositions(plant_context, q)
+            plant.SetVelocities(plant_context, np.zeros_like(q))
+            if diagram.HasSubsystemNamed("diff_ik"):
+                diff_ik = diagram.GetSubsystemByName("diff_ik")
+                diff_ik.SetPositions(diff_ik.GetMyMutableContextFromRoot(context), q)
+
+        return set_state
+
+    samples = {"a": [], "a_free": [], "b": [], "run": []}
+    for _ in range(repeats):  # interleaved, so a change of load hits every case alike
+        wall, cpu, context_a = _timed_advance(plant_alone, rest(plant_alone), sim_time)
+        samples["a"].append((wall, cpu))
+        wall, cpu, _ = _timed_advance(plant_free, rest(plant_free, q_free), sim_time)
+        samples["a_free"].append((wall, cpu))
+        wall, cpu, context_b = _timed_advance(station, rest(station), sim_time)
+        samples["b"].append((wall, cpu))
+        if full_run:
+            run = RunScenario(scenario)
+            samples["run"].append((run.metrics["wall_time"], run.metrics["wall_time"]))
+    a = _timing(samples["a"], sim_time)
+    a.update(_tool_contact(plant_alone, context_a, tool_body))
+    a_free = _timing(samples["a_free"], sim_time)
+    b = _timing(samples["b"], sim_time)
+    logs = collect_logs(station, context_b, scenario)
+    b["contact_fraction"] = float(np.mean(logs["f_normal"] > 0.0))
+    b["max_normal_force_N"] = float(np.max(logs["f_normal"]))
+    # The plant's share of (b), estimated from (a) and the free plant in (b)'s contact mix; the
+    # rest is what the controller systems, the loggers and their events cost.
+    f = b["contact_fraction"]
+    plant_share = f * a["wall_s"] + (1.0 - f) * a_free["wall_s"]
+    ticks = round(sim_time / scenario.controller.period)
+    b["plant_estimate_s"] = plant_share
+    b["controller_s"] = b["wall_s"] - plant_share
+    b["controller_per_tick_us"] = 1e6 * (b["wall_s"] - plant_share) / ticks
+    result = {
+        "benchmark": "station",
+        "scenario": scenario.name,
+        "overrides": list(overrides),
+        "plant": scenario_to_dict(scenario)["plant"],
+        "start": "both at rest, tool tip at the contact point "
+        f"{STATION_REST_DEPTH * 1e3:g} mm into the table",
+        "a_plant_alone": a,
+        "a_plant_alone_free": a_free,
+        "b_closed_loop": b,
+        "b_over_a": b["wall_s"] / a["wall_s"],
+        "target_b_over_a": 1.15,
+        "target_realtime_factor": 4.0,
+    }
+    if full_run:
+        r = _timing(samples["run"], scenario.duration)
+        r.pop("cpu_s")
+        m = run.metrics
+        identity = RunScenario(without_modulation(dataclasses.replace(scenario, duration=3.0)))
+        checks = {
+            "modulated_impacts": m["impacts"],
+            "pre_contact_velocity": m["pre_contact_velocity"],
+            "contact_error": m["contact_error"],
+            "leave_error": m["leave_error"],
+            "identity_impacts": identity.metrics["impacts"],
+        }
+        checks["ok"] = bool(
+            m["impacts"] == 1
+            and identity.metrics["impacts"] >= 2
+            and all(m[k] is not None and abs(m[k]) <= bound for k, bound in STATION_CHECKS.items())
+        )
+        r["physics"] = checks
+        result["scenario_run"] = r
+    if output_dir is not None:
+        output_dir.mkdir(parents=True, exist_ok=True)
+        (output_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    return result
+
+
+def print_station(result: dict) -> None:
+    a, b = result["a_plant_alone"], result["b_closed_loop"]
+    extra = f" ({', '.join(result['overrides'])})" if result["overrides"] else ""
+    print(f"station '{result['scenario']}'{extra}: {result['start']}, best of {len(a['walls_s'])}")
+
+    def line(label, t):
+        print(
+            f"  {label}: {t['wall_s']:.3f} s wall for {t['sim_time_s']:g} s "
+            f"(real-time factor {t['realtime_factor']:.2f}, spread {100 * t['spread']:.0f} %)"
+        )
+
+    line("(a) plant alone ", a)
+    print(
+        f"      tool resting: {a['contact_force_N']:.2f} N, tip at "
+        f"{', '.join(f'{x:.4f}' for x in a['p_tip'])} m"
+    )
+    line("    out of contact", result["a_plant_alone_free"])
+    line("(b) closed loop ", b)
+    print(
+        f"      in contact {100 * b['contact_fraction']:.0f} % of the ticks; plant ~"
+        f"{b['plant_estimate_s']:.3f} s, controller and logging ~{b['controller_s']:.3f} s "
+        f"({b['controller_per_tick_us']:.0f} us a tick)"
+    )
+    ratio = result["b_over_a"]
+    met = "met" if ratio <= result["target_b_over_a"] else "NOT met"
+    print(f"  b/a = {ratio:.2f} (target <= {result['target_b_over_a']}: {met})")
+    rtf = b["realtime_factor"]
+    met = "met" if rtf >= result["target_realtime_factor"] else "NOT met"
+    print(
+        f"  real-time factor of (b): {rtf:.2f} (target >= {result['target_realtime_factor']}: {met})"
+    )
+    if "scenario_run" in result:
+        r = result["scenario_run"]
+        line("scenario run    ", r)
+        p = r["physics"]
+
+        def value(key, scale, unit):
+            return (
+                "n/a" if p[key] is None else f"{p[key] * scale:.{4 if scale == 1 else 2}f} {unit}"
+            )
+
+        print(
+            f"      physics {'kept' if p['ok'] else 'CHANGED'}: law {p['modulated_impacts']} "
+            f"impact(s), pre-contact {value('pre_contact_velocity', 1, 'm/s')}, contact error "
+            f"{value('contact_error', 1e3, 'mm')}, leave error {value('leave_error', 1e3, 'mm')}; "
+            f"M = I {p['identity_impacts']} impacts"
+        )

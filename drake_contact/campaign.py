@@ -48,8 +48,9 @@ class TrialSpec:
         return (self.index, self.case)
 
 
-def draw_trial(scenario: Scenario, seed: int, index: int) -> tuple[list[float], float]:
-    """The initial position and surface offset of trial ``index``: a function of (seed, index)."""
+def draw_trial(scenario: Scenario, seed: int, index: int) -> tuple[list[float], float, tuple]:
+    """Trial ``index``'s draws, a function of (seed, index) alone: its initial position, surface
+    offset, and overrides for a push or a surface motion whose direction is random."""
     rng = np.random.default_rng([seed, index])
     center = np.asarray(scenario.initial_position, float)
     spread = np.zeros_like(center)
@@ -59,7 +60,22 @@ def draw_trial(scenario: Scenario, seed: int, index: int) -> tuple[list[float], 
     offset = scenario.surface_offset
     if scenario.surface_offset_range is not None:
         offset = float(rng.uniform(*scenario.surface_offset_range))
-    return [float(x) for x in position], float(offset)
+    overrides = []
+    d = center.shape[0]
+    push, motion = scenario.push, scenario.surface_motion
+    if push is not None and push.random_direction:
+        overrides.append(f"push.force={_random_like(rng, push.force, d)}")
+    if motion is not None and motion.random_direction:
+        overrides.append(f"surface_motion.translation={_random_like(rng, motion.translation, d)}")
+    return [float(x) for x in position], float(offset), tuple(overrides)
+
+
+def _random_like(rng, vector, d: int) -> list[float]:
+    """A vector of the same magnitude in a uniformly random direction (in the plane when d = 2)."""
+    direction = np.zeros(3)
+    direction[:d] = rng.normal(size=d)
+    direction /= np.linalg.norm(direction)
+    return [float(x) for x in np.linalg.norm(vector) * direction]
 
 
 def trial_specs(
@@ -69,9 +85,9 @@ def trial_specs(
     cases = ["modulated"] + ([baseline] if baseline else [])
     specs = []
     for index in range(trials):
-        position, offset = draw_trial(scenario, seed, index)
+        position, offset, overrides = draw_trial(scenario, seed, index)
         for case in cases:
-            specs.append(TrialSpec(index, case, [seed, index], position, offset, text))
+            specs.append(TrialSpec(index, case, [seed, index], position, offset, text, overrides))
     return specs
 
 

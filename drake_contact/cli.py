@@ -23,6 +23,11 @@ def _bench(args) -> int:
     elif args.what == "campaign":
         result = benchmarks.bench_campaign(args.scenario or "leave", args.trials, output_dir=out)
         benchmarks.print_campaign(result)
+    elif args.what == "station":
+        result = benchmarks.bench_station(
+            args.scenario or "leave", args.set or [], repeats=args.repeats, output_dir=out
+        )
+        benchmarks.print_station(result)
     return 0
 
 
@@ -268,8 +273,15 @@ def build_parser() -> argparse.ArgumentParser:
     cor.set_defaults(handler=_restitution)
 
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, not in tests)")
-    bench.add_argument("what", choices=["law", "campaign"])
-    bench.add_argument("--scenario", default=None, help="scenario for 'campaign' (default leave)")
+    bench.add_argument("what", choices=["law", "campaign", "station"])
+    bench.add_argument(
+        "--scenario", default=None, help="scenario for 'campaign' and 'station' (default leave)"
+    )
+    bench.add_argument(
+        "--set", action="append", metavar="KEY=VALUE",
+        help="'station': override a field, e.g. plant.surface_geometry=halfspace",
+    )  # fmt: skip
+    bench.add_argument("--repeats", type=int, default=3, help="'station': best of (default 3)")
     bench.add_argument("--trials", type=int, default=8, help="trials for 'campaign' (default 8)")
     bench.add_argument("--dim", type=int, default=3, help="state dimension for 'law' (default 3)")
     bench.add_argument("--output-dir", default=None, help="write bench.json here")

@@ -60,6 +60,7 @@ it away). With ``departure="bump"`` the paper's Eq 10 alone is used: ``Gamma`` g
 
 from __future__ import annotations
 
+import dataclasses
 import enum
 from dataclasses import dataclass, field
 
@@ -129,6 +130,10 @@ class PlaneSurface:
         """The foot of the normal through ``x`` on the plane."""
         x = np.asarray(x, dtype=float)
         return x - np.multiply.outer(self.distance(x), self.q1)
+
+    def moved(self, R, t) -> PlaneSurface:
+        """This plane moved rigidly by ``x -> R x + t``."""
+        return PlaneSurface(np.asarray(R) @ self.normal, np.asarray(R) @ self.point + t)
 
     def local_frame(self, X) -> tuple[np.ndarray, np.ndarray]:
         """``(xn, Q)`` at N points (N, d): distances (N,) and the basis, (N, d, d) (a view)."""
@@ -200,6 +205,12 @@ class CurvedSurface:
     def project(self, x) -> np.ndarray:
         x = np.asarray(x, dtype=float)
         return x - self.distance(x)[..., None] * self.normal_at(x)
+
+    def moved(self, R, t) -> CurvedSurface:
+        """This surface moved rigidly by ``x -> R x + t``."""
+        R = np.asarray(R, dtype=float)
+        axis = None if self.axis is None else R @ self.axis
+        return CurvedSurface(R @ self.point + t, self.radius, axis)
 
     def local_frame(self, X) -> tuple[np.ndarray, np.ndarray]:
         X = np.asarray(X, dtype=float)
@@ -395,6 +406,27 @@ class ContactTransitionLaw:
     def with_surface(self, surface) -> ContactTransitionLaw:
         """The same parameters and task points on another plane (a moving or re-oriented surface)."""
         return ContactTransitionLaw(surface, self.params, self.task)
+
+    def moved(self, R, t) -> ContactTransitionLaw:
+        """The law of a surface moved rigidly by ``x -> R x + t``, its task points moving with it.
+
+        For a surface carried by a moving body: ``R, t`` is the body's motion since the law's
+        surface and points were given (``X_WS(now) X_WS(0)^-1``).
+        """
+        R = np.asarray(R, dtype=float)
+        t = np.asarray(t, dtype=float)
+
+        def point(x):
+            return None if x is None else R @ x + t
+
+        surface = self.surface.moved(R, t)
+        task = Task(
+            *(point(getattr(self.task, k)) for k in ("contact_point", "leave_point", "stop_point"))
+        )
+        params = self.params
+        if params.Sigma is not None:
+            params = dataclasses.replace(params, Sigma=R @ params.Sigma @ R.T)
+        return ContactTransitionLaw(surface, params, task)
 
     # -- Gamma and the phase machine -------------------------------------------------------------
 

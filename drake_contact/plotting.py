@@ -139,6 +139,24 @@ def plot_normal_force(ax, logs, title=None):
     ax.set_title(title or "contact force")
 
 
+def surface_moves(logs) -> bool:
+    pose = logs.get("surface_pose")
+    return pose is not None and np.ptp(pose, axis=0).max() > 1e-12
+
+
+def plot_surface_motion(ax, logs, title=None):
+    """The tool's and the surface point's world positions over time (a moving surface)."""
+    t, p, pose = logs["t"], np.asarray(logs["p_WT"]), np.asarray(logs["surface_pose"])
+    for i, axis in enumerate("xyz"[: p.shape[1]]):
+        (line,) = ax.plot(t, p[:, i], lw=1.2, label=f"tool {axis}")
+        ax.plot(t, pose[:, i], ls="--", lw=1.0, color=line.get_color(), label=f"surface {axis}")
+    _mark_departure(ax, logs)
+    ax.set_xlabel("t [s]")
+    ax.set_ylabel("world position [m]")
+    ax.legend(loc="best", fontsize=7, ncol=2)
+    ax.set_title(title or "tool and surface")
+
+
 def save_run_plots(result, output_dir: Path) -> list[Path]:
     """``trajectory.png`` and ``normal.png`` (velocity, velocity vs height, force) of one run."""
     scenario, logs = result.scenario, result.logs
@@ -152,6 +170,11 @@ def save_run_plots(result, output_dir: Path) -> list[Path]:
     plot_normal_velocity_vs_height(axes[1], logs, scenario)
     plot_normal_force(axes[2], logs)
     paths.append(_save(fig, output_dir / "normal.png"))
+    if surface_moves(logs):
+        fig, axes = plt.subplots(2, 1, figsize=(7, 7))
+        plot_surface_motion(axes[0], logs, title=label)
+        plot_normal_velocity(axes[1], logs, scenario, "normal velocity relative to the surface")
+        paths.append(_save(fig, output_dir / "surface_motion.png"))
     return paths
 
 

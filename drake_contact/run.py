@@ -68,6 +68,8 @@ def collect_logs(diagram, context, scenario: Scenario) -> dict:
 
     logs = {}
     for name in LOGGED:
+        if not diagram.HasSubsystemNamed(f"logger.{name}"):
+            continue
         log = diagram.GetSubsystemByName(f"logger.{name}").FindLog(context)
         logs.setdefault("t", log.sample_times().copy())
         logs[name] = log.data().T.copy()
@@ -78,16 +80,47 @@ def collect_logs(diagram, context, scenario: Scenario) -> dict:
 
 
 def add_surface_kinematics(logs: dict, surface) -> None:
-    """``xn``, ``vn``, ``n_W`` and ``f_normal``: the tool's distance, normal velocity, the local
-    normal and the contact force along it, at every tick, from the surface the law believes in."""
+    """``xn``, ``vn``, ``n_W``, ``f_normal`` and ``p_task``: the tool's distance to the (believed)
+    surface, its normal velocity relative to the surface, the local normal, the contact force along
+    it, and the tool's position in the task's frame, at every tick.
+
+    A moving surface (logged ``surface_pose`` not constant) is followed tick by tick: the law's
+    surface moves with ``X_WS(t) X_WS(0)^-1`` and the tool's position is mapped back by its inverse,
+    so contact and leave points are measured in the moving surface's frame.
+    """
     p, v = logs["p_WT"], logs["v_WT"]
-    xn, Q = surface.local_frame(p)
-    n = Q[:, :, 0]
+    d = p.shape[1]
+    pose = logs.get("surface_pose")
+    moving = pose is not None and np.ptp(pose, axis=0).max() > 1e-12
+    if not moving:
+        xn, Q = surface.local_frame(p)
+        n = Q[:, :, 0]
+        v_rel = v
+        p_task = p
+    else:
+        t0, R0 = pose[0, :3], pose[0, 3:].reshape(3, 3)
+        xn = np.empty(len(p))
+        n = np.empty_like(p)
+        v_rel = np.empty_like(v)
+        p_task = np.empty_like(p)
+        for k in range(len(p)):
+            tk, Rk = pose[k, :3], pose[k, 3:].reshape(3, 3)
+            R = Rk @ R0.T  # the motion since t = 0: x -> R x + (tk - R t0)
+            shift = tk - R @ t0
+            here = surface.moved(R[:d, :d], shift[:d])
+            xn_k, Q = here.local_frame(p[k : k + 1])
+            xn[k], n[k] = xn_k[0], Q[0, :, 0]
+            w, vs = logs["surface_velocity"][k, :3], logs["surface_velocity"][k, 3:]
+            r = np.zeros(3)
+            r[:d] = p[k] - tk[:d]
+            v_rel[k] = v[k] - (vs + np.cross(w, r))[:d]
+            p_task[k] = R[:d, :d].T @ (p[k] - shift[:d])
     logs["xn"] = xn
     logs["n_W"] = np.ascontiguousarray(n)
-    logs["vn"] = np.einsum("ni,ni->n", v, n)
+    logs["vn"] = np.einsum("ni,ni->n", v_rel, n)
+    logs["p_task"] = p_task
     n3 = np.zeros((n.shape[0], 3))
-    n3[:, : n.shape[1]] = n
+    n3[:, :d] = n
     logs["f_normal"] = np.einsum("ni,ni->n", logs["F_T_W"], n3)
 
 

@@ -97,6 +97,17 @@ class PlantConfig:
     discrete_contact_approximation: str = "lagged"  # "sap", "lagged" or "similar"
     gravity: list[float] = field(default_factory=lambda: [0.0, -9.81, 0.0])  # m/s^2, world frame
     contact: ContactConfig = field(default_factory=ContactConfig)
+    #: The surface's collision geometry: "box" (the model file's table top / plate) or "halfspace"
+    #: (a rigid ``HalfSpace`` through its top face that touches the tool only; planes only). The
+    #: same contact on the top face (leave: logs equal to 1e-12), the tip-in-contact plant step
+    #: about twice as fast (``drake-contact bench station``).
+    surface_geometry: str = "box"
+    #: ``MultibodyPlantConfig.use_sampled_output_ports``. True (Drake's default): the plant's
+    #: update is an unrestricted update, which the simulator runs before the controllers' discrete
+    #: updates, so at a tick t_k they read the state x(t_k + time_step) while the loggers record
+    #: x(t_k). False: one simultaneous discrete update, the controllers read x(t_k) (a different
+    #: closed loop; contact results are then those of the step from the current state).
+    use_sampled_output_ports: bool = True
 
 
 @dataclass
@@ -104,6 +115,42 @@ class ControllerConfig:
     period: float = 0.005  # s, the DS and servo rate (200 Hz as on the paper's robot)
     #: rad/s: the velocity servo's bandwidth; joint damping Kd = 2 M_jj servo_bandwidth (Kp = 0).
     servo_bandwidth: float = 100.0
+
+
+@dataclass
+class SurfaceMotionConfig:
+    """The surface carried by a moving body (Section IV-2: the fender moved by hand): its offset is
+    ``translation * s(t)`` and its rotation ``tilt_deg * s(t)`` about ``tilt_axis`` through the
+    surface point, with ``s = (1 - cos(2 pi frequency (t - start))) / 2`` (0 before ``start``)."""
+
+    translation: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, peak, world
+    tilt_deg: float = 0.0  # deg, peak
+    tilt_axis: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])  # world (3-D; 2-D: z)
+    frequency: float = 0.1  # Hz: the peak comes at t = start + 1 / (2 frequency)
+    start: float = 0.0  # s
+    #: campaigns: draw the translation's direction uniformly (same magnitude)
+    random_direction: bool = False
+
+
+@dataclass
+class SensingConfig:
+    """How the controller sees a moving surface: the true pose, or a tracker's (delayed, noisy)."""
+
+    delay: float = 0.0  # s, rounded to whole controller periods
+    position_noise: float = 0.0  # m, per axis, per sample
+    angle_noise_deg: float = 0.0  # deg, per sample
+    use_velocity: bool = True  # the law acts on the velocity relative to the surface
+
+
+@dataclass
+class PushConfig:
+    """A push on the end effector: ``force`` (N, world) on the tool during [start, start + duration)."""
+
+    force: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    start: float = 0.0  # s
+    duration: float = 0.0  # s
+    #: campaigns: draw the force's direction uniformly (same magnitude)
+    random_direction: bool = False
 
 
 @dataclass
@@ -128,8 +175,11 @@ class Scenario:
     contact_point: list[float] | None = None
     leave_point: list[float] | None = None
     stop_point: list[float] | None = None
+    surface_motion: SurfaceMotionConfig | None = None
+    sensing: SensingConfig = field(default_factory=SensingConfig)
+    push: PushConfig | None = None
     #: deg: rotates the whole task (surface, task points, start, nominal DS) about the surface
-    #: point: about z for the planar station, about the world y axis for the iiwa. Gravity stays.
+    #: point: about z for the planar station, about the world x axis for the iiwa. Gravity stays.
     #: Applied at load; the resolved scenario holds the rotated values and tilt_deg = 0.
     tilt_deg: float = 0.0
     duration: float = 8.0  # s, simulated
@@ -217,7 +267,7 @@ def load_scenario(
     overrides: list[str] = (),
 ) -> Scenario:
     """A named scenario, then a YAML file's fields over it, then ``KEY=VALUE`` overrides; validated."""
-    data = yaml_load(data=_named_yaml(name)) if name else {}
+    data = _resolve_base(yaml_load(data=_named_yaml(name))) if name else {}
     if scenario_file is not None:
         path = Path(scenario_file)
         if not path.is_file():
@@ -246,7 +296,9 @@ def tilt_rotation(d: int, angle_deg: float) -> np.ndarray:
     c, s = np.cos(a), np.sin(a)
     if d == 2:
         return np.array([[c, -s], [s, c]])
-    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+    # About the world x axis: +angle turns +z toward -y. The iiwa tasks slide along +y, so the
+    # slide runs up (+) or down (-) the slope; a tilt about y puts the start or x^c out of reach.
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
 
 
 def apply_tilt(scenario: Scenario) -> Scenario:
@@ -312,6 +364,17 @@ def derive_parameters(scenario: Scenario) -> Scenario:
         )
     v, omega = proposition4(m.rho, m.entry_velocity, m.delta, m.eta_bar)
     return dataclasses.replace(scenario, modulation=dataclasses.replace(m, v=v, omega=omega))
+
+
+def _resolve_base(data: dict) -> dict:
+    """A scenario file may start from another: ``base: leave`` loads it, then this file's fields
+    are merged over it (nested blocks field by field)."""
+    base = data.pop("base", None)
+    if base is None:
+        return data
+    merged = _resolve_base(yaml_load(data=_named_yaml(base)))
+    _merge(merged, data)
+    return merged
 
 
 def _type_name(field_type) -> str:
@@ -409,6 +472,25 @@ def validate_scenario(scenario: Scenario) -> None:
         if np.any(spread < 0):
             _v.fail("initial_position_range", spread, "half-widths >= 0")
     _v.finite_scalar("surface_offset", scenario.surface_offset)
+    motion = scenario.surface_motion
+    if motion is not None:
+        _v.vector("surface_motion.translation", motion.translation, 3)
+        _v.finite_scalar("surface_motion.tilt_deg", motion.tilt_deg)
+        axis = _v.vector("surface_motion.tilt_axis", motion.tilt_axis, 3)
+        if not np.linalg.norm(axis) > 0:
+            _v.fail("surface_motion.tilt_axis", motion.tilt_axis, "a non-zero vector")
+        _v.positive("surface_motion.frequency", motion.frequency)
+        _v.nonnegative("surface_motion.start", motion.start)
+        if scenario.surface.shape != "plane":
+            _v.fail("surface_motion", "set", "none for a curved surface (planes only)")
+    sensing = scenario.sensing
+    _v.nonnegative("sensing.delay", sensing.delay)
+    _v.nonnegative("sensing.position_noise", sensing.position_noise)
+    _v.nonnegative("sensing.angle_noise_deg", sensing.angle_noise_deg)
+    if scenario.push is not None:
+        _v.vector("push.force", scenario.push.force, 3)
+        _v.nonnegative("push.start", scenario.push.start)
+        _v.nonnegative("push.duration", scenario.push.duration)
     if scenario.surface_offset_range is not None:
         lo, hi = _v.vector("surface_offset_range", scenario.surface_offset_range, 2)
         if not lo <= hi:
@@ -424,6 +506,8 @@ def validate_scenario(scenario: Scenario) -> None:
         _v.fail("seed", scenario.seed, ">= 0")
     validate_plant(scenario.plant)
     p = scenario.plant
+    if p.surface_geometry == "halfspace" and scenario.surface.shape != "plane":
+        _v.fail("plant.surface_geometry", p.surface_geometry, "'box' for a curved surface")
     k = scenario.controller
     period = _v.positive("controller.period", k.period)
     ratio = period / p.time_step
@@ -451,3 +535,6 @@ def validate_plant(p: PlantConfig) -> None:
     _v.nonnegative("plant.contact.friction", c.friction)
     _v.nonnegative("plant.contact.margin", c.margin)
     _v.positive("plant.contact.resolution_hint", c.resolution_hint)
+    _v.choice("plant.surface_geometry", p.surface_geometry, ("box", "halfspace"))
+    if not isinstance(p.use_sampled_output_ports, bool):
+        _v.fail("plant.use_sampled_output_ports", p.use_sampled_output_ports, "true or false")

@@ -72,10 +72,10 @@ def map_specs(scenario, grid: MapGrid, baseline: str, trials_per_cell: int, seed
         overrides = cell_overrides(scenario, d, delta, c)
         for k in range(trials_per_cell):
             index = cell * trials_per_cell + k
-            position, offset = draw_trial(scenario, seed, index)
+            position, offset, drawn = draw_trial(scenario, seed, index)
             for case in ("modulated", baseline):
                 specs.append(
-                    TrialSpec(index, case, [seed, index], position, offset, text, overrides)
+                    TrialSpec(index, case, [seed, index], position, offset, text, overrides + drawn)
                 )
     return specs
 

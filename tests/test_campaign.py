@@ -12,7 +12,7 @@ import pytest
 
 from drake_contact.assessment import summarize
 from drake_contact.campaign import RunCampaign, draw_trial, read_records
-from drake_contact.scenario import load_scenario
+from drake_contact.scenario import load_scenario, parse_override
 
 # A short planar span still holds the whole approach and the touch (at ~3.9 s).
 SETS = ["duration=4.3", "initial_position_range=[0.05, 0.04]"]
@@ -40,6 +40,19 @@ def test_draws_depend_only_on_seed_and_index(scenario):
     assert a != draw_trial(scenario, 5, 3) and a != draw_trial(scenario, 6, 2)
     center, spread = np.array(scenario.initial_position), np.array([0.05, 0.04])
     assert np.all(np.abs(np.array(a[0]) - center) <= spread)
+    assert a[2] == ()  # no random push or surface motion in this scenario
+
+
+def test_random_push_directions_keep_the_magnitude():
+    s = load_scenario(
+        "planar",
+        overrides=[
+            "push={force: [0.0, -3.0, 0.0], start: 0.5, duration: 0.1, random_direction: true}"
+        ],
+    )
+    forces = [np.array(parse_override(draw_trial(s, 1, i)[2][0])[1]) for i in range(20)]
+    assert all(np.linalg.norm(f) == pytest.approx(3.0) and f[2] == 0.0 for f in forces)
+    assert np.std([f[0] for f in forces]) > 0.5  # directions differ
 
 
 def test_one_and_two_workers_give_identical_trials(scenario, one_worker, tmp_path):

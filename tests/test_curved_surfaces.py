@@ -124,3 +124,22 @@ def test_distance_to_a_sphere_follows_eq18_in_the_local_frame():
     t = np.array(ts)
     eq18 = np.exp(-w * t) * (xn0 + (xn0 * w + vn0) * t)
     np.testing.assert_allclose(xs, eq18, atol=1e-8)
+
+
+@pytest.mark.parametrize("name", ["sphere", "cylinder"])
+def test_a_moved_law_is_the_law_in_the_moved_frame(name):
+    """Moving the surface and its task rigidly moves the law with them (a moving surface)."""
+    from drake_contact.modulation import PlaneSurface
+
+    rng = np.random.default_rng(8)
+    R, _ = np.linalg.qr(rng.normal(size=(3, 3)))
+    R *= np.sign(np.linalg.det(R))
+    t = rng.normal(size=3)
+    for surface in (SURFACES[name], PlaneSurface(rng.normal(size=3), rng.normal(size=3))):
+        xc = surface.project(rng.normal(size=3) + 1.0)
+        law = ContactTransitionLaw(surface, ModulationParams(rho=0.3), Task(xc))
+        X, V, F, _ = random_states(rng, SURFACES[name], 50)
+        here = law.evaluate(X, V, F, Phase.TRANSITION)
+        there = law.moved(R, t).evaluate(X @ R.T + t, V @ R.T, F @ R.T, Phase.TRANSITION)
+        np.testing.assert_allclose(there.acceleration, here.acceleration @ R.T, atol=1e-9)
+        np.testing.assert_allclose(there.xn, here.xn, atol=1e-12)

@@ -12,6 +12,10 @@ LOGGED = {
     "gamma": "ds.gamma",
     "F_T_W": "tool.F_T_W",
     "state": "plant.state",
+    # The body carrying the surface: [p_WS, R_WS row by row] and [w, v]. Logged where a station
+    # exports it, so the analysis can follow a moving surface.
+    "surface_pose": "surface.X_WS",
+    "surface_velocity": "surface.V_WS",
 }
 
 
@@ -21,6 +25,8 @@ def ExportAndLog(builder, ports: dict, period: float) -> None:
     for name, port in ports.items():
         builder.ExportOutput(port, name)
     for name, port_name in LOGGED.items():
+        if port_name not in ports:
+            continue
         logger = LogVectorOutput(ports[port_name], builder, publish_period=period)
         logger.set_name(f"logger.{name}")
 

@@ -1,13 +1,19 @@
 """The plant and the tool-surface contact model, configured from a scenario's ``plant`` block."""
 
+import numpy as np
 from pydrake.geometry import (
     AddCompliantHydroelasticProperties,
     AddContactMaterial,
     AddRigidHydroelasticProperties,
+    CollisionFilterDeclaration,
+    GeometrySet,
+    HalfSpace,
     ProximityProperties,
+    Role,
     RoleAssign,
 )
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
+from pydrake.multibody.tree import BodyIndex
 
 from drake_contact.scenario import CONTACT_PRESETS, ContactConfig, PlantConfig
 
@@ -27,6 +33,7 @@ def AddStationPlant(builder, plant_config: PlantConfig):
         time_step=plant_config.time_step,
         discrete_contact_approximation=plant_config.discrete_contact_approximation,
         contact_model="hydroelastic_with_fallback",
+        use_sampled_output_ports=plant_config.use_sampled_output_ports,
     )
     plant, scene_graph = AddMultibodyPlant(config, builder)
     plant.mutable_gravity_field().set_gravity_vector(plant_config.gravity)
@@ -38,13 +45,26 @@ def _replace(plant, scene_graph, body, properties):
         scene_graph.AssignRole(plant.get_source_id(), geometry_id, properties, RoleAssign.kReplace)
 
 
-def ApplyContactProperties(plant, scene_graph, tool_body, surface_body, contact: ContactConfig):
+def ApplyContactProperties(
+    plant,
+    scene_graph,
+    tool_body,
+    surface_body,
+    contact: ContactConfig,
+    surface_geometry: str = "box",
+    surface_normal_B=(0.0, 0.0, 1.0),
+):
     """Replaces the model files' proximity properties with the scenario's, on both bodies.
 
     The tool tip is compliant (modulus E, resolution hint), the surface rigid. Dissipation and
     friction are set on both, so the combined values are the scenario's: for a compliant-rigid
     hydroelastic pair Drake takes the compliant body's Hunt-Crossley d, sums the relaxation times
     (the surface's is 0) and combines equal friction coefficients to themselves.
+
+    ``surface_geometry="halfspace"`` (``plant.surface_geometry``, before ``Finalize``): the surface
+    body's model geometry loses its proximity role and a rigid ``HalfSpace`` with the same
+    properties takes its place, bounded by the plane through the body origin normal to
+    ``surface_normal_B`` (the body frame's outward normal of the top face).
     """
     c = contact_properties(contact)
     friction = CoulombFriction(c.friction, c.friction)
@@ -63,4 +83,29 @@ def ApplyContactProperties(plant, scene_graph, tool_body, surface_body, contact:
     surface.AddProperty("material", "relaxation_time", 0.0)
     surface.AddProperty("hydroelastic", "margin", c.margin)
     _replace(plant, scene_graph, surface_body, surface)
+    if surface_geometry == "halfspace":
+        for geometry_id in plant.GetCollisionGeometriesForBody(surface_body):
+            scene_graph.RemoveRole(plant.get_source_id(), geometry_id, Role.kProximity)
+        X_BG = HalfSpace.MakePose(np.asarray(surface_normal_B, float), np.zeros(3))
+        half_space = plant.RegisterCollisionGeometry(
+            surface_body, X_BG, HalfSpace(), "surface_halfspace", surface
+        )
+        # Unbounded, it would also hold the parts of the robot that sit below the table top (the
+        # iiwa's base): it touches the tool alone.
+        others = [
+            geometry_id
+            for i in range(plant.num_bodies())
+            if plant.get_body(BodyIndex(i)) not in (tool_body, surface_body)
+            for geometry_id in plant.GetCollisionGeometriesForBody(plant.get_body(BodyIndex(i)))
+        ]
+        if others:
+            scene_graph.collision_filter_manager().Apply(
+                CollisionFilterDeclaration().ExcludeBetween(
+                    GeometrySet([half_space]), GeometrySet(others)
+                )
+            )
+    elif surface_geometry != "box":
+        raise ValueError(
+            f"plant.surface_geometry = {surface_geometry!r} is invalid: allowed 'box', 'halfspace'"
+        )
     return c

@@ -1,10 +1,11 @@
-"""The iiwa 14 station: the contact tool on a KUKA LBR iiwa 14 above a table top (Section IV)."""
+"""The iiwa 14 station: the contact tool on a KUKA LBR iiwa 14 above a table top (Section IV), or
+above a rigid sphere or cylinder (``surface.shape``), the tool held along the local normal."""
 
 from __future__ import annotations
 
 import numpy as np
-from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.common.value import AbstractValue
+from pydrake.geometry import Cylinder, ProximityProperties, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.inverse_kinematics import (
     DifferentialInverseKinematicsIntegrator,
@@ -12,7 +13,7 @@ from pydrake.multibody.inverse_kinematics import (
     InverseKinematics,
 )
 from pydrake.multibody.plant import MultibodyPlant
-from pydrake.multibody.tree import JacobianWrtVariable, PdControllerGains
+from pydrake.multibody.tree import JacobianWrtVariable, PdControllerGains, SpatialInertia
 from pydrake.solvers import Solve
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
@@ -20,12 +21,23 @@ from pydrake.systems.primitives import ConstantValueSource
 
 from drake_contact import validation as _v
 from drake_contact.resources import MakeParser, model_url
-from drake_contact.scenario import Scenario, make_law, make_nominal, validate_scenario
+from drake_contact.scenario import (
+    Scenario,
+    make_law,
+    make_nominal,
+    make_surface,
+    validate_scenario,
+)
 from drake_contact.stations.common import AddMeshcat, ExportAndLog
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
-from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce
+from drake_contact.stations.moving_surface import (
+    AddDrivenSurface,
+    ConnectPush,
+    ConnectSurfaceDrive,
+)
+from drake_contact.systems import BodyState, FrameState, ModulatedDS, ToolContactForce
 from drake_contact.systems.joint_servo_command import JointServoCommand
-from drake_contact.systems.tool_pose_command import ToolPoseCommand
+from drake_contact.systems.tool_pose_command import ToolPoseCommand, turned_to_normal
 
 ARM = "iiwa14"
 TOOL = "contact_tool"
@@ -48,10 +60,20 @@ TIP_FRAME = "tool_tip"
 IK_POSITION_TOLERANCE = 1e-6
 IK_ANGLE_TOLERANCE = 1e-3
 
+#: m: the length of a cylindrical surface, centred at ``surface.point`` along its axis (the scenario
+#: gives its axis and radius only). Long enough for a task across the axis, short enough to stay
+#: clear of the arm's base when the cylinder lies in front of it.
+CYLINDER_LENGTH = 0.6
+#: kg: the mass given to a curved surface body (welded: it only fills the mass properties).
+CURVED_SURFACE_MASS = 10.0
+
 
 def true_surface_point(scenario: Scenario) -> np.ndarray:
     """Where the physical table top is: the believed plane's point moved by ``surface_offset``
-    along its normal (the law keeps the believed plane)."""
+    along its normal (the law keeps the believed plane). A curved surface keeps its centre (its
+    radius grows by ``surface_offset`` instead, see ``AddCurvedSurfaceBody``)."""
+    if scenario.surface.shape != "plane":
+        return np.asarray(scenario.surface.point, float)
     n = np.asarray(scenario.surface.normal, float)
     return np.asarray(scenario.surface.point, float) + scenario.surface_offset * n / np.linalg.norm(
         n
@@ -72,14 +94,62 @@ def _add_models(plant, scenario: Scenario):
         plant.GetFrameByName("iiwa_flange", arm), plant.GetFrameByName("tool_mount", tool)
     )
     surface = None
-    if scenario is not None:
+    if scenario is not None and scenario.surface.shape == "plane":
         (surface,) = parser.AddModels(url=model_url("surface.sdf"))
-        plant.WeldFrames(
-            plant.world_frame(),
-            plant.GetBodyByName(SURFACE, surface).body_frame(),
-            X_WSurface(scenario.surface.normal, true_surface_point(scenario)),
-        )
+        surface_body = plant.GetBodyByName(SURFACE, surface)
+        X_WS0 = X_WSurface(scenario.surface.normal, true_surface_point(scenario))
+        if scenario.surface_motion is None:
+            plant.WeldFrames(plant.world_frame(), surface_body.body_frame(), X_WS0)
+        else:
+            AddDrivenSurface(plant, surface_body, X_WS0, scenario.surface_motion, dim=3)
+    elif scenario is not None:
+        surface = AddCurvedSurfaceBody(plant, scenario).model_instance()
     return arm, tool, surface
+
+
+def AddCurvedSurfaceBody(plant, scenario: Scenario):
+    """A welded rigid sphere, or cylinder (``CYLINDER_LENGTH`` long, centred at ``surface.point``
+    along ``surface.axis``), named ``surface``, of radius ``surface.radius + surface_offset``.
+
+    Its collision geometry gets empty proximity properties here: ``ApplyContactProperties`` makes
+    it rigid hydroelastic with the scenario's resolution hint (which sizes its surface mesh), like
+    the table top.
+    """
+    c = scenario.surface
+    radius = c.radius + scenario.surface_offset
+    instance = plant.AddModelInstance("curved_surface")
+    if c.shape == "sphere":
+        shape = Sphere(radius)
+        inertia = SpatialInertia.SolidSphereWithMass(CURVED_SURFACE_MASS, radius)
+        X_WS = RigidTransform(np.asarray(c.point, float))
+    else:
+        shape = Cylinder(radius, CYLINDER_LENGTH)
+        inertia = SpatialInertia.SolidCylinderWithMass(
+            CURVED_SURFACE_MASS, radius, CYLINDER_LENGTH, [0.0, 0.0, 1.0]
+        )
+        # The cylinder's own axis is its +z.
+        X_WS = RigidTransform(
+            RotationMatrix.MakeFromOneVector(np.asarray(c.axis, float), 2),
+            np.asarray(c.point, float),
+        )
+    body = plant.AddRigidBody(SURFACE, instance, inertia)
+    plant.WeldFrames(plant.world_frame(), body.body_frame(), X_WS)
+    plant.RegisterCollisionGeometry(
+        body, RigidTransform(), shape, "surface_collision", ProximityProperties()
+    )
+    plant.RegisterVisualGeometry(
+        body, RigidTransform(), shape, "surface_visual", [0.76, 0.65, 0.5, 1.0]
+    )
+    return body
+
+
+def start_normal(scenario: Scenario) -> np.ndarray:
+    """The surface's outward normal at ``initial_position``: the plane's normal, or the local
+    normal of a curved surface there (the one the tool starts along)."""
+    if scenario.surface.shape == "plane":
+        n = np.asarray(scenario.surface.normal, float)
+        return n / np.linalg.norm(n)
+    return make_surface(scenario.surface).normal_at(np.asarray(scenario.initial_position, float))
 
 
 def AddIiwaPlant(builder, scenario: Scenario):
@@ -101,6 +171,15 @@ def AddIiwaPlant(builder, scenario: Scenario):
     return plant, scene_graph, arm, tool_body
 
 
+def MakeControlPlant(scenario: Scenario) -> MultibodyPlant:
+    """The arm and its tool alone (no surface), finalized: what DiffIK and the feed-forward use."""
+    plant = MultibodyPlant(0.0)
+    _add_models(plant, None)
+    plant.mutable_gravity_field().set_gravity_vector(scenario.plant.gravity)
+    plant.Finalize()
+    return plant
+
+
 def nominal_mass_matrix_diagonal() -> np.ndarray:
     """``M_jj`` (kg m^2) of the arm with its tool at ``NOMINAL_POSTURE``, reflected rotor inertia
     included: the servo's damping is ``2 M_jj omega_s`` per joint."""
@@ -112,26 +191,22 @@ def nominal_mass_matrix_diagonal() -> np.ndarray:
     return np.diag(plant.CalcMassMatrix(context)).copy()
 
 
+def nominal_tool_orientation(plant, tip_frame) -> RotationMatrix:
+    """``R_WE`` of the tool tip at ``NOMINAL_POSTURE`` (pointing straight down)."""
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, plant.GetModelInstanceByName(ARM), NOMINAL_POSTURE)
+    return tip_frame.CalcPoseInWorld(context).rotation()
+
+
 def tool_orientation(plant, tip_frame, normal) -> RotationMatrix:
     """``R_WE`` of the tool tip held normal to the surface: its +z along ``-normal``.
 
     The tool's orientation at ``NOMINAL_POSTURE`` turned by the smallest rotation that takes its
-    +z to ``-normal`` (so the spin about the tool axis is the nominal posture's).
+    +z to ``-normal`` (so the spin about the tool axis is the nominal posture's), for any normal
+    (``turned_to_normal``; a normal pointing straight down is a half turn about the tool's x axis).
+    On a curved surface ``ToolPoseCommand`` applies the same turn to the local normal every tick.
     """
-    context = plant.CreateDefaultContext()
-    plant.SetPositions(context, plant.GetModelInstanceByName(ARM), NOMINAL_POSTURE)
-    R_nominal = tip_frame.CalcPoseInWorld(context).rotation()
-    z = R_nominal.col(2)
-    target = -np.asarray(normal, float) / np.linalg.norm(normal)
-    axis = np.cross(z, target)
-    s, c = np.linalg.norm(axis), float(z @ target)
-    if s < 1e-12:
-        if c > 0.0:
-            return R_nominal
-        axis, s = R_nominal.col(0), 0.0  # a half turn about the tool's x axis
-    angle = np.arctan2(s, c)
-    turn = RotationMatrix(AngleAxis(angle, axis / np.linalg.norm(axis)))
-    return turn @ R_nominal
+    return turned_to_normal(nominal_tool_orientation(plant, tip_frame), normal)
 
 
 def MakeContactStation(scenario: Scenario, meshcat=None):
@@ -140,15 +215,18 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     Plant (``plant``, discrete at ``plant.time_step``): the iiwa 14 welded to the world at identity,
     ``contact_tool`` welded at ``iiwa_flange``, the table top ``surface`` welded with its top-face
     frame at ``surface.point`` (moved by ``surface_offset`` along the normal: the physical table; the
-    law keeps the believed plane) and its +z along ``surface.normal``; a compliant-hydroelastic
-    tool tip on a rigid surface, properties from ``plant.contact``. Only planes are supported.
+    law keeps the believed plane) and its +z along ``surface.normal`` (any orientation: a tilted
+    scenario tilts the table); or, for ``surface.shape`` sphere or cylinder, a welded rigid sphere
+    or cylinder (``AddCurvedSurfaceBody``); a compliant-hydroelastic tool tip on a rigid surface,
+    properties from ``plant.contact``.
 
     Control, a stand-in for KUKA's dynamics-compensated joint position control at 200 Hz
     (``h = controller.period``):
 
     ``tool_state`` (FrameState of ``tool_tip``: position and body spatial velocity from the plant
     state) -> ``ds`` (ModulatedDS) -> ``tool_pose`` (ToolPoseCommand: the tool tip aimed at
-    ``p + h (v_cmd - h Jdot v)`` with ``v_cmd = v + h a``, the tool's +z along ``-normal``) ->
+    ``p + h (v_cmd - h Jdot v)`` with ``v_cmd = v + h a``, the tool's +z along ``-normal``: the
+    plane's, or a curved surface's local normal at that commanded point, recomputed every tick) ->
     ``diff_ik`` (DifferentialInverseKinematicsIntegrator at period h, integrating from the measured
     state, joint position and velocity limits, null-space pull to ``NOMINAL_POSTURE``) ->
     ``servo_command`` (JointServoCommand: ``v_ik = (q_cmd - q(t_k)) / h``, the joint velocity for
@@ -170,8 +248,6 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     validate_scenario(scenario)
     if scenario.station != "iiwa":
         raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'iiwa' here")
-    if scenario.surface.shape != "plane":
-        _v.fail("surface.shape", scenario.surface.shape, "'plane' for the iiwa station")
     h = scenario.controller.period
     omega_s = scenario.controller.servo_bandwidth
     M_jj = nominal_mass_matrix_diagonal()
@@ -190,41 +266,65 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     tool_state = builder.AddNamedSystem("tool_state", FrameState(plant, tip, components=(0, 1, 2)))
     builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
 
+    law = make_law(scenario)
+    surface_body = plant.GetBodyByName(SURFACE)
+    surface_state = builder.AddNamedSystem("surface_state", BodyState(plant, surface_body))
+    builder.Connect(plant.get_state_output_port(), surface_state.get_input_port())
     ds = builder.AddNamedSystem(
         "ds",
         ModulatedDS(
-            make_law(scenario),
+            law,
             make_nominal(scenario),
             period=h,
             modulated=scenario.modulation.enabled,
             baseline=scenario.modulation.baseline,
+            X_WS0=surface_body.EvalPoseInWorld(plant.CreateDefaultContext()),
         ),
     )
     builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
     builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
+    if scenario.surface_motion is not None:
+        drive = surface_body.model_instance()
+        ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim=3)
+    if scenario.push is not None:
+        ConnectPush(builder, plant, tool_body, scenario.push)
 
-    R_WE = tool_orientation(plant, tip, scenario.surface.normal)
-    tool_pose = builder.AddNamedSystem("tool_pose", ToolPoseCommand(plant, tip, R_WE, h))
+    if scenario.surface.shape == "plane":
+        R_WE = tool_orientation(plant, tip, scenario.surface.normal)
+        tool_pose = ToolPoseCommand(plant, tip, R_WE, h)
+    else:
+        # The tool follows the local normal of the surface the law believes in (the true one is
+        # concentric: the same normals).
+        R_nominal = nominal_tool_orientation(plant, tip)
+        tool_pose = ToolPoseCommand(plant, tip, R_nominal, h, surface=law.surface)
+    tool_pose = builder.AddNamedSystem("tool_pose", tool_pose)
     builder.Connect(ds.GetOutputPort("x_cmd"), tool_pose.GetInputPort("x_cmd"))
     builder.Connect(plant.get_state_output_port(), tool_pose.GetInputPort("state"))
 
-    params = DifferentialInverseKinematicsParameters(plant.num_positions(), plant.num_velocities())
+    # DiffIK and the feed-forward see the arm and its tool alone (a control plant): a driven
+    # surface's joints are not the robot's.
+    control = MakeControlPlant(scenario)
+    params = DifferentialInverseKinematicsParameters(len(JOINTS), len(JOINTS))
     params.set_nominal_joint_position(NOMINAL_POSTURE)
-    params.set_joint_centering_gain(JOINT_CENTERING_GAIN * np.eye(plant.num_positions()))
+    params.set_joint_centering_gain(JOINT_CENTERING_GAIN * np.eye(len(JOINTS)))
     params.set_joint_position_limits(
-        (plant.GetPositionLowerLimits(), plant.GetPositionUpperLimits())
+        (control.GetPositionLowerLimits(), control.GetPositionUpperLimits())
     )
     params.set_joint_velocity_limits(
-        (plant.GetVelocityLowerLimits(), plant.GetVelocityUpperLimits())
+        (control.GetVelocityLowerLimits(), control.GetVelocityUpperLimits())
     )
     diff_ik = builder.AddNamedSystem(
         "diff_ik",
         DifferentialInverseKinematicsIntegrator(
-            plant, tip, h, params, log_only_when_result_state_changes=True
+            control,
+            control.GetFrameByName(TIP_FRAME),
+            h,
+            params,
+            log_only_when_result_state_changes=True,
         ),
     )
     builder.Connect(tool_pose.get_output_port(), diff_ik.GetInputPort("X_AE_desired"))
-    builder.Connect(plant.get_state_output_port(), diff_ik.GetInputPort("robot_state"))
+    builder.Connect(plant.get_state_output_port(arm), diff_ik.GetInputPort("robot_state"))
     use_state = builder.AddNamedSystem(
         "use_robot_state", ConstantValueSource(AbstractValue.Make(True))
     )
@@ -236,13 +336,13 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     builder.Connect(diff_ik.GetOutputPort("joint_positions"), servo.GetInputPort("q_cmd"))
     builder.Connect(plant.get_state_output_port(arm), servo.GetInputPort("state"))
     builder.Connect(servo.GetOutputPort("desired_state"), plant.get_desired_state_input_port(arm))
-    feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(plant))
+    feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(control))
     builder.Connect(
         servo.GetOutputPort("desired_acceleration"),
         feedforward.get_input_port_desired_acceleration(),
     )
-    builder.Connect(plant.get_state_output_port(), feedforward.get_input_port_estimated_state())
-    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port())
+    builder.Connect(plant.get_state_output_port(arm), feedforward.get_input_port_estimated_state())
+    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(arm))
 
     force = builder.AddNamedSystem("tool_force", ToolContactForce(plant, tool_body))
     builder.Connect(plant.get_contact_results_output_port(), force.get_input_port())
@@ -258,6 +358,8 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
         "diff_ik.joint_positions": diff_ik.GetOutputPort("joint_positions"),
         "plant.state": plant.get_state_output_port(),
         "plant.contact_results": plant.get_contact_results_output_port(),
+        "surface.X_WS": surface_state.GetOutputPort("X_WB_flat"),
+        "surface.V_WS": surface_state.GetOutputPort("V_WB"),
     }
     ExportAndLog(builder, ports, h)
 
@@ -302,13 +404,18 @@ def SolveToolIK(plant, p_WT, normal, q_seed=NOMINAL_POSTURE) -> np.ndarray | Non
 def SetIiwaInitialState(diagram, context, scenario: Scenario) -> None:
     """Puts the tool tip at ``initial_position``, normal to the surface, at ``initial_velocity``.
 
-    The posture comes from ``SolveToolIK`` (seeded with ``NOMINAL_POSTURE``); the joint velocity is
-    the least-squares one giving the tool tip ``initial_velocity`` (default rest) without rotation.
+    Normal to the surface means along the local normal there (``start_normal``) on a curved
+    surface. The posture comes from ``SolveToolIK`` (seeded with ``NOMINAL_POSTURE``); the joint
+    velocity is the least-squares one giving the tool tip ``initial_velocity`` (default rest) and
+    the angular velocity that keeps the tool along the local normal as it moves (none on a plane).
     The differential IK and the servo start from that state. Raises ValueError naming
     ``initial_position`` when the arm cannot reach it with the tool normal to the surface.
     """
     plant = diagram.GetSubsystemByName("plant")
-    q0 = SolveToolIK(plant, scenario.initial_position, scenario.surface.normal)
+    normal = start_normal(scenario)
+    # The arm's own kinematics (a driven surface adds joints that are not the arm's).
+    control = MakeControlPlant(scenario)
+    q0 = SolveToolIK(control, scenario.initial_position, normal)
     if q0 is None:
         _v.fail(
             "initial_position",
@@ -316,20 +423,37 @@ def SetIiwaInitialState(diagram, context, scenario: Scenario) -> None:
             "a point the arm reaches with the tool normal to the surface",
         )
     plant_context = plant.GetMyMutableContextFromRoot(context)
-    plant.SetPositions(plant_context, q0)
-    v0 = np.zeros(plant.num_velocities())
+    arm = plant.GetModelInstanceByName(ARM)
+    plant.SetPositions(plant_context, arm, q0)
+    v0 = np.zeros(len(JOINTS))
     if scenario.initial_velocity is not None:
-        tip = plant.GetFrameByName(TIP_FRAME, plant.GetModelInstanceByName(TOOL))
-        J = plant.CalcJacobianSpatialVelocity(
-            plant_context,
+        control_context = control.CreateDefaultContext()
+        control.SetPositions(control_context, q0)
+        tip = control.GetFrameByName(TIP_FRAME)
+        J = control.CalcJacobianSpatialVelocity(
+            control_context,
             JacobianWrtVariable.kV,
             tip,
             np.zeros(3),
-            plant.world_frame(),
-            plant.world_frame(),
+            control.world_frame(),
+            control.world_frame(),
         )
-        V = np.concatenate([np.zeros(3), np.asarray(scenario.initial_velocity, float)])
+        v_start = np.asarray(scenario.initial_velocity, float)
+        V = np.concatenate([_normal_turn_rate(scenario, normal, v_start), v_start])
         v0 = np.linalg.lstsq(J, V, rcond=None)[0]
-    plant.SetVelocities(plant_context, v0)
+    plant.SetVelocities(plant_context, arm, v0)
     diff_ik = diagram.GetSubsystemByName("diff_ik")
     diff_ik.SetPositions(diff_ik.GetMyMutableContextFromRoot(context), q0)
+
+
+def _normal_turn_rate(scenario: Scenario, normal, velocity) -> np.ndarray:
+    """``w = n x dn/dt``: the angular velocity (rad/s, world) of a tool kept along ``-n`` while
+    its tip moves at ``velocity`` from ``initial_position`` (zero on a plane)."""
+    if scenario.surface.shape == "plane":
+        return np.zeros(3)
+    surface = make_surface(scenario.surface)
+    x, eps = np.asarray(scenario.initial_position, float), 1e-6
+    n_dot = (surface.normal_at(x + eps * velocity) - surface.normal_at(x - eps * velocity)) / (
+        2 * eps
+    )
+    return np.cross(normal, n_dot)

@@ -8,7 +8,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import PdControllerGains, SpatialInertia
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ZeroOrderHold
+from pydrake.systems.primitives import ConstantVectorSource, Multiplexer, ZeroOrderHold
 
 from drake_contact.resources import MakeParser, model_url
 from drake_contact.scenario import (
@@ -20,7 +20,14 @@ from drake_contact.scenario import (
 )
 from drake_contact.stations.common import AddMeshcat, ExportAndLog
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
-from drake_contact.systems import FrameState, ModulatedDS, ToolContactForce, VelocityServoCommand
+from drake_contact.stations.moving_surface import AddDrivenSurface, ConnectPush, ConnectSurfaceDrive
+from drake_contact.systems import (
+    BodyState,
+    FrameState,
+    ModulatedDS,
+    ToolContactForce,
+    VelocityServoCommand,
+)
 
 
 def true_surface_point(scenario: Scenario) -> np.ndarray:
@@ -60,18 +67,23 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     plant, scene_graph = AddStationPlant(builder, scenario.plant)
     parser = MakeParser(plant)
     (tool_instance,) = parser.AddModels(url=model_url("planar_tool.sdf"))
+    motion = scenario.surface_motion
+    drive = None
     if scenario.surface.shape == "plane":
         (surface_instance,) = parser.AddModels(url=model_url("planar_surface.sdf"))
         surface_body = plant.GetBodyByName("surface", surface_instance)
-        plant.WeldFrames(
-            plant.world_frame(),
-            surface_body.body_frame(),
-            X_WSurface_planar(scenario.surface.normal, true_surface_point(scenario)),
-        )
+        X_WS0 = X_WSurface_planar(scenario.surface.normal, true_surface_point(scenario))
+        if motion is None:
+            plant.WeldFrames(plant.world_frame(), surface_body.body_frame(), X_WS0)
+        else:
+            drive = AddDrivenSurface(plant, surface_body, X_WS0, motion, dim=2)
     else:
         surface_body = AddCurvedSurfaceBody(plant, scenario)
     tool_body = plant.GetBodyByName("tool", tool_instance)
-    ApplyContactProperties(plant, scene_graph, tool_body, surface_body, scenario.plant.contact)
+    ApplyContactProperties(
+        plant, scene_graph, tool_body, surface_body, scenario.plant.contact,
+        surface_geometry=scenario.plant.surface_geometry, surface_normal_B=(0.0, 1.0, 0.0),
+    )  # fmt: skip
     carriage = plant.GetBodyByName("carriage_x", tool_instance)
     moved_mass = {
         "tool_x": carriage.default_mass() + tool_body.default_mass(),
@@ -94,6 +106,8 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     )
     builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
 
+    surface_state = builder.AddNamedSystem("surface_state", BodyState(plant, surface_body))
+    builder.Connect(plant.get_state_output_port(), surface_state.get_input_port())
     ds = builder.AddNamedSystem(
         "ds",
         ModulatedDS(
@@ -102,10 +116,15 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
             period=h,
             modulated=scenario.modulation.enabled,
             baseline=scenario.modulation.baseline,
+            X_WS0=surface_body.EvalPoseInWorld(plant.CreateDefaultContext()),
         ),
     )
     builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
     builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
+    if drive is not None:
+        ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim=2)
+    if scenario.push is not None:
+        ConnectPush(builder, plant, tool_body, scenario.push)
 
     # The joints are the tip's coordinates up to a constant offset (the tool does not rotate).
     context = plant.CreateDefaultContext()
@@ -121,7 +140,25 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     hold_accel = builder.AddNamedSystem("feedforward_hold", ZeroOrderHold(h, 2))
     feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(plant))
     builder.Connect(ds.GetOutputPort("a_cmd"), hold_accel.get_input_port())
-    builder.Connect(hold_accel.get_output_port(), feedforward.get_input_port_desired_acceleration())
+    # The tool's joints come first; a driven surface's joints get gravity compensation only.
+    desired = (
+        builder.AddNamedSystem(
+            "feedforward_acceleration", Multiplexer([2, plant.num_velocities() - 2])
+        )
+        if plant.num_velocities() > 2
+        else None
+    )
+    if desired is None:
+        builder.Connect(
+            hold_accel.get_output_port(), feedforward.get_input_port_desired_acceleration()
+        )
+    else:
+        zeros = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_velocities() - 2)))
+        builder.Connect(hold_accel.get_output_port(), desired.get_input_port(0))
+        builder.Connect(zeros.get_output_port(), desired.get_input_port(1))
+        builder.Connect(
+            desired.get_output_port(), feedforward.get_input_port_desired_acceleration()
+        )
     builder.Connect(plant.get_state_output_port(), feedforward.get_input_port_estimated_state())
     builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port())
 
@@ -137,6 +174,8 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
         "ds.phase": ds.GetOutputPort("phase"),
         "ds.gamma": ds.GetOutputPort("gamma"),
         "plant.state": plant.get_state_output_port(),
+        "surface.X_WS": surface_state.GetOutputPort("X_WB_flat"),
+        "surface.V_WS": surface_state.GetOutputPort("V_WB"),
         "plant.contact_results": plant.get_contact_results_output_port(),
     }
     ExportAndLog(builder, ports, h)

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 from pydrake.common.value import AbstractValue
+from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem, ValueProducer
 
 from drake_contact.modulation import (
     ContactTransitionLaw,
     Phase,
-    PlaneSurface,
     speed_cap_acceleration,
 )
 from drake_contact.nominal import NominalDS
@@ -24,7 +24,8 @@ class ModulatedDS(LeafSystem):
         input_ports:
         - p_WT
         - v_WT
-        - surface (optional)
+        - X_WS (optional)
+        - V_WS (optional)
         output_ports:
         - a_cmd
         - x_cmd
@@ -35,8 +36,13 @@ class ModulatedDS(LeafSystem):
 
     - ``p_WT`` (d): measured tool point position, m.
     - ``v_WT`` (d): measured tool point velocity, m/s.
-    - ``surface`` (2d, optional): ``[normal, point]`` of the plane, read every evaluation when
-      connected (a moving or re-oriented surface); the scenario's plane otherwise.
+    - ``X_WS`` (abstract ``RigidTransform``, optional): the pose of the body carrying the surface,
+      read every evaluation when connected (a moving or re-oriented surface, true or sensed). The
+      law's surface and task points were given at ``X_WS0``; they move with ``X_WS X_WS0^-1``. In
+      2-D the pose's x-y translation and rotation about z are used.
+    - ``V_WS`` (6, optional): that body's spatial velocity ``[w, v]`` (world frame, at its origin).
+      When connected the law acts on the tool's velocity relative to the surface point under it,
+      so the normal velocity at impact is the relative one.
     - ``a_cmd`` (d): the commanded acceleration, ``M f`` (or ``f`` when ``modulated=False``).
     - ``x_cmd`` (2d): the state the tool should have one period ``h`` later,
       ``[p + h v + h^2 a / 2, v + h a]``: the command a position/velocity servo tracks.
@@ -59,6 +65,7 @@ class ModulatedDS(LeafSystem):
         period: float = 0.005,
         modulated: bool = True,
         baseline: str = "identity",
+        X_WS0=None,
     ):
         super().__init__()
         self._law = law
@@ -72,7 +79,9 @@ class ModulatedDS(LeafSystem):
         self._d = d
         self._p = self.DeclareVectorInputPort("p_WT", d)
         self._v = self.DeclareVectorInputPort("v_WT", d)
-        self._surface = self.DeclareVectorInputPort("surface", 2 * d)
+        self._X_WS = self.DeclareAbstractInputPort("X_WS", AbstractValue.Make(RigidTransform()))
+        self._V_WS = self.DeclareVectorInputPort("V_WS", 6)
+        self._X_S0W = (RigidTransform() if X_WS0 is None else X_WS0).inverse()
         self._phase = self.DeclareDiscreteState(BasicVector([float(Phase.FREE)]))
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self.UpdatePhase)
         self.DeclareInitializationDiscreteUpdateEvent(self.UpdatePhase)
@@ -92,30 +101,39 @@ class ModulatedDS(LeafSystem):
         return self._law
 
     def _law_for(self, context) -> ContactTransitionLaw:
-        if not self._surface.HasValue(context):
+        if not self._X_WS.HasValue(context):
             return self._law
-        value = self._surface.Eval(context)
+        motion = self._X_WS.Eval(context).multiply(self._X_S0W)
         d = self._d
-        surface = PlaneSurface(value[:d], value[d:])
-        return self._law.with_surface(surface)
+        return self._law.moved(motion.rotation().matrix()[:d, :d], motion.translation()[:d])
 
     def _state(self, context):
-        return self._p.Eval(context), self._v.Eval(context)
+        """The tool's position and its velocity relative to the surface (absolute if static)."""
+        x, xdot = self._p.Eval(context), self._v.Eval(context)
+        if self._V_WS.HasValue(context) and self._X_WS.HasValue(context):
+            V = self._V_WS.Eval(context)
+            d = self._d
+            r = np.zeros(3)
+            r[:d] = x - self._X_WS.Eval(context).translation()[:d]
+            xdot = xdot - (V[3:] + np.cross(V[:3], r))[:d]
+        return x, xdot
 
     def UpdatePhase(self, context, discrete_state):
-        x, xdot = self._state(context)
-        phase = context.get_discrete_state(self._phase).GetAtIndex(0)
-        new = self._law_for(context).next_phase(int(phase), x, xdot)
+        # The cached evaluation already holds next_phase(phase, x, xdot) of this context, and the
+        # consumers ticking at the same instant (DiffIK) need that evaluation anyway.
+        new = self._cached(context)["phase"]
         discrete_state.get_mutable_vector(self._phase).SetAtIndex(0, float(new))
         return EventStatus.Succeeded()
 
     def CalcLaw(self, context, cache):
-        x, xdot = self._state(context)
+        x, xdot_rel = self._state(context)
+        xdot = self._v.Eval(context)
         law = self._law_for(context)
         phase = int(context.get_discrete_state(self._phase).GetAtIndex(0))
-        phase = int(law.next_phase(phase, x, xdot))
+        # The law acts on the velocity relative to the surface; the nominal DS is the world's.
+        phase = int(law.next_phase(phase, x, xdot_rel))
         f = np.asarray(self._nominal(x, xdot), dtype=float)
-        out = law.evaluate(x, xdot, f, phase)
+        out = law.evaluate(x, xdot_rel, f, phase)
         if self._modulated:
             a = out.acceleration
         elif self._baseline == "slowdown":

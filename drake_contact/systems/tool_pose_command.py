@@ -1,10 +1,34 @@
 """The desired tool pose for differential IK, from the DS command and the measured arm state."""
 
 import numpy as np
+from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import LeafSystem
+
+
+def turned_to_normal(R_ref: RotationMatrix, normal) -> RotationMatrix:
+    """``R_ref`` turned by the smallest rotation that takes its +z to ``-normal``.
+
+    The tool held normal to a surface: its +z (the tool axis, pointing into the surface) along
+    ``-normal``, its spin about that axis the one of ``R_ref`` carried along by the minimal turn.
+    Smooth and deterministic in ``normal`` everywhere except at ``normal = R_ref`` z (the tool
+    would have to point straight back at itself), where the turn is a half turn about ``R_ref``'s
+    x axis.
+    """
+    R_ref = RotationMatrix(R_ref)
+    z = R_ref.col(2)
+    n = np.asarray(normal, float)
+    target = -n / np.linalg.norm(n)
+    axis = np.cross(z, target)
+    s, c = np.linalg.norm(axis), float(z @ target)
+    if s < 1e-12:
+        if c > 0.0:
+            return R_ref
+        axis, s = R_ref.col(0), 0.0  # a half turn about the reference's x axis
+    turn = RotationMatrix(AngleAxis(np.arctan2(s, c), axis / np.linalg.norm(axis)))
+    return turn @ R_ref
 
 
 class ToolPoseCommand(LeafSystem):
@@ -24,9 +48,14 @@ class ToolPoseCommand(LeafSystem):
     - ``x_cmd`` (6): the DS command ``[p + h v + h^2 a / 2, v_cmd]`` of ``ModulatedDS``, with
       ``v_cmd = v + h a`` the velocity the tool point should have one period ``h`` later.
     - ``state``: the plant's state ``[q, v]``.
-    - ``X_WE_desired`` (abstract ``RigidTransform``): rotation ``R_WE`` (fixed), position
-      ``p_WE + h (v_cmd - h b)``, with ``p_WE`` the measured origin of E and
-      ``b = Jdot v`` its bias acceleration (the acceleration of E when the joint velocities are held).
+    - ``X_WE_desired`` (abstract ``RigidTransform``): position ``p_cmd = p_WE + h (v_cmd - h b)``,
+      with ``p_WE`` the measured origin of E and ``b = Jdot v`` its bias acceleration (the
+      acceleration of E when the joint velocities are held); rotation ``R_WE``, fixed, or, when a
+      ``surface`` is given, ``turned_to_normal(R_WE, n(p_cmd))``: the tool's +z along the surface's
+      local outward normal ``n`` at the commanded point (``surface.normal_at``, e.g. a
+      ``drake_contact.modulation.CurvedSurface``), recomputed every evaluation. ``R_WE`` is then
+      the reference whose spin about the tool axis the minimal turn carries along (a function of
+      ``n`` alone: no state, the same command for the same point).
 
     A differential-IK integrator that integrates from the measured state turns this pose into the
     joint velocity ``v_ik`` with ``J v_ik = v_cmd - h b``; held for the period by a velocity servo,
@@ -35,17 +64,24 @@ class ToolPoseCommand(LeafSystem):
     the ``- h b`` term the held joint velocities would add ``Jdot v`` (about 0.2 m/s^2 on the iiwa
     at 0.3 m/s) to every command. The position half of ``x_cmd`` is not used: it is
     ``p + h (v + v_cmd) / 2``, the period's mean velocity, which would realize only half of ``a``.
+    Aiming the orientation at the normal of the commanded (next) point, not the measured one,
+    keeps the tool normal while it slides over a curved surface instead of a tick behind.
 
     The output is computed from the current inputs (no state), so a discrete consumer ticking at
     the DS's instants sees this tick's command, not the last one's.
     """
 
-    def __init__(self, plant, frame_E, R_WE: RotationMatrix, period: float):
+    def __init__(self, plant, frame_E, R_WE: RotationMatrix, period: float, surface=None):
         super().__init__()
         self._plant = plant
         self._frame = frame_E
         self._world = plant.world_frame()
         self._R_WE = RotationMatrix(R_WE)
+        self._surface = surface
+        if surface is not None and not callable(getattr(surface, "normal_at", None)):
+            raise ValueError(
+                f"surface = {surface!r} is invalid: allowed None or a surface with normal_at(x)"
+            )
         self._h = float(period)
         # A context of our own, made once: the callback only writes the state into it.
         self._plant_context = plant.CreateDefaultContext()
@@ -57,7 +93,18 @@ class ToolPoseCommand(LeafSystem):
 
     @property
     def R_WE(self) -> RotationMatrix:
+        """The fixed orientation, or the reference one when the tool follows a surface."""
         return self._R_WE
+
+    @property
+    def surface(self):
+        return self._surface
+
+    def orientation_at(self, p_WE) -> RotationMatrix:
+        """The commanded ``R_WE`` with E at ``p_WE`` (the fixed one without a surface)."""
+        if self._surface is None:
+            return self._R_WE
+        return turned_to_normal(self._R_WE, self._surface.normal_at(np.asarray(p_WE, float)))
 
     def CalcPose(self, context, output):
         plant, ctx = self._plant, self._plant_context
@@ -68,4 +115,5 @@ class ToolPoseCommand(LeafSystem):
         )[:, 0]
         v_cmd = np.asarray(self._x_cmd.Eval(context)[3:])
         h = self._h
-        output.set_value(RigidTransform(self._R_WE, p_WE + h * (v_cmd - h * bias)))
+        p_cmd = p_WE + h * (v_cmd - h * bias)
+        output.set_value(RigidTransform(self.orientation_at(p_cmd), p_cmd))

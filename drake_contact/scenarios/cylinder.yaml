@@ -1,0 +1,58 @@
+# Scenario 1 (leave) on a rigid cylinder lying across the task under the iiwa 14: touch x^c on its
+# near flank, slide over its top, depart at x^l on the far flank, the tool along the LOCAL normal.
+#
+# Layout. A rigid cylinder of radius 0.25 m, its axis along x through (0.55, 0, 0.05) m (the station
+# makes it 0.6 m long, centred there: x in [0.25, 0.85] m, clear of the arm's base); its top line is
+# at z = 0.3 m, where leave's table top is. The task runs along +y at x = 0.45 m, across the axis:
+# the normal under the tool turns about x only (30 deg at the start, 25 deg at x^c and x^l, either
+# side of vertical). Start [0.45, -0.3, 0.5] as in sphere.yaml (leave's start is out of reach with
+# the tool along the local normal there), 0.29 m from the cylinder.
+#
+# Measured (1 ms lagged plant, 200 Hz DS): the tool enters the transition region at vn = -0.205 m/s,
+# touches x^c at -0.0015 m/s after ~8.4 s (0.25 mm from x^c, 0.35 N at most), slides over the top
+# and departs at x^l at ~10.0 s (0.5 mm off); the tool axis stays within 0.01 deg of the local
+# normal. With M = I it hits the flank 0.1 m before x^c at -0.11 m/s with ~150 N and bounces.
+name: cylinder
+station: iiwa
+description: >-
+  Scenario 1 on a rigid cylinder (radius 0.25 m) lying along x: the iiwa 14 holds its tool along
+  the cylinder's local normal, approaches under leave's coupled nominal DS, the inelastic law brings
+  the normal velocity to delta before the touch at x^c, the tool slides over the top toward
+  2 x^l - x^c and departs at x^l; the nominal DS then lifts it away.
+modulation:
+  enabled: true
+  rho: 0.2        # m, as in leave (Table I)
+  sigma: 0.01
+  # v and omega from Proposition 4 with the measured entry (see sphere.yaml): omega = 1.11 1/s.
+  eta_bar: 0.02
+  entry_velocity: -0.21
+  delta: -0.01    # m/s, as in leave (Table I)
+  elastic: false
+  tangential: attractor
+  departure: latch
+surface:
+  shape: cylinder
+  normal: [0.0, 0.0, 1.0]    # only fixes the dimension for a curved shape
+  point: [0.55, 0.0, 0.05]   # a point of the axis: the middle of the station's 0.6 m cylinder
+  axis: [1.0, 0.0, 0.0]
+  radius: 0.25
+nominal:
+  # leave's coupled DS (see leave.yaml); x^t is 0.1 m above the cylinder's top line.
+  D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
+  K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
+  target: [0.45, 0.0, 0.4]
+initial_position: [0.45, -0.3, 0.5]
+# On the cylinder, 25 deg either side of its top line: axis point + 0.25 (0, -+sin 25, cos 25).
+contact_point: [0.45, -0.10565456543517486, 0.2765769467591625]
+leave_point: [0.45, 0.10565456543517486, 0.2765769467591625]
+duration: 11.0   # s: departure at ~10.0 s, then ~1 s of the nominal DS lifting the tool
+seed: 0
+plant:
+  time_step: 0.001
+  discrete_contact_approximation: lagged
+  gravity: [0.0, 0.0, -9.81]
+  contact:
+    preset: elastic   # no dissipation: an unmodulated impact bounces
+controller:
+  period: 0.005   # 200 Hz, as on the paper's robot
+  servo_bandwidth: 100.0

@@ -1,0 +1,68 @@
+# Scenario 1 (leave) on a rigid sphere under the iiwa 14: touch x^c on the sphere's near flank, slide
+# over its top, depart at x^l on the far flank; the tool is held along the LOCAL normal all the way.
+#
+# Layout. A rigid sphere of radius 0.3 m centred at (0.5, 0, 0) m: its top is at z = 0.3 m, where
+# leave's table top is. The task runs along +y at x = 0.45 m, 5 cm off the centre, so the normal
+# under the tool leans both about x (up to 31 deg at the start, 24 deg at x^c and x^l) and about
+# y (10 deg): the tool's orientation follows a genuinely 3-D normal. The arm's reach is tight with a
+# tilted tool (see leave.yaml): leave's start [0.45, -0.35, 0.6] is out of reach with the tool
+# along the local normal there (31 deg from vertical, leaning toward +y), so the start is
+# [0.45, -0.3, 0.5], 0.285 m from the sphere (0.085 m outside the transition region).
+#
+# Gamma is the distance to the sphere and q1 the local outward normal, rebuilt every tick; the
+# normal law compensates the turning of the normal (modulation.CurvedSurface.normal_rate). The
+# tangential attractor pulls toward 2 x^l - x^c, which lies in the plane of the sphere's centre,
+# x^c and x^l: the slide follows the great circle through x^c and x^l.
+#
+# Measured (1 ms lagged plant, 200 Hz DS): the tool enters the transition region at vn = -0.21 m/s,
+# touches x^c at -0.0015 m/s after ~7.8 s (0.07 mm from x^c, 0.4 N at most), slides over the top
+# and departs at x^l at ~9.4 s (0.8 mm off); the tool axis stays within 0.01 deg of the local
+# normal. With M = I it hits the flank 0.1 m before x^c at -0.12 m/s with ~180 N and bounces.
+name: sphere
+station: iiwa
+description: >-
+  Scenario 1 on a rigid sphere (radius 0.3 m): the iiwa 14 holds its tool along the sphere's local
+  normal, approaches under leave's coupled nominal DS, the inelastic law brings the normal velocity
+  to delta before the touch at x^c, the tool slides over the top toward 2 x^l - x^c and departs at
+  x^l; the nominal DS then lifts it away.
+modulation:
+  enabled: true
+  rho: 0.2        # m, as in leave (Table I)
+  sigma: 0.01
+  # v and omega from Proposition 4 (Eq 16, ERRATA items 2 and 3): v = -delta and
+  # omega = (delta - vn0) / (rho - eta_bar) = 1.11 1/s for the measured entry vn0 = -0.21 m/s, so vn
+  # reaches delta 2 cm above the sphere. Leave's omega = 1.4 (Proposition 1 for an entry at
+  # -0.26 m/s) would bring vn to delta 6 cm above it and the creep at delta would take ~6 s longer.
+  # Condition (5) holds: |vn0| / rho = 1.05 <= omega.
+  eta_bar: 0.02
+  entry_velocity: -0.21
+  delta: -0.01    # m/s, as in leave (Table I)
+  elastic: false
+  tangential: attractor
+  departure: latch
+surface:
+  shape: sphere
+  normal: [0.0, 0.0, 1.0]   # only fixes the dimension for a curved shape
+  point: [0.5, 0.0, 0.0]    # the centre
+  radius: 0.3
+nominal:
+  # leave's coupled DS (see leave.yaml): -6 (y - y^t) pulls the tool down while y < y^t, so M = I
+  # hits the sphere; x^t is 0.1 m above the sphere's top.
+  D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
+  K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
+  target: [0.45, 0.0, 0.4]
+initial_position: [0.45, -0.3, 0.5]
+# On the sphere: centre + (-0.05, -+0.12, sqrt(0.3^2 - 0.05^2 - 0.12^2)).
+contact_point: [0.45, -0.12, 0.27037011669191546]
+leave_point: [0.45, 0.12, 0.27037011669191546]
+duration: 10.5   # s: departure at ~9.4 s, then ~1 s of the nominal DS lifting the tool
+seed: 0
+plant:
+  time_step: 0.001
+  discrete_contact_approximation: lagged
+  gravity: [0.0, 0.0, -9.81]
+  contact:
+    preset: elastic   # no dissipation: an unmodulated impact bounces
+controller:
+  period: 0.005   # 200 Hz, as on the paper's robot
+  servo_bandwidth: 100.0

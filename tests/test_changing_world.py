@@ -1,0 +1,68 @@
+"""Section IV-2 on the iiwa: a moving, tilting surface and a pushed arm; the contact stays stable."""
+
+import numpy as np
+import pytest
+
+from drake_contact.run import RunScenario, without_modulation
+from drake_contact.scenario import load_scenario
+
+#: m: Objectives 2 and 3 in the moving surface's frame, as for the static `leave` (measured 0.3 mm
+#: and 1.9 mm on `moving`: the surface slides under the tool by ~0.3 mm per tick near x^l).
+POSITION_ERROR = 0.005
+#: m/s: the relative normal velocity at impact within |delta| = 0.01 plus the 1 mm/s of servo lag
+#: allowed on the static table (measured -0.00095 m/s).
+PRE_CONTACT_SPEED = 0.011
+
+
+@pytest.fixture(scope="module")
+def moving():
+    return RunScenario(load_scenario("moving"))
+
+
+def test_moving_surface_is_touched_once_and_left_near_xl_in_its_frame(moving):
+    m = moving.metrics
+    assert m["impacts"] == 1 and m["stable"]
+    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
+    assert m["contact_error"] <= POSITION_ERROR and m["leave_error"] <= POSITION_ERROR
+    # The surface really moved: by the touch it had risen and tilted.
+    pose = moving.logs["surface_pose"]
+    assert np.ptp(pose[:, 2]) > 0.02
+    R0, R1 = pose[0, 3:].reshape(3, 3), pose[-1, 3:].reshape(3, 3)
+    assert np.degrees(np.arccos((np.trace(R0.T @ R1) - 1) / 2)) > 5.0
+
+
+def test_moving_surface_bounces_without_the_law():
+    m = RunScenario(without_modulation(load_scenario("moving", overrides=["duration=3"]))).metrics
+    assert m["impacts"] >= 2 and not m["stable"]
+
+
+def test_a_late_tracker_still_meets_the_objectives():
+    m = RunScenario(load_scenario("moving", overrides=["sensing.delay=0.02"])).metrics
+    # 20 ms late: the surface moves ~0.1 mm in that time (measured contact error 0.6 mm).
+    assert m["impacts"] == 1 and m["stable"]
+    assert m["contact_error"] <= POSITION_ERROR and m["leave_error"] <= POSITION_ERROR
+
+
+def test_a_noisy_tracker_keeps_the_contact_stable_but_not_at_xc():
+    m = RunScenario(load_scenario("moving", overrides=["sensing.position_noise=0.0005"])).metrics
+    # Objective 1 holds: one slow touch.
+    assert m["impacts"] == 1 and m["stable"]
+    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
+    # Objective 2 does not: the tool creeps in at ~1 mm/s, so 0.5 mm of noise on xn latches the
+    # contact phase (xn <= 0) before the true touch; x* switches to 2 x^l - x^c and the tool slides
+    # off before it touches (measured 4.7 cm; 1.2 cm at 0.1 mm of noise).
+    assert 0.01 < m["contact_error"] < 0.1
+
+
+def test_pushed_arm_recovers_and_touches_once():
+    push = load_scenario("push")
+    result = RunScenario(push)
+    m = result.metrics
+    assert m["impacts"] == 1 and m["stable"]
+    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
+    assert m["contact_error"] <= POSITION_ERROR and m["leave_error"] <= POSITION_ERROR
+    # The push was felt: right after it the tool is off the unpushed path by > 1 cm/s.
+    calm = RunScenario(load_scenario("leave", overrides=["duration=0.35"]))
+    k = len(calm.logs["t"]) - 1
+    dv = np.linalg.norm(result.logs["v_WT"][k] - calm.logs["v_WT"][k])
+    assert dv > 0.01

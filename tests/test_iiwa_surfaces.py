@@ -1,0 +1,301 @@
+"""The iiwa 14 on tilted tables, a rigid sphere and a rigid cylinder: the tool is held along the
+(local) normal, the law touches once and leaves at x^l; M = I bounces.
+
+Runs (simulated / wall on a shared 2-core machine): tilted leave at 20 and 45 deg, 8.8 s each
+(~3 s); leave at 45 deg with M = I, 2 s (~1 s); sphere 10.5 s and cylinder 11 s (~4 s each); both
+with M = I, 2.5 s (~1 s each). The whole file takes about 25 s.
+
+The 3-D tilt is about the world x axis (``_tilt_about_x``): leave's task runs along +y, and the
+tilt about the world y axis through the table's centre takes the task out of the arm's reach
+already at 20 deg (a positive angle lifts the start out of reach, a negative one sinks x^c below
+what the arm reaches with the tool along -n). See the report for the ``apply_tilt`` change.
+"""
+
+
+import numpy as np
+import pytest
+from pydrake.geometry import Cylinder, Role, Sphere
+from pydrake.math import RotationMatrix
+from pydrake.systems.analysis import Simulator
+
+from drake_contact.modulation import CurvedSurface, Phase
+from drake_contact.run import RunScenario, without_modulation
+from drake_contact.scenario import load_scenario, make_surface
+from drake_contact.stations.iiwa import (
+    NOMINAL_POSTURE,
+    TIP_FRAME,
+    MakeContactStation,
+    SetIiwaInitialState,
+    tool_orientation,
+)
+from drake_contact.systems.tool_pose_command import ToolPoseCommand
+
+TILTS = (20.0, 45.0)
+CURVED = ("sphere", "cylinder")
+#: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s (the servo's lag; measured
+#: -0.0015 m/s on every surface here: the law creeps in at vn ~ -omega xn below xn ~ v / omega).
+PRE_CONTACT_SPEED = 0.011
+#: m: Objectives 2 and 3. Measured: contact 0.1-0.25 mm, leave 0.5-1.0 mm on every surface (the
+#: departure latches on the first 5 ms tick past x^l; sliding at ~0.2 m/s that is up to 1 mm).
+POSITION_ERROR = 0.005
+#: m: the curved-surface contact objective of the brief (measured <= 0.25 mm).
+CURVED_CONTACT_ERROR = 0.01
+
+
+def tilted_leave(angle, overrides=()):
+    """``leave`` with ``tilt_deg = angle``: the task rotated about the world x axis through the
+    surface point (+angle turns the table toward the start, and the slide climbs)."""
+    return load_scenario("leave", overrides=[f"tilt_deg={angle}", *overrides])
+
+
+def tool_axis_errors(scenario, logs) -> np.ndarray:
+    """Per tick: the angle (rad) between the tool's +z and -n, n the (local) outward normal of the
+    surface at the logged tool tip."""
+    plant = MakeContactStation(scenario).GetSubsystemByName("plant")
+    context = plant.CreateDefaultContext()
+    tip = plant.GetFrameByName(TIP_FRAME)
+    surface = make_surface(scenario.surface)
+    if isinstance(surface, CurvedSurface):
+        normals = surface.normal_at(logs["p_WT"])
+    else:
+        normals = np.broadcast_to(surface.normal, logs["p_WT"].shape)
+    angles = []
+    for q, n in zip(logs["state"][:, :7], normals, strict=True):
+        plant.SetPositions(context, q)
+        z = tip.CalcPoseInWorld(context).rotation().col(2)
+        angles.append(np.arccos(np.clip(-z @ n, -1.0, 1.0)))
+    return np.array(angles)
+
+
+# -- fixtures: each run once per module ---------------------------------------------------------
+
+
+@pytest.fixture(scope="module")
+def tilted():
+    # Departure at ~8.3 s on every tilt: 0.5 s more shows the latch without the nominal DS's
+    # climb toward the arm's reach limit afterwards.
+    return {a: RunScenario(tilted_leave(a, ["duration=8.8"])) for a in TILTS}
+
+
+@pytest.fixture(scope="module")
+def tilted_identity():
+    # The unmodulated impact happens at ~1.35 s; the bounce is over by ~1.6 s.
+    return RunScenario(without_modulation(tilted_leave(45.0, ["duration=2.0"])))
+
+
+@pytest.fixture(scope="module")
+def curved():
+    return {name: RunScenario(load_scenario(name)) for name in CURVED}
+
+
+@pytest.fixture(scope="module")
+def curved_identity():
+    # The unmodulated impacts happen at ~1.7-1.8 s, the first bounce is over by ~2.1 s.
+    return {
+        name: RunScenario(without_modulation(load_scenario(name, overrides=["duration=2.5"])))
+        for name in CURVED
+    }
+
+
+# -- tilted tables ------------------------------------------------------------------------------
+
+
+def test_tool_orientation_points_the_tool_along_minus_any_normal():
+    plant = MakeContactStation(load_scenario("leave")).GetSubsystemByName("plant")
+    tip = plant.GetFrameByName(TIP_FRAME)
+    context = plant.CreateDefaultContext()
+    plant.SetPositions(context, NOMINAL_POSTURE)
+    R_nominal = tip.CalcPoseInWorld(context).rotation()
+    rng = np.random.default_rng(0)
+    normals = [*np.eye(3), -np.eye(3)[0], [0.0, 0.0, -1.0], *rng.normal(size=(50, 3))]
+    for normal in normals:
+        n = np.asarray(normal) / np.linalg.norm(normal)
+        R = tool_orientation(plant, tip, normal)
+        np.testing.assert_allclose(R.col(2), -n, atol=1e-12)
+        # The smallest turn from the nominal orientation: as large as the tool axis' own turn.
+        turn = (R @ R_nominal.inverse()).ToAngleAxis().angle()
+        assert turn == pytest.approx(np.arccos(np.clip(R_nominal.col(2) @ -n, -1, 1)), abs=1e-9)
+
+
+@pytest.mark.parametrize("angle", TILTS)
+def test_tilted_table_is_welded_along_the_tilted_normal(angle):
+    scenario = tilted_leave(angle)
+    a = np.radians(angle)
+    np.testing.assert_allclose(scenario.surface.normal, [0.0, -np.sin(a), np.cos(a)], atol=1e-12)
+    # The task turns with the table: x^c is on it, the start 0.3 m above it.
+    surface = make_surface(scenario.surface)
+    assert surface.distance(scenario.contact_point) == pytest.approx(0.0, abs=1e-12)
+    assert surface.distance(scenario.initial_position) == pytest.approx(0.3, abs=1e-12)
+    plant = MakeContactStation(scenario).GetSubsystemByName("plant")
+    X_WS = plant.GetBodyByName("surface").EvalPoseInWorld(plant.CreateDefaultContext())
+    np.testing.assert_allclose(X_WS.rotation().col(2), scenario.surface.normal, atol=1e-12)
+    np.testing.assert_allclose(X_WS.translation(), scenario.surface.point, atol=1e-12)
+
+
+@pytest.mark.parametrize("angle", TILTS)
+def test_tilted_leave_touches_once_slowly_at_xc_and_leaves_at_xl(tilted, angle):
+    m = tilted[angle].metrics
+    assert m["impacts"] == 1 and m["stable"]
+    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0  # measured -0.0015 m/s
+    assert m["pre_transition_velocity"] < -0.2  # the approach is leave's (measured -0.26 m/s)
+    assert m["contact_error"] <= POSITION_ERROR  # measured 0.2 mm
+    assert m["leave_error"] <= POSITION_ERROR  # measured 0.9-1.0 mm
+    assert tilted[angle].logs["phase"][-1] == Phase.DEPARTED
+
+
+@pytest.mark.parametrize("angle", TILTS)
+def test_tool_stays_normal_to_the_tilted_table(tilted, angle):
+    result = tilted[angle]
+    # The start's IK meets the orientation to 1e-3 rad; DiffIK then holds it: measured 0.0002 deg
+    # at most (an unmodulated 300 N impact tips the tool by 0.03 deg).
+    errors = tool_axis_errors(result.scenario, result.logs)
+    assert errors.max() < np.radians(0.05)
+
+
+def test_tilted_leave_without_modulation_bounces(tilted, tilted_identity):
+    m, modulated = tilted_identity.metrics, tilted[45.0].metrics
+    # Measured: 2 impacts, -0.18 m/s and ~290 N against the law's -0.0015 m/s and 0.28 N.
+    assert m["impacts"] >= 2 and not m["stable"]
+    assert m["pre_contact_velocity"] < -0.1
+    assert m["peak_normal_force"] > 100 * modulated["peak_normal_force"]
+
+
+# -- curved surfaces ----------------------------------------------------------------------------
+
+
+def test_tool_pose_command_aims_the_tool_along_the_local_normal_of_the_commanded_point():
+    scenario = load_scenario("sphere")
+    plant = MakeContactStation(scenario).GetSubsystemByName("plant")
+    tip = plant.GetFrameByName(TIP_FRAME)
+    surface = make_surface(scenario.surface)
+    R_ref = RotationMatrix.MakeXRotation(np.pi)  # the tool pointing down
+    command = ToolPoseCommand(plant, tip, R_ref, 0.005, surface=surface)
+    fixed = ToolPoseCommand(plant, tip, R_ref, 0.005)
+    state = np.concatenate([NOMINAL_POSTURE, 0.1 * np.ones(7)])
+
+    def pose(system, v_cmd):
+        context = system.CreateDefaultContext()
+        system.GetInputPort("x_cmd").FixValue(context, np.concatenate([np.zeros(3), v_cmd]))
+        system.GetInputPort("state").FixValue(context, state)
+        return system.get_output_port().Eval(context)
+
+    X = pose(command, [0.3, -0.2, 0.1])
+    np.testing.assert_allclose(X.rotation().col(2), -surface.normal_at(X.translation()), atol=1e-12)
+    np.testing.assert_array_equal(X.GetAsMatrix4(), pose(command, [0.3, -0.2, 0.1]).GetAsMatrix4())
+    # The same position as the fixed-orientation command: only the rotation follows the surface.
+    X_fixed = pose(fixed, [0.3, -0.2, 0.1])
+    np.testing.assert_array_equal(X.translation(), X_fixed.translation())
+    np.testing.assert_array_equal(X_fixed.rotation().matrix(), R_ref.matrix())
+    # Smooth in the point: 1 mm along the surface turns the tool by ~1 mm / r, no spin is added.
+    X2 = pose(command, [0.3, -0.2 + 0.2, 0.1])  # p_cmd moves 1 mm (h = 5 ms, 0.2 m/s)
+    turn = (X2.rotation() @ X.rotation().inverse()).ToAngleAxis().angle()
+    n1, n2 = surface.normal_at(X.translation()), surface.normal_at(X2.translation())
+    assert turn == pytest.approx(np.arccos(n1 @ n2), rel=0.05)
+    assert 0.0 < turn < 1.1e-3 / scenario.surface.radius
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_station_welds_a_rigid_curved_surface_of_the_scenario_radius(name):
+    scenario = load_scenario(name)
+    diagram = MakeContactStation(scenario)
+    plant = diagram.GetSubsystemByName("plant")
+    inspector = diagram.GetSubsystemByName("scene_graph").model_inspector()
+    body = plant.GetBodyByName("surface")
+    (geometry,) = plant.GetCollisionGeometriesForBody(body)
+    shape = inspector.GetShape(geometry)
+    assert isinstance(shape, Sphere if name == "sphere" else Cylinder)
+    assert shape.radius() == scenario.surface.radius
+    props = inspector.GetProximityProperties(geometry)
+    # Rigid hydroelastic, its surface mesh sized by the scenario's resolution hint.
+    assert props.HasProperty("hydroelastic", "compliance_type")
+    assert not props.HasProperty("hydroelastic", "hydroelastic_modulus")
+    hint = props.GetProperty("hydroelastic", "resolution_hint")
+    assert hint == scenario.plant.contact.resolution_hint
+    frame_id = inspector.GetFrameId(geometry)
+    assert len(inspector.GetGeometries(frame_id, Role.kIllustration)) == 1
+    X_WS = body.EvalPoseInWorld(plant.CreateDefaultContext())
+    np.testing.assert_allclose(X_WS.translation(), scenario.surface.point, atol=1e-12)
+    if name == "cylinder":  # a Cylinder's axis is its frame's z
+        np.testing.assert_allclose(X_WS.rotation().col(2), scenario.surface.axis, atol=1e-12)
+    # The task is on the surface, the start outside the transition region.
+    surface = make_surface(scenario.surface)
+    for point in (scenario.contact_point, scenario.leave_point):
+        assert surface.distance(point) == pytest.approx(0.0, abs=1e-12)
+    assert surface.distance(scenario.initial_position) > scenario.modulation.rho
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_start_is_the_tool_along_the_local_normal_at_rest(name):
+    scenario = load_scenario(name)
+    diagram = MakeContactStation(scenario)
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    SetIiwaInitialState(diagram, context, scenario)
+    plant = diagram.GetSubsystemByName("plant")
+    X = plant.GetFrameByName(TIP_FRAME).CalcPoseInWorld(plant.GetMyContextFromRoot(context))
+    n = make_surface(scenario.surface).normal_at(scenario.initial_position)
+    assert np.arccos(-X.rotation().col(2) @ n) < 1e-3  # the IK's orientation tolerance
+    np.testing.assert_allclose(X.translation(), scenario.initial_position, atol=1e-6)
+    # Not vacuous: the local normal at the start is far from the vertical (measured 31 / 30 deg).
+    assert np.degrees(np.arccos(n[2])) > 25.0
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_curved_leave_touches_once_slowly_at_xc_and_leaves_at_xl(curved, name):
+    result = curved[name]
+    m, p = result.metrics, result.scenario.modulation
+    assert m["impacts"] == 1 and m["stable"]
+    assert p.delta - 1e-3 <= m["pre_contact_velocity"] <= 0.0  # measured -0.0015 m/s
+    assert m["pre_transition_velocity"] < -0.2  # Proposition 4's entry (measured -0.205, -0.21)
+    assert m["contact_error"] <= CURVED_CONTACT_ERROR  # measured 0.07 mm / 0.25 mm
+    assert m["leave_error"] <= POSITION_ERROR  # measured 0.8 mm / 0.5 mm
+    # The touch is a tap: measured 0.4 / 0.35 N at most (an unmodulated impact is ~150-180 N).
+    assert m["peak_normal_force"] < 1.0
+    assert result.logs["phase"][-1] == Phase.DEPARTED
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_tool_follows_the_local_normal_every_tick(curved, name):
+    result = curved[name]
+    logs = result.logs
+    errors = tool_axis_errors(result.scenario, logs)
+    # DiffIK is aimed at the normal of the commanded point: the tool axis stays within 0.003 /
+    # 0.002 deg of the local normal (measured), so the tool_tip frame is the tip sphere's point
+    # nearest the surface to ~1 um (20 mm x 5e-5 rad). Aimed at the measured point's normal
+    # instead, it lags a tick behind: measured 0.19 deg on the sphere (~1 mm / r at 0.2 m/s).
+    assert errors.max() < np.radians(0.05)
+    # Not vacuous: the normal under the tool turns by ~50 deg over the top during the slide.
+    n = logs["n_W"]
+    touching = np.flatnonzero(logs["phase"] == Phase.CONTACT)
+    swing = np.degrees(np.arccos(np.clip(n[touching[0]] @ n[touching[-1]], -1, 1)))
+    assert swing > 40.0
+
+
+@pytest.mark.parametrize("name", CURVED)
+def test_curved_without_modulation_bounces_with_a_large_force(curved, curved_identity, name):
+    m, modulated = curved_identity[name].metrics, curved[name].metrics
+    # Measured: 2 impacts on the flank ~0.1 m before x^c at -0.12 (sphere) / -0.11 m/s (cylinder),
+    # 180 / 150 N.
+    assert m["impacts"] >= 2 and not m["stable"]
+    assert m["pre_contact_velocity"] < -0.05
+    assert m["peak_normal_force"] > 100.0
+    assert m["peak_normal_force"] > 100 * modulated["peak_normal_force"]
+
+
+def test_surface_tilt_is_rejected_for_curved_surfaces():
+    with pytest.raises(ValueError, match="tilt_deg"):
+        load_scenario("sphere", overrides=["tilt_deg=10"])
+
+
+def test_station_command_and_start_use_the_same_turn():
+    """The initial IK and the station's per-tick command hold the tool the same way at the start:
+    no jump of the tool's spin at the first tick."""
+    scenario = load_scenario("cylinder")
+    diagram = MakeContactStation(scenario)
+    plant = diagram.GetSubsystemByName("plant")
+    command = diagram.GetSubsystemByName("tool_pose")
+    assert command.surface is not None
+    n = make_surface(scenario.surface).normal_at(scenario.initial_position)
+    R_start = tool_orientation(plant, plant.GetFrameByName(TIP_FRAME), n)
+    R_command = command.orientation_at(np.asarray(scenario.initial_position))
+    np.testing.assert_allclose(R_command.matrix(), R_start.matrix(), atol=1e-12)
