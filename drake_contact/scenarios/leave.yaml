@@ -56,6 +56,9 @@ seed: 0
 plant:
   time_step: 0.001
   discrete_contact_approximation: lagged
+  # A rigid half-space in place of the box's top: the same contact (logs identical to 1e-12), the
+  # in-contact plant twice as fast (`drake-contact bench station`).
+  surface_geometry: halfspace
   gravity: [0.0, 0.0, -9.81]
   contact:
     preset: elastic   # no dissipation: an unmodulated impact bounces

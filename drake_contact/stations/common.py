@@ -39,3 +39,53 @@ def AddMeshcat(builder, plant, scene_graph, meshcat) -> None:
 
     MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
     ContactVisualizer.AddToBuilder(builder, plant, meshcat)
+
+
+def AddModulatedDS(builder, plant, scenario, tool_state, tool_body, surface_body, dim: int):
+    """What every station wires the same way around its own robot and servo: the surface's
+    state, the ``ModulatedDS`` closed on ``tool_state`` (a ``FrameState``), a driven surface and a
+    push when the scenario has them, and the tool's contact force.
+
+    Returns ``(ds, ports)``: the DS, and the exported ports every station has (``tool.*``,
+    ``ds.*``, ``plant.*``, ``surface.*``; see ``LOGGED``).
+    """
+    from drake_contact.scenario import make_law, make_nominal
+    from drake_contact.stations.moving_surface import ConnectPush, ConnectSurfaceDrive
+    from drake_contact.systems import BodyState, ModulatedDS, ToolContactForce
+
+    surface_state = builder.AddNamedSystem("surface_state", BodyState(plant, surface_body))
+    builder.Connect(plant.get_state_output_port(), surface_state.get_input_port())
+    ds = builder.AddNamedSystem(
+        "ds",
+        ModulatedDS(
+            make_law(scenario),
+            make_nominal(scenario),
+            period=scenario.controller.period,
+            modulated=scenario.modulation.enabled,
+            baseline=scenario.modulation.baseline,
+            X_WS0=surface_body.EvalPoseInWorld(plant.CreateDefaultContext()),
+        ),
+    )
+    builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
+    builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
+    if scenario.surface_motion is not None:
+        drive = surface_body.model_instance()
+        ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim=dim)
+    if scenario.push is not None:
+        ConnectPush(builder, plant, tool_body, scenario.push)
+    force = builder.AddNamedSystem("tool_force", ToolContactForce(plant, tool_body))
+    builder.Connect(plant.get_contact_results_output_port(), force.get_input_port())
+    ports = {
+        "tool.p_WT": tool_state.GetOutputPort("p_WF"),
+        "tool.v_WT": tool_state.GetOutputPort("v_WF"),
+        "tool.F_T_W": force.get_output_port(),
+        "ds.a_cmd": ds.GetOutputPort("a_cmd"),
+        "ds.x_cmd": ds.GetOutputPort("x_cmd"),
+        "ds.phase": ds.GetOutputPort("phase"),
+        "ds.gamma": ds.GetOutputPort("gamma"),
+        "plant.state": plant.get_state_output_port(),
+        "plant.contact_results": plant.get_contact_results_output_port(),
+        "surface.X_WS": surface_state.GetOutputPort("X_WB_flat"),
+        "surface.V_WS": surface_state.GetOutputPort("V_WB"),
+    }
+    return ds, ports

@@ -24,18 +24,15 @@ from drake_contact.resources import MakeParser, model_url
 from drake_contact.scenario import (
     Scenario,
     make_law,
-    make_nominal,
     make_surface,
     validate_scenario,
 )
-from drake_contact.stations.common import AddMeshcat, ExportAndLog
+from drake_contact.stations.common import AddMeshcat, AddModulatedDS, ExportAndLog
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.moving_surface import (
     AddDrivenSurface,
-    ConnectPush,
-    ConnectSurfaceDrive,
 )
-from drake_contact.systems import BodyState, FrameState, ModulatedDS, ToolContactForce
+from drake_contact.systems import FrameState
 from drake_contact.systems.joint_servo_command import JointServoCommand
 from drake_contact.systems.tool_pose_command import ToolPoseCommand, turned_to_normal
 
@@ -268,26 +265,7 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
 
     law = make_law(scenario)
     surface_body = plant.GetBodyByName(SURFACE)
-    surface_state = builder.AddNamedSystem("surface_state", BodyState(plant, surface_body))
-    builder.Connect(plant.get_state_output_port(), surface_state.get_input_port())
-    ds = builder.AddNamedSystem(
-        "ds",
-        ModulatedDS(
-            law,
-            make_nominal(scenario),
-            period=h,
-            modulated=scenario.modulation.enabled,
-            baseline=scenario.modulation.baseline,
-            X_WS0=surface_body.EvalPoseInWorld(plant.CreateDefaultContext()),
-        ),
-    )
-    builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
-    builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
-    if scenario.surface_motion is not None:
-        drive = surface_body.model_instance()
-        ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim=3)
-    if scenario.push is not None:
-        ConnectPush(builder, plant, tool_body, scenario.push)
+    ds, ports = AddModulatedDS(builder, plant, scenario, tool_state, tool_body, surface_body, 3)
 
     if scenario.surface.shape == "plane":
         R_WE = tool_orientation(plant, tip, scenario.surface.normal)
@@ -344,23 +322,7 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     builder.Connect(plant.get_state_output_port(arm), feedforward.get_input_port_estimated_state())
     builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(arm))
 
-    force = builder.AddNamedSystem("tool_force", ToolContactForce(plant, tool_body))
-    builder.Connect(plant.get_contact_results_output_port(), force.get_input_port())
-
-    ports = {
-        "tool.p_WT": tool_state.GetOutputPort("p_WF"),
-        "tool.v_WT": tool_state.GetOutputPort("v_WF"),
-        "tool.F_T_W": force.get_output_port(),
-        "ds.a_cmd": ds.GetOutputPort("a_cmd"),
-        "ds.x_cmd": ds.GetOutputPort("x_cmd"),
-        "ds.phase": ds.GetOutputPort("phase"),
-        "ds.gamma": ds.GetOutputPort("gamma"),
-        "diff_ik.joint_positions": diff_ik.GetOutputPort("joint_positions"),
-        "plant.state": plant.get_state_output_port(),
-        "plant.contact_results": plant.get_contact_results_output_port(),
-        "surface.X_WS": surface_state.GetOutputPort("X_WB_flat"),
-        "surface.V_WS": surface_state.GetOutputPort("V_WB"),
-    }
+    ports["diff_ik.joint_positions"] = diff_ik.GetOutputPort("joint_positions")
     ExportAndLog(builder, ports, h)
 
     if meshcat is not None:

@@ -13,19 +13,14 @@ from pydrake.systems.primitives import ConstantVectorSource, Multiplexer, ZeroOr
 from drake_contact.resources import MakeParser, model_url
 from drake_contact.scenario import (
     Scenario,
-    make_law,
-    make_nominal,
     make_surface,
     validate_scenario,
 )
-from drake_contact.stations.common import AddMeshcat, ExportAndLog
+from drake_contact.stations.common import AddMeshcat, AddModulatedDS, ExportAndLog
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
-from drake_contact.stations.moving_surface import AddDrivenSurface, ConnectPush, ConnectSurfaceDrive
+from drake_contact.stations.moving_surface import AddDrivenSurface
 from drake_contact.systems import (
-    BodyState,
     FrameState,
-    ModulatedDS,
-    ToolContactForce,
     VelocityServoCommand,
 )
 
@@ -68,7 +63,6 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     parser = MakeParser(plant)
     (tool_instance,) = parser.AddModels(url=model_url("planar_tool.sdf"))
     motion = scenario.surface_motion
-    drive = None
     if scenario.surface.shape == "plane":
         (surface_instance,) = parser.AddModels(url=model_url("planar_surface.sdf"))
         surface_body = plant.GetBodyByName("surface", surface_instance)
@@ -76,7 +70,7 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
         if motion is None:
             plant.WeldFrames(plant.world_frame(), surface_body.body_frame(), X_WS0)
         else:
-            drive = AddDrivenSurface(plant, surface_body, X_WS0, motion, dim=2)
+            AddDrivenSurface(plant, surface_body, X_WS0, motion, dim=2)
     else:
         surface_body = AddCurvedSurfaceBody(plant, scenario)
     tool_body = plant.GetBodyByName("tool", tool_instance)
@@ -106,25 +100,7 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     )
     builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
 
-    surface_state = builder.AddNamedSystem("surface_state", BodyState(plant, surface_body))
-    builder.Connect(plant.get_state_output_port(), surface_state.get_input_port())
-    ds = builder.AddNamedSystem(
-        "ds",
-        ModulatedDS(
-            make_law(scenario),
-            make_nominal(scenario),
-            period=h,
-            modulated=scenario.modulation.enabled,
-            baseline=scenario.modulation.baseline,
-            X_WS0=surface_body.EvalPoseInWorld(plant.CreateDefaultContext()),
-        ),
-    )
-    builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
-    builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
-    if drive is not None:
-        ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim=2)
-    if scenario.push is not None:
-        ConnectPush(builder, plant, tool_body, scenario.push)
+    ds, ports = AddModulatedDS(builder, plant, scenario, tool_state, tool_body, surface_body, 2)
 
     # The joints are the tip's coordinates up to a constant offset (the tool does not rotate).
     context = plant.CreateDefaultContext()
@@ -162,22 +138,6 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     builder.Connect(plant.get_state_output_port(), feedforward.get_input_port_estimated_state())
     builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port())
 
-    force = builder.AddNamedSystem("tool_force", ToolContactForce(plant, tool_body))
-    builder.Connect(plant.get_contact_results_output_port(), force.get_input_port())
-
-    ports = {
-        "tool.p_WT": tool_state.GetOutputPort("p_WF"),
-        "tool.v_WT": tool_state.GetOutputPort("v_WF"),
-        "tool.F_T_W": force.get_output_port(),
-        "ds.a_cmd": ds.GetOutputPort("a_cmd"),
-        "ds.x_cmd": ds.GetOutputPort("x_cmd"),
-        "ds.phase": ds.GetOutputPort("phase"),
-        "ds.gamma": ds.GetOutputPort("gamma"),
-        "plant.state": plant.get_state_output_port(),
-        "surface.X_WS": surface_state.GetOutputPort("X_WB_flat"),
-        "surface.V_WS": surface_state.GetOutputPort("V_WB"),
-        "plant.contact_results": plant.get_contact_results_output_port(),
-    }
     ExportAndLog(builder, ports, h)
 
     if meshcat is not None:
