@@ -12,6 +12,13 @@ import numpy as np  # noqa: E402
 
 from drake_contact.modulation import Phase  # noqa: E402
 
+#: The task's points as the plots mark them: scenario field, marker, label.
+TASK_POINTS = (
+    ("contact_point", "o", "x^c"),
+    ("leave_point", "s", "x^l"),
+    ("stop_point", "D", "x^s"),
+)
+
 
 def _normal(scenario):
     n = np.asarray(scenario.surface.normal, float)
@@ -51,11 +58,7 @@ def plot_trajectory(ax, logs, scenario, title=None):
         )
     if p.shape[1] == 2:
         ax.plot(p[:, 0], p[:, 1], "-", color="tab:blue", lw=1.5, label="tool")
-        for key, marker, name in (
-            ("contact_point", "o", "x^c"),
-            ("leave_point", "s", "x^l"),
-            ("stop_point", "D", "x^s"),
-        ):
+        for key, marker, name in TASK_POINTS:
             value = getattr(scenario, key)
             if value is not None:
                 ax.plot(*value, marker, color="tab:red", ms=7, label=name)
@@ -68,11 +71,7 @@ def plot_trajectory(ax, logs, scenario, title=None):
         ax.plot(p[:, 0], height, "-", color="tab:blue", lw=1.5, label="tool height")
         ax.axhline(0.0, color="k", lw=2, label="surface")
         ax.axhspan(0.0, scenario.modulation.rho, color="tab:orange", alpha=0.15, label="Γ ≤ ρ")
-        for key, marker, name in (
-            ("contact_point", "o", "x^c"),
-            ("leave_point", "s", "x^l"),
-            ("stop_point", "D", "x^s"),
-        ):
+        for key, marker, name in TASK_POINTS:
             value = getattr(scenario, key)
             if value is not None:
                 ax.plot(value[0], 0.0, marker, color="tab:red", label=name)  # on the surface
@@ -223,6 +222,8 @@ def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list
     cases = [c for c in _CASE_STYLE if _ok(records, c)]
     delta = scenario.modulation.delta
     paths = []
+    if not cases:  # every trial failed: the records say why, there is nothing to plot
+        return paths
 
     fig, ax = plt.subplots(figsize=(7, 4))
     values = [np.array([r["pre_contact_velocity"] for r in _ok(records, c)

@@ -8,6 +8,7 @@ validated ``Scenario``. ``validate_scenario`` runs every check before any simula
 
 import copy
 import dataclasses
+import typing
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
@@ -226,26 +227,40 @@ def scenario_to_dict(scenario: Scenario) -> dict:
 
 
 def _set_dotted(data: dict, key: str, value) -> None:
-    defaults = scenario_to_dict(Scenario())
-    node, schema_node = data, defaults
+    """Sets ``data[a][b]...[leaf] = value`` for ``key = "a.b...leaf"``, checked against the
+    dataclasses (a block that is ``None`` by default, like ``push``, is created)."""
+    node, cls = data, Scenario
     parts = key.split(".")
     for part in parts[:-1]:
-        if not isinstance(schema_node, dict) or part not in schema_node:
-            raise ValueError(f"key = {key!r} is unknown: no field {part!r}")
-        schema_node = schema_node[part]
-        node = node.setdefault(part, {})
-    leaf = parts[-1]
-    known = {f.name for f in dataclasses.fields(_schema_at(parts[:-1]))}
-    if leaf not in known:
+        fields = {f.name: f.type for f in dataclasses.fields(cls)}
+        block = _dataclass_of(fields.get(part))
+        if block is None:
+            raise ValueError(f"key = {key!r} is unknown: no block {part!r}")
+        if not isinstance(node.get(part), dict):
+            node[part] = {}
+        node, cls = node[part], block
+    known = {f.name for f in dataclasses.fields(cls)}
+    if parts[-1] not in known:
         raise ValueError(f"key = {key!r} is unknown: allowed fields {', '.join(sorted(known))}")
-    node[leaf] = value
+    node[parts[-1]] = value
+
+
+def _dataclass_of(field_type):
+    """The dataclass a field holds (``X`` or ``X | None``), or None for a plain value."""
+    if isinstance(field_type, str):
+        field_type = globals().get(field_type)
+    if dataclasses.is_dataclass(field_type):
+        return field_type
+    for arg in typing.get_args(field_type):
+        if dataclasses.is_dataclass(arg):
+            return arg
+    return None
 
 
 def _schema_at(parts: list[str]):
     cls = Scenario
     for part in parts:
-        field_type = {f.name: f.type for f in dataclasses.fields(cls)}[part]
-        cls = globals()[field_type] if isinstance(field_type, str) else field_type
+        cls = _dataclass_of({f.name: f.type for f in dataclasses.fields(cls)}[part])
     return cls
 
 

@@ -128,3 +128,24 @@ def test_existing_output_needs_resume(scenario, tmp_path):
     (tmp_path / "trials.jsonl").write_text(json.dumps({"trial": 0, "case": "modulated"}) + "\n")
     with pytest.raises(ValueError, match=r"^output_dir = .*--resume"):
         RunCampaign(scenario, 1, tmp_path, progress=False)
+
+
+def test_random_directions_reach_the_trials_scenario():
+    from drake_contact.campaign import trial_scenario, trial_specs
+
+    for name, get in (
+        ("push", lambda s: s.push.force),
+        ("moving", lambda s: s.surface_motion.translation),
+    ):
+        base = load_scenario(name)
+        specs = trial_specs(base, 3, seed=2, baseline=None)
+        vectors = [np.array(get(trial_scenario(spec))) for spec in specs]
+        assert all(np.linalg.norm(v) == pytest.approx(np.linalg.norm(get(base))) for v in vectors)
+        assert not np.allclose(vectors[0], vectors[1])
+
+
+def test_plots_of_a_campaign_where_every_trial_failed_are_skipped(tmp_path):
+    from drake_contact.plotting import save_campaign_plots
+
+    records = [{"trial": 0, "case": "modulated", "status": "failed", "error": "ValueError: x"}]
+    assert save_campaign_plots(records, load_scenario("planar"), tmp_path) == []

@@ -2,6 +2,7 @@
 
 import numpy as np
 import pytest
+from test_modulation import integrate
 
 from drake_contact.modulation import (
     ContactTransitionLaw,
@@ -106,22 +107,8 @@ def test_distance_to_a_sphere_follows_eq18_in_the_local_frame():
     x = top + np.array([0.0, 0.0, 0.2])
     v = np.array([0.8, -0.5, -0.6])  # |vn0| / xn0 = 3 <= omega; fast tangential motion
     xn0, vn0 = surface.distance(x), v @ surface.normal_at(x)
-    dt, T = 1e-4, 1.0
-
-    def acc(x, v):
-        return law.evaluate(x, v, -v - (x - 5.0), Phase.TRANSITION).acceleration
-
-    ts, xs = [0.0], [xn0]
-    for k in range(int(T / dt)):
-        k1x, k1v = v, acc(x, v)
-        k2x, k2v = v + 0.5 * dt * k1v, acc(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v)
-        k3x, k3v = v + 0.5 * dt * k2v, acc(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v)
-        k4x, k4v = v + dt * k3v, acc(x + dt * k3x, v + dt * k3v)
-        x = x + dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
-        v = v + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
-        ts.append((k + 1) * dt)
-        xs.append(surface.distance(x))
-    t = np.array(ts)
+    t, X, _ = integrate(law, x, v, lambda x, v: -v - (x - 5.0), 1.0, 1e-4)
+    xs = surface.distance(X)
     eq18 = np.exp(-w * t) * (xn0 + (xn0 * w + vn0) * t)
     np.testing.assert_allclose(xs, eq18, atol=1e-8)
 

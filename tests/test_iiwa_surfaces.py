@@ -11,7 +11,6 @@ already at 20 deg (a positive angle lifts the start out of reach, a negative one
 what the arm reaches with the tool along -n). See the report for the ``apply_tilt`` change.
 """
 
-
 import numpy as np
 import pytest
 from pydrake.geometry import Cylinder, Role, Sphere
