@@ -163,7 +163,8 @@ def _map(args) -> int:
             f"d={cell['dissipation']:<6g} delta={cell['delta']:<7g} c={cell['time_scale']:<5g} "
             f"COR={cell['cor'] if cell['cor'] is None else round(cell['cor'], 3)} "
             f"(at |delta|: {cell['cor_at_delta']:.3f})  "
-            f"stable: law {m['stable_fraction']} / {result['baseline']} {b['stable_fraction']}"
+            f"stable: law {m['stable_fraction']} (touched {m['touched_fraction']}) / "
+            f"{result['baseline']} {b['stable_fraction']}"
         )
     print(f"wrote {out}/")
     return 0

@@ -300,6 +300,7 @@ def save_map_plots(result: dict, output_dir: Path) -> list[Path]:
     paths = []
     for metric, cmap, label in (
         ("stable_fraction", "RdYlGn", "stable fraction"),
+        ("touched_fraction", "Blues", "touched within the run"),
         ("peak_normal_force", "viridis", "peak normal force [N]"),
         ("impacts", "magma_r", "impacts"),
     ):
@@ -313,7 +314,8 @@ def save_map_plots(result: dict, output_dir: Path) -> list[Path]:
             for c in grid["time_scale"]
         ]  # fmt: skip
         finite = [v for v in values if v is not None]
-        vmin, vmax = (0.0, 1.0) if metric == "stable_fraction" else (0.0, max(finite or [1.0]))
+        fraction = metric.endswith("_fraction")
+        vmin, vmax = (0.0, 1.0) if fraction else (0.0, max(finite or [1.0]))
         for row, law in enumerate(laws):
             for col, delta in enumerate(grid["delta"]):
                 ax = axes[row, col]

@@ -121,6 +121,8 @@ def summarize_map(scenario, grid, records, baseline, trials_per_cell) -> dict:
                 "trials": len(ok),
                 "failures": sum(r is not None and r["status"] != "ok" for r in rs),
                 "stable_fraction": float(np.mean([r["stable"] for r in ok])) if ok else None,
+                # Not touching within the run (a slow creep at a small |delta|) is not a bounce.
+                "touched_fraction": float(np.mean([r["impacts"] > 0 for r in ok])) if ok else None,
                 "peak_normal_force": _mean(r["peak_normal_force"] for r in ok),
                 "impacts": _mean(r["impacts"] for r in ok),
                 "pre_contact_velocity": _mean(r["pre_contact_velocity"] for r in ok),

@@ -29,6 +29,7 @@ def test_elastic_cell_separates_the_laws(small_map):
     result, _ = small_map
     elastic = next(c for c in result["cells"] if c["dissipation"] == 0.0)
     assert elastic["modulated"]["stable_fraction"] == 1.0
+    assert elastic["modulated"]["touched_fraction"] == 1.0
     assert elastic["identity"]["stable_fraction"] == 0.0
     assert elastic["identity"]["peak_normal_force"] > 50 * elastic["modulated"]["peak_normal_force"]
 
