@@ -41,7 +41,7 @@ def _package_map_networking_allowed():
     """Temporarily adds "package_map" to a restrictive DRAKE_ALLOW_NETWORK.
 
     With DRAKE_ALLOW_NETWORK=meshcat, Drake 1.51 cannot even construct a Parser: its default
-    PackageMap registers package://drake_models with PackageMap::AddRemote(), which throws when
+    PackageMap registers the remote package drake_models with PackageMap::AddRemote(), which throws when
     package_map networking is disabled and the download cache holds no copy. Registering the
     remote downloads nothing; resolving it would, so MakeParser removes it right after.
     """
@@ -59,7 +59,7 @@ def _package_map_networking_allowed():
 def MakeParser(plant, scene_graph=None):
     """A ``Parser`` that knows ``package://drake_contact`` and cannot download anything.
 
-    ``package://drake_models`` is removed from its package map, so a stray reference to Drake's
+    Drake's remote ``drake_models`` package is removed from its package map, so a stray reference to its
     downloadable models fails at once instead of reaching for the network.
     """
     from pydrake.multibody.parsing import Parser

@@ -615,7 +615,7 @@ def test_scene_graph_is_not_needed_to_parse():
 
 
 def test_models_use_no_other_package():
-    """Only primitives: no mesh <uri>, and no URL of another package (package://drake_models
+    """Only primitives: no mesh <uri>, and no URL of another package (Drake's drake_models
     would download)."""
     for name in MODEL_FILES:
         text = (models_dir() / name).read_text()
