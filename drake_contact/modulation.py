@@ -403,10 +403,6 @@ class ContactTransitionLaw:
     def dim(self) -> int:
         return self.surface.dim
 
-    def with_surface(self, surface) -> ContactTransitionLaw:
-        """The same parameters and task points on another plane (a moving or re-oriented surface)."""
-        return ContactTransitionLaw(surface, self.params, self.task)
-
     def moved(self, R, t) -> ContactTransitionLaw:
         """The law of a surface moved rigidly by ``x -> R x + t``, its task points moving with it.
 

@@ -408,18 +408,10 @@ def dump_scenario(scenario: Scenario, path: Path) -> None:
     path.write_text(yaml_dump_typed(scenario))
 
 
-def resolved_contact(contact: ContactConfig) -> ContactConfig:
-    return contact
-
-
 def law_name(scenario: Scenario) -> str:
     """ "modulated", or the baseline that runs instead ("identity", "slowdown")."""
     m = scenario.modulation
     return "modulated" if m.enabled else m.baseline
-
-
-def dimension(scenario: Scenario) -> int:
-    return len(scenario.surface.normal)
 
 
 def make_surface(config: SurfaceConfig, offset: float = 0.0):

@@ -250,6 +250,12 @@ def test_proposition4_reaches_delta_by_eta_bar():
     assert np.all(X[:, 2] > eta_bar - 1e-6)
 
 
+def test_condition5_is_the_elastic_laws_no_overshoot_bound():
+    from drake_contact.modulation import theorem1_omega_ok
+
+    assert theorem1_omega_ok(0.2, -0.9, 6.0) and not theorem1_omega_ok(0.2, -0.9, 4.0)
+
+
 def test_proposition1_is_dimensionally_consistent():
     rho, w = proposition1(-0.4, -2.0)
     assert rho == pytest.approx(3 * 0.16 / 2.0)  # m

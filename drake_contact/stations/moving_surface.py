@@ -1,7 +1,7 @@
 """A surface carried by a driven body: joints from the world to the surface, tracked by PD servos."""
 
 import numpy as np
-from pydrake.math import RigidTransform, RotationMatrix
+from pydrake.math import RigidTransform
 from pydrake.multibody.tree import (
     FixedOffsetFrame,
     PdControllerGains,
@@ -69,15 +69,6 @@ def AddDrivenSurface(plant, surface_body, X_WS0: RigidTransform, motion: Surface
         actuator.set_controller_gains(PdControllerGains(p=inertia * w * w, d=2.0 * inertia * w))
         parent, parent_pose = child.body_frame(), RigidTransform()
     return instance
-
-
-def X_WS_of(normal, point, dim: int) -> RigidTransform:
-    """The surface frame: +z (3-D) or +y (2-D) along ``normal``, at ``point``."""
-    n = np.asarray(normal, float) / np.linalg.norm(normal)
-    if dim == 2:
-        angle = np.arctan2(-n[0], n[1])
-        return RigidTransform(RotationMatrix.MakeZRotation(angle), [point[0], point[1], 0.0])
-    return RigidTransform(RotationMatrix.MakeFromOneVector(n, 2), point)
 
 
 def ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim: int) -> None:
