@@ -20,6 +20,13 @@ def _best_of(fn, repeats: int, number: int) -> float:
     return best
 
 
+def _write_bench(result: dict, output_dir: Path | None) -> None:
+    """``output_dir/bench.json``, when a folder is given."""
+    if output_dir is not None:
+        output_dir.mkdir(parents=True, exist_ok=True)
+        (output_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+
+
 def bench_law(dim: int = 3, batch: int = 200_000, output_dir: Path | None = None) -> dict:
     """Time one single-state call of the law and the throughput of the vectorised form."""
     rng = np.random.default_rng(0)
@@ -44,9 +51,7 @@ def bench_law(dim: int = 3, batch: int = 200_000, output_dir: Path | None = None
         "batch_states_per_s": batch / vectorised,
         "target_states_per_s": 1e6,
     }
-    if output_dir is not None:
-        output_dir.mkdir(parents=True, exist_ok=True)
-        (output_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    _write_bench(result, output_dir)
     return result
 
 
@@ -90,9 +95,7 @@ def bench_campaign(
         "failures": failures,
         "target_speedup": 1.8,
     }
-    if output_dir is not None:
-        output_dir.mkdir(parents=True, exist_ok=True)
-        (output_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    _write_bench(result, output_dir)
     return result
 
 
@@ -121,7 +124,8 @@ def _rest_posture(plant, scenario, in_contact: bool = True) -> np.ndarray:
     """The arm's joint positions with the tool normal to the table, its tip at the contact point
     moved onto the physical table top and ``STATION_REST_DEPTH`` into it (or, ``in_contact``
     false, at the scenario's ``initial_position``, clear of the table)."""
-    from drake_contact.stations.iiwa import SolveToolIK, true_surface_point
+    from drake_contact.stations.common import true_surface_point
+    from drake_contact.stations.iiwa import SolveToolIK
 
     n = np.asarray(scenario.surface.normal, float)
     n = n / np.linalg.norm(n)
@@ -319,9 +323,7 @@ def bench_station(
         )
         r["physics"] = checks
         result["scenario_run"] = r
-    if output_dir is not None:
-        output_dir.mkdir(parents=True, exist_ok=True)
-        (output_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    _write_bench(result, output_dir)
     return result
 
 

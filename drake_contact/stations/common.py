@@ -89,3 +89,21 @@ def AddModulatedDS(builder, plant, scenario, tool_state, tool_body, surface_body
         "surface.V_WS": surface_state.GetOutputPort("V_WB"),
     }
     return ds, ports
+
+
+def true_surface_point(scenario):
+    """Where the physical surface is: the believed plane's point moved by ``surface_offset`` along
+    its normal (the law keeps the believed one); a curved surface's centre (its radius grows)."""
+    from drake_contact.scenario import make_surface
+
+    return make_surface(scenario.surface, scenario.surface_offset).point
+
+
+def FinishStation(builder, plant, scene_graph, ports: dict, scenario, meshcat, kind: str):
+    """Exports and logs ``ports``, adds Meshcat when given one, and builds the named Diagram."""
+    ExportAndLog(builder, ports, scenario.controller.period)
+    if meshcat is not None:
+        AddMeshcat(builder, plant, scene_graph, meshcat)
+    diagram = builder.Build()
+    diagram.set_name(f"{kind}_station[{scenario.name}]")
+    return diagram

@@ -27,7 +27,7 @@ from drake_contact.scenario import (
     make_surface,
     validate_scenario,
 )
-from drake_contact.stations.common import AddMeshcat, AddModulatedDS, ExportAndLog
+from drake_contact.stations.common import AddModulatedDS, FinishStation, true_surface_point
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.moving_surface import (
     AddDrivenSurface,
@@ -63,18 +63,6 @@ IK_ANGLE_TOLERANCE = 1e-3
 CYLINDER_LENGTH = 0.6
 #: kg: the mass given to a curved surface body (welded: it only fills the mass properties).
 CURVED_SURFACE_MASS = 10.0
-
-
-def true_surface_point(scenario: Scenario) -> np.ndarray:
-    """Where the physical table top is: the believed plane's point moved by ``surface_offset``
-    along its normal (the law keeps the believed plane). A curved surface keeps its centre (its
-    radius grows by ``surface_offset`` instead, see ``AddCurvedSurfaceBody``)."""
-    if scenario.surface.shape != "plane":
-        return np.asarray(scenario.surface.point, float)
-    n = np.asarray(scenario.surface.normal, float)
-    return np.asarray(scenario.surface.point, float) + scenario.surface_offset * n / np.linalg.norm(
-        n
-    )
 
 
 def X_WSurface(normal, point) -> RigidTransform:
@@ -315,6 +303,7 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     builder.Connect(plant.get_state_output_port(arm), servo.GetInputPort("state"))
     builder.Connect(servo.GetOutputPort("desired_state"), plant.get_desired_state_input_port(arm))
     feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(control))
+    feedforward.control_plant = control  # the binding keeps no reference to its plant
     builder.Connect(
         servo.GetOutputPort("desired_acceleration"),
         feedforward.get_input_port_desired_acceleration(),
@@ -323,14 +312,7 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(arm))
 
     ports["diff_ik.joint_positions"] = diff_ik.GetOutputPort("joint_positions")
-    ExportAndLog(builder, ports, h)
-
-    if meshcat is not None:
-        AddMeshcat(builder, plant, scene_graph, meshcat)
-
-    diagram = builder.Build()
-    diagram.set_name(f"iiwa_station[{scenario.name}]")
-    return diagram
+    return FinishStation(builder, plant, scene_graph, ports, scenario, meshcat, "iiwa")
 
 
 def SolveToolIK(plant, p_WT, normal, q_seed=NOMINAL_POSTURE) -> np.ndarray | None:

@@ -8,7 +8,7 @@ from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import PdControllerGains, SpatialInertia
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ConstantVectorSource, Multiplexer, ZeroOrderHold
+from pydrake.systems.primitives import ZeroOrderHold
 
 from drake_contact.resources import MakeParser, model_url
 from drake_contact.scenario import (
@@ -16,21 +16,13 @@ from drake_contact.scenario import (
     make_surface,
     validate_scenario,
 )
-from drake_contact.stations.common import AddMeshcat, AddModulatedDS, ExportAndLog
+from drake_contact.stations.common import AddModulatedDS, FinishStation, true_surface_point
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.moving_surface import AddDrivenSurface
 from drake_contact.systems import (
     FrameState,
     VelocityServoCommand,
 )
-
-
-def true_surface_point(scenario: Scenario) -> np.ndarray:
-    """Where the physical surface is: the believed plane's point moved by ``surface_offset``."""
-    n = np.asarray(scenario.surface.normal, float)
-    return np.asarray(scenario.surface.point, float) + scenario.surface_offset * n / np.linalg.norm(
-        n
-    )
 
 
 def X_WSurface_planar(normal, point) -> RigidTransform:
@@ -113,39 +105,31 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     builder.Connect(servo_command.get_output_port(), hold_state.get_input_port())
     builder.Connect(hold_state.get_output_port(), plant.get_desired_state_input_port(tool_instance))
 
+    # The feed-forward sees the tool alone (a control plant), as the iiwa's does: a driven
+    # surface's joints are not the tool's.
     hold_accel = builder.AddNamedSystem("feedforward_hold", ZeroOrderHold(h, 2))
-    feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(plant))
+    tool_plant = MakeToolPlant(scenario)
+    feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(tool_plant))
+    feedforward.control_plant = tool_plant  # the binding keeps no reference to its plant
     builder.Connect(ds.GetOutputPort("a_cmd"), hold_accel.get_input_port())
-    # The tool's joints come first; a driven surface's joints get gravity compensation only.
-    desired = (
-        builder.AddNamedSystem(
-            "feedforward_acceleration", Multiplexer([2, plant.num_velocities() - 2])
-        )
-        if plant.num_velocities() > 2
-        else None
+    builder.Connect(hold_accel.get_output_port(), feedforward.get_input_port_desired_acceleration())
+    builder.Connect(
+        plant.get_state_output_port(tool_instance), feedforward.get_input_port_estimated_state()
     )
-    if desired is None:
-        builder.Connect(
-            hold_accel.get_output_port(), feedforward.get_input_port_desired_acceleration()
-        )
-    else:
-        zeros = builder.AddSystem(ConstantVectorSource(np.zeros(plant.num_velocities() - 2)))
-        builder.Connect(hold_accel.get_output_port(), desired.get_input_port(0))
-        builder.Connect(zeros.get_output_port(), desired.get_input_port(1))
-        builder.Connect(
-            desired.get_output_port(), feedforward.get_input_port_desired_acceleration()
-        )
-    builder.Connect(plant.get_state_output_port(), feedforward.get_input_port_estimated_state())
-    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port())
+    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(tool_instance))
 
-    ExportAndLog(builder, ports, h)
+    return FinishStation(builder, plant, scene_graph, ports, scenario, meshcat, "planar")
 
-    if meshcat is not None:
-        AddMeshcat(builder, plant, scene_graph, meshcat)
 
-    diagram = builder.Build()
-    diagram.set_name(f"planar_station[{scenario.name}]")
-    return diagram
+def MakeToolPlant(scenario: Scenario):
+    """The planar tool alone, finalized, under the scenario's gravity: the feed-forward's model."""
+    from pydrake.multibody.plant import MultibodyPlant
+
+    plant = MultibodyPlant(0.0)
+    MakeParser(plant).AddModels(url=model_url("planar_tool.sdf"))
+    plant.mutable_gravity_field().set_gravity_vector(scenario.plant.gravity)
+    plant.Finalize()
+    return plant
 
 
 def _tip_offset(plant, tool_instance, scenario: Scenario):
