@@ -104,7 +104,7 @@ def test_the_ds_law_sees_the_sensed_normal_force(name):
     simulator.AdvanceTo(scenario.duration)
     ds = diagram.GetSubsystemByName("ds")
     sensor = diagram.GetSubsystemByName("force_sensor")
-    F = sensor.get_output_port().Eval(sensor.GetMyContextFromRoot(context))
+    F = sensor.GetOutputPort("F_W_sensed").Eval(sensor.GetMyContextFromRoot(context))
     assert np.linalg.norm(F) > 0.5  # free flight: only the noise (std 2 N per axis)
     n = np.zeros(3)
     n[: ds.law.dim] = ds.law.surface.normal

@@ -33,8 +33,9 @@ DERIVED = {"p_WT": "tool.p_WT", "v_WT": "tool.v_WT"}
 
 
 #: The logged signals latched by a controller tick (``ModulatedDS``, ``ForceSensor``): logged one
-#: period late.
-LATCHED = ("a_cmd", "x_cmd", "phase", "gamma", "F_T_W_sensed")
+#: period late. ``F_T_W`` is the sensor's true sample, taken at the tick from the state the tick
+#: logger sees: its row k is the number a logger of the live force would log at t_k.
+LATCHED = ("a_cmd", "x_cmd", "phase", "gamma", "F_T_W", "F_T_W_sensed")
 
 
 #: Name prefix of the loggers sampled at every plant step (``LogPlantSteps``).
@@ -127,7 +128,7 @@ def ConnectModulatedDS(builder, plant, scenario, ds, tool_state, tool_body, surf
     ``surface.*``; see ``LOGGED``).
     """
     from drake_contact.stations.moving_surface import ConnectPush, ConnectSurfaceDrive
-    from drake_contact.systems import BodyState, ForceSensor, ToolContactForce
+    from drake_contact.systems import BodyState, ForceSensor
 
     # The surface body's state, for a driven surface only: a welded surface's logged pose and
     # velocity are constants, and every Python system in the Diagram costs a pybind11 call per
@@ -152,9 +153,9 @@ def ConnectModulatedDS(builder, plant, scenario, ds, tool_state, tool_body, surf
         ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim=dim)
     if scenario.push is not None:
         ConnectPush(builder, plant, tool_body, scenario.push)
-    force = builder.AddNamedSystem("tool_force", ToolContactForce(plant, tool_body))
-    builder.Connect(plant.get_contact_results_output_port(), force.get_input_port())
     # The law's contact row tracks modulation.contact_force from what a wrist F/T sensor reads.
+    # The sensor sums the tool's contact force itself, from the plant's contact results: one
+    # Python system a tick (a ToolContactForce feeding it would be a second).
     sensing = scenario.sensing
     force_sensor = builder.AddNamedSystem(
         "force_sensor",
@@ -163,15 +164,18 @@ def ConnectModulatedDS(builder, plant, scenario, ds, tool_state, tool_body, surf
             delay=sensing.force_delay,
             noise=sensing.force_noise,
             seed=(scenario.seed, FORCE_SENSOR_STREAM),
+            plant=plant,
+            tool_body=tool_body,
         ),
     )
-    builder.Connect(force.get_output_port(), force_sensor.get_input_port())
-    builder.Connect(force_sensor.get_output_port(), ds.GetInputPort("F_T_W"))
+    builder.Connect(plant.get_contact_results_output_port(), force_sensor.get_input_port())
+    builder.Connect(force_sensor.GetOutputPort("F_W_sensed"), ds.GetInputPort("F_T_W"))
     ports = {
         "tool.p_WT": tool_state.GetOutputPort("p_WF"),
         "tool.v_WT": tool_state.GetOutputPort("v_WF"),
-        "tool.F_T_W": force.get_output_port(),
-        "tool.F_T_W_sensed": force_sensor.get_output_port(),
+        # The true force at the last tick (latched by the sensor; no Python to read it).
+        "tool.F_T_W": force_sensor.GetOutputPort("F_W_sampled"),
+        "tool.F_T_W_sensed": force_sensor.GetOutputPort("F_W_sensed"),
         # The command in force, latched at the last tick: reading it runs no Python.
         "ds.a_cmd": ds.GetOutputPort("last_a_cmd"),
         "ds.x_cmd": ds.GetOutputPort("last_x_cmd"),

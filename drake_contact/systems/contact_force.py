@@ -6,6 +6,32 @@ from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
 
 
+class NetContactForce:
+    """``F_T_W`` of a body from a ``ContactResults``: the sum ``ToolContactForce`` outputs, as a
+    plain callable (``ForceSensor`` measuring the tool itself calls it in its sample)."""
+
+    def __init__(self, plant, body):
+        self._geometries = {g.get_value() for g in plant.GetCollisionGeometriesForBody(body)}
+        self._index = body.index()
+
+    def __call__(self, results) -> np.ndarray:
+        total = np.zeros(3)
+        for i in range(results.num_hydroelastic_contacts()):
+            info = results.hydroelastic_contact_info(i)
+            surface = info.contact_surface()
+            if surface.id_M().get_value() in self._geometries:
+                total += info.F_Ac_W().translational()
+            elif surface.id_N().get_value() in self._geometries:
+                total -= info.F_Ac_W().translational()
+        for i in range(results.num_point_pair_contacts()):
+            info = results.point_pair_contact_info(i)
+            if info.bodyB_index() == self._index:
+                total += info.contact_force()
+            elif info.bodyA_index() == self._index:
+                total -= info.contact_force()
+        return total
+
+
 class ToolContactForce(LeafSystem):
     """``F_T_W``: the net contact force on the tool body, in the world frame, N.
 
@@ -25,30 +51,11 @@ class ToolContactForce(LeafSystem):
 
     def __init__(self, plant, tool_body):
         super().__init__()
-        self._tool_geometries = {
-            g.get_value() for g in plant.GetCollisionGeometriesForBody(tool_body)
-        }
-        self._tool_index = tool_body.index()
+        self._force = NetContactForce(plant, tool_body)
         self._results = self.DeclareAbstractInputPort(
             "contact_results", AbstractValue.Make(ContactResults())
         )
         self.DeclareVectorOutputPort("F_T_W", 3, self.CalcForce)
 
     def CalcForce(self, context, output):
-        results = self._results.Eval(context)
-        total = np.zeros(3)
-        for i in range(results.num_hydroelastic_contacts()):
-            info = results.hydroelastic_contact_info(i)
-            surface = info.contact_surface()
-            f = info.F_Ac_W().translational()
-            if surface.id_M().get_value() in self._tool_geometries:
-                total += f
-            elif surface.id_N().get_value() in self._tool_geometries:
-                total -= f
-        for i in range(results.num_point_pair_contacts()):
-            info = results.point_pair_contact_info(i)
-            if info.bodyB_index() == self._tool_index:
-                total += info.contact_force()
-            elif info.bodyA_index() == self._tool_index:
-                total -= info.contact_force()
-        output.SetFromVector(total)
+        output.SetFromVector(self._force(self._results.Eval(context)))

@@ -1,7 +1,11 @@
 """A force/torque sensor's view of the tool's contact force: sampled, delayed and noisy."""
 
 import numpy as np
+from pydrake.common.value import AbstractValue
+from pydrake.multibody.plant import ContactResults
 from pydrake.systems.framework import LeafSystem
+
+from drake_contact.systems.contact_force import NetContactForce
 
 
 class ForceSensor(LeafSystem):
@@ -11,9 +15,10 @@ class ForceSensor(LeafSystem):
 
         name: ForceSensor
         input_ports:
-        - F_W
+        - F_W (or contact_results)
         output_ports:
         - F_W_sensed
+        - F_W_sampled (with tool_body)
 
     Like the wrist F/T sensor of the paper's robot: each sample gets Gaussian noise of
     ``noise`` N per axis (so ``noise`` N along any unit normal), from a generator
@@ -21,13 +26,39 @@ class ForceSensor(LeafSystem):
     delay is a whole number of periods (``delay / period`` rounded; the scenario validates that it
     is whole); until the first delayed sample exists the first sample is reported (zero before the
     initialization event).
+
+    With ``plant`` and ``tool_body`` the sensor measures the net contact force on ``tool_body``
+    itself (``ToolContactForce``'s sum, ``NetContactForce``) from the plant's ``contact_results``
+    (the input port then), and outputs also ``F_W_sampled``: the true force of the last sample,
+    noiseless and not delayed (a state output: a logger reads it without a Python call). One
+    Python system and one call a tick instead of a ``ToolContactForce`` feeding the sensor.
     """
 
-    def __init__(self, *, period: float, delay: float = 0.0, noise: float = 0.0, seed=0):
+    def __init__(
+        self,
+        *,
+        period: float,
+        delay: float = 0.0,
+        noise: float = 0.0,
+        seed=0,
+        plant=None,
+        tool_body=None,
+    ):
         super().__init__()
         self._ticks = int(round(delay / period))
         self._noise = float(noise)
-        self._F = self.DeclareVectorInputPort("F_W", 3)
+        if (plant is None) != (tool_body is None):
+            raise ValueError(
+                f"plant = {plant!r} with tool_body = {tool_body!r} is invalid: allowed both or "
+                "neither"
+            )
+        self._force = None if plant is None else NetContactForce(plant, tool_body)
+        if self._force is None:
+            self._F = self.DeclareVectorInputPort("F_W", 3)
+        else:
+            self._F = self.DeclareAbstractInputPort(
+                "contact_results", AbstractValue.Make(ContactResults())
+            )
         # Numbers only, no Python object in the context: the Simulator copies the whole state at
         # every unrestricted update, and a generator held as abstract state costs a deepcopy
         # there (12 % of a closed loop's CPU). The n-th sample's noise is the n-th draw of
@@ -42,6 +73,9 @@ class ForceSensor(LeafSystem):
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self.Sample)
         self.DeclareInitializationUnrestrictedUpdateEvent(self.Sample)
         self.DeclareStateOutputPort("F_W_sensed", self._reading)
+        if self._force is not None:
+            self._sampled = self.DeclareDiscreteState(3)
+            self.DeclareStateOutputPort("F_W_sampled", self._sampled)
 
     def _noise_draw(self, n: int) -> np.ndarray:
         """The n-th ``normal(size=3)`` of ``default_rng(seed)`` (blocks of one ``normal`` call
@@ -52,8 +86,17 @@ class ForceSensor(LeafSystem):
         return self._draws[n]
 
     def Sample(self, context, state):
-        F = np.array(self._F.Eval(context), dtype=float)
+        if self._force is None:
+            F = np.array(self._F.Eval(context), dtype=float)
+        else:
+            F = self._force(self._F.Eval(context))
+            state.get_mutable_discrete_state(self._sampled).SetFromVector(F)
         n = int(context.get_discrete_state(self._count).GetAtIndex(0))
+        if self._ticks == 0 and self._noise == 0.0:  # the reading is the sample itself
+            state.get_mutable_discrete_state(self._count).SetAtIndex(0, n + 1)
+            state.get_mutable_discrete_state(self._buffer).SetFromVector(F)
+            state.get_mutable_discrete_state(self._reading).SetFromVector(F)
+            return
         if self._noise > 0.0:
             F = F + self._noise_draw(n) * self._noise
         size = self._ticks + 1
