@@ -112,7 +112,7 @@ class ModulatedDS(LeafSystem):
         # change. Only the phase is read from the state (the other groups are outputs).
         self._eval = self.DeclareCacheEntry(
             "law_evaluation",
-            ValueProducer(allocate=lambda: AbstractValue.Make(dict()), calc=self.CalcLaw),
+            ValueProducer(allocate=lambda: AbstractValue.Make(()), calc=self.CalcLaw),
             prerequisites_of_calc={
                 self.all_input_ports_ticket(),
                 self.discrete_state_ticket(self._phase),
@@ -134,28 +134,31 @@ class ModulatedDS(LeafSystem):
         """``(R, t)``: the surface's rigid motion since ``X_WS0`` (None when it does not move)."""
         if not self._X_WS.HasValue(context):
             return None, None
-        motion = self._X_WS.Eval(context).multiply(self._X_S0W)
+        return self._motion_of(self._X_WS.Eval(context))
+
+    def _motion_of(self, X_WS):
+        motion = X_WS.multiply(self._X_S0W)
         d = self._d
         return motion.rotation().matrix()[:d, :d], motion.translation()[:d]
 
-    def _relative(self, context, x, xdot):
-        """The tool's velocity relative to the surface point under it (absolute if static)."""
-        if self._V_WS.HasValue(context) and self._X_WS.HasValue(context):
-            V = self._V_WS.Eval(context)
-            d = self._d
-            r = np.zeros(3)
-            r[:d] = x - self._X_WS.Eval(context).translation()[:d]
-            xdot = xdot - (V[3:] + np.cross(V[:3], r))[:d]
-        return xdot
+    def _relative(self, x, xdot, X_WS, V):
+        """The tool's velocity relative to the surface point under it, the surface body at
+        ``X_WS`` moving at ``V = [w, v]``."""
+        d = self._d
+        r = np.zeros(3)
+        r[:d] = x - X_WS.translation()[:d]
+        return xdot - (V[3:] + np.cross(V[:3], r))[:d]
 
     def measured_normal_force(self, context):
         """``F_T_W . n`` (N) at the measured tool position, n the normal of the law's surface as
         it is now (moved with ``X_WS``), or None when ``F_T_W`` is not connected."""
         if not self._F_T_W.HasValue(context):
             return None
-        d = self._d
-        x, F = self._p.Eval(context), self._F_T_W.Eval(context)[:d]
         R, t = self._motion(context)
+        return self._normal_force(self._p.Eval(context), self._F_T_W.Eval(context), R, t)
+
+    def _normal_force(self, x, F, R, t) -> float:
+        F = F[: self._d]
         if R is not None:  # into the frame the law was given in, as tick does
             x, F = R.T @ (x - t), R.T @ F
         surface = self._law.surface
@@ -167,41 +170,43 @@ class ModulatedDS(LeafSystem):
     def Latch(self, context, discrete_state):
         # The cached evaluation already holds next_phase(phase, x, xdot) of this context, and the
         # consumers ticking at the same instant (DiffIK) need that evaluation anyway.
-        out = self._cached(context)
-        discrete_state.get_mutable_vector(self._phase).SetAtIndex(0, out["phase"])
-        discrete_state.get_mutable_vector(self._gamma).SetAtIndex(0, out["gamma"])
-        discrete_state.get_mutable_vector(self._a).SetFromVector(out["a"])
-        discrete_state.get_mutable_vector(self._x_cmd).SetFromVector(out["x_cmd"])
+        phase, gamma, a, x_cmd = self._cached(context)
+        discrete_state.get_mutable_vector(self._phase).SetAtIndex(0, phase)
+        discrete_state.get_mutable_vector(self._gamma).SetAtIndex(0, gamma)
+        discrete_state.set_value(self._a, a)
+        discrete_state.set_value(self._x_cmd, x_cmd)
         return EventStatus.Succeeded()
 
     def CalcLaw(self, context, cache):
+        # Each port is read once (every pybind11 call costs microseconds in the loop, where the
+        # plant's step leaves the caches cold).
         x, xdot = self._p.Eval(context), self._v.Eval(context)
-        R, t = self._motion(context)
+        X_WS = self._X_WS.Eval(context) if self._X_WS.HasValue(context) else None
+        R, t = (None, None) if X_WS is None else self._motion_of(X_WS)
         phase = int(context.get_discrete_state(self._phase).GetAtIndex(0))
         # The law acts on the velocity relative to the surface; the nominal DS is the world's.
         f = np.asarray(self._nominal(x, xdot), dtype=float)
-        f_measured = self.measured_normal_force(context)
-        xdot_rel = self._relative(context, x, xdot)
+        f_measured = None
+        if self._F_T_W.HasValue(context):
+            f_measured = self._normal_force(x, self._F_T_W.Eval(context), R, t)
+        xdot_rel = xdot
+        if X_WS is not None and self._V_WS.HasValue(context):
+            xdot_rel = self._relative(x, xdot, X_WS, self._V_WS.Eval(context))
         out = self._law.tick(phase, x, xdot_rel, f, f_measured=f_measured, R=R, t=t)
         if self._modulated:
             a = np.asarray(out.acceleration, dtype=float)
         else:
             a = self._baseline.acceleration(f, xdot, out.fade, self._law.params)
         h = self._h
-        cache.set_value(
-            {
-                "a": a,
-                "x_cmd": np.concatenate([x + h * xdot + 0.5 * h * h * a, xdot + h * a]),
-                "phase": float(out.phase),
-                "gamma": float(out.gamma),
-            }
-        )
+        x_cmd = np.concatenate([x + h * xdot + 0.5 * h * h * a, xdot + h * a])
+        # (phase, gamma, a, x_cmd): what the tick latches, the live outputs' source.
+        cache.set_value((float(out.phase), float(out.gamma), a, x_cmd))
 
     def _cached(self, context) -> dict:
         return self._eval.Eval(context)
 
     def CalcAcceleration(self, context, output):
-        output.SetFromVector(self._cached(context)["a"])
+        output.SetFromVector(self._cached(context)[2])
 
     def CalcCommand(self, context, output):
-        output.SetFromVector(self._cached(context)["x_cmd"])
+        output.SetFromVector(self._cached(context)[3])
