@@ -113,8 +113,18 @@ def _frame_kinematics(diagram, states) -> np.ndarray:
     """``x_WF = [p_WF, v_WF]`` of the station's ``tool_state`` on each plant state: its
     ``FrameKinematics`` computation called directly (the numbers its ports give, ~10x faster than
     fixing the input and evaluating the ports)."""
-    kinematics = diagram.GetSubsystemByName("tool_state").GetSubsystemByName("kinematics")
+    kinematics = tool_kinematics(diagram)
     return np.array([kinematics.kinematics(x) for x in states])
+
+
+def tool_kinematics(diagram):
+    """The ``FrameKinematics`` measuring a station's tool: ``tool_state``'s own (a
+    ``FrameState``), or, on an arm station, its ``tool_pose`` (a ``ToolPoseCommand``, which
+    measures the tool for ``tool_state``)."""
+    tool_state = diagram.GetSubsystemByName("tool_state")
+    if tool_state.HasSubsystemNamed("kinematics"):
+        return tool_state.GetSubsystemByName("kinematics")
+    return diagram.GetSubsystemByName("tool_pose")
 
 
 def plant_step_logs(diagram, context, scenario: Scenario) -> dict:

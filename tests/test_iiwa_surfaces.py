@@ -178,7 +178,7 @@ def test_tool_pose_command_aims_the_tool_along_the_local_normal_of_the_commanded
         context = system.CreateDefaultContext()
         system.GetInputPort("x_cmd").FixValue(context, np.concatenate([np.zeros(3), v_cmd]))
         system.GetInputPort("state").FixValue(context, state)
-        return system.get_output_port().Eval(context)
+        return system.GetOutputPort("X_WE_desired").Eval(context)
 
     X = pose(command, [0.3, -0.2, 0.1])
     np.testing.assert_allclose(X.rotation().col(2), -surface.normal_at(X.translation()), atol=1e-12)

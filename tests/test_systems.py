@@ -204,7 +204,7 @@ def test_a_shared_state_context_gives_each_system_the_state_it_reads():
             pose.GetInputPort("state").FixValue(cp, states[j])
             pose.GetInputPort("x_cmd").FixValue(cp, x_cmd)
             x_WF = kinematics.get_output_port().Eval(ck).copy()
-            X = pose.get_output_port().Eval(cp)
+            X = pose.GetOutputPort("X_WE_desired").Eval(cp)
             out[key] = (x_WF, X.GetAsMatrix4())
         np.testing.assert_array_equal(out["shared"][0], out["own"][0])
         np.testing.assert_array_equal(out["shared"][1], out["own"][1])

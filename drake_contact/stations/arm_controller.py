@@ -24,9 +24,9 @@ from pydrake.solvers import Solve
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.primitives import ConstantValueSource
 
-from drake_contact.systems import FrameState, ModulatedDS
+from drake_contact.systems import ModulatedDS
+from drake_contact.systems.frame_state import SplitFrameState
 from drake_contact.systems.joint_servo_command import JointServoCommand, SetJointServoSample
-from drake_contact.systems.state_context import StateContext
 from drake_contact.systems.tool_pose_command import ToolPoseCommand, turned_to_normal
 
 #: 1/s: DiffIK's default null-space pull toward the nominal posture (a redundant arm only).
@@ -88,7 +88,7 @@ class ContactController:
     """What ``AddContactController`` added: the subsystems (owned by the builder, then by its
     Diagram) and the constants the initial state needs."""
 
-    tool_state: object  # FrameState
+    tool_state: object  # SplitFrameState of tool_pose's x_WF
     ds: ModulatedDS
     tool_pose: ToolPoseCommand
     diff_ik: DifferentialInverseKinematicsIntegrator
@@ -132,23 +132,23 @@ def AddContactController(
 
     Subsystems added (their names, ``"<name>.<port>"`` in what follows):
 
-    - ``tool_state`` (``FrameState`` of ``tool_frame``): ``state`` <- ``plant.state``; outputs
-      ``p_WF``, ``v_WF`` (the measured tool point, world frame). It shares one ``StateContext``
-      (the plant's kinematics once a tick) with ``tool_pose``.
+    - ``tool_state`` (``SplitFrameState``): ``x_WF`` <- ``tool_pose.x_WF``; outputs ``p_WF``,
+      ``v_WF`` (the measured tool point, world frame), split in C++: ``tool_pose`` measures the
+      tool (it is a ``FrameKinematics`` of ``tool_frame``) and commands it, one Python system.
     - ``ds`` (``ModulatedDS(law, nominal, period, modulated, baseline, X_WS0)``): ``p_WT``,
       ``v_WT`` <- ``tool_state``. Its optional inputs are the caller's to connect: ``X_WS``,
       ``V_WS`` (a moving or sensed surface), and ``F_T_W`` (the sensed contact force) where the DS
       has it. Outputs ``a_cmd``, ``x_cmd``, ``phase``, ``gamma``, ``last_a_cmd``,
       ``last_x_cmd``.
-    - ``tool_pose`` (``ToolPoseCommand``): ``x_cmd`` <- ``ds.x_cmd``, ``state`` <-
-      ``plant.state``. The tool frame's orientation is the one it has at ``nominal_posture``
+    - ``tool_pose`` (``ToolPoseCommand``): ``state`` <- ``plant.state``, ``x_cmd`` <-
+      ``ds.x_cmd``; outputs ``x_WF`` (the measured tool point) and ``X_WE_desired``. The tool frame's orientation is the one it has at ``nominal_posture``
       turned by the smallest rotation that takes its +z to ``-normal`` (``turned_to_normal``:
       the tool held normal to a plane of outward ``normal``; unturned when None), or with
       ``follow_surface`` turned onto the local normal of ``law.surface`` at the commanded point,
       every tick.
     - ``diff_ik`` (``DifferentialInverseKinematicsIntegrator`` on ``control_plant`` at ``period``,
       integrating from the measured state: ``robot_state`` <- ``plant.<arm>_state``,
-      ``use_robot_state`` <- a constant True, ``X_AE_desired`` <- ``tool_pose``; joint position
+      ``use_robot_state`` <- a constant True, ``X_AE_desired`` <- ``tool_pose.X_WE_desired``; joint position
       and velocity limits of ``control_plant``, null-space pull ``joint_centering_gain`` toward
       ``nominal_posture``). Output ``joint_positions`` (q_cmd).
     - ``servo_command`` (``JointServoCommand``, ``servo_bandwidth``, a command delay of one plant
@@ -183,29 +183,24 @@ def AddContactController(
     R_WE_nominal = control_tool_frame.CalcPoseInWorld(context).rotation()
     arm_state = plant.get_state_output_port(arm)
 
-    # One plant context for the two systems reading the measured state each tick: the arm's
-    # kinematics are computed once a tick, not once each.
-    state_context = StateContext(plant)
-    tool_state = builder.AddNamedSystem(
-        "tool_state",
-        FrameState(plant, tool_frame, components=(0, 1, 2), state_context=state_context),
+    # One Python system measures the tool and commands its pose (``ToolPoseCommand`` is a
+    # ``FrameKinematics``): the plant's kinematics once a tick, and no second Python system in
+    # the loop. ``tool_state`` splits the measurement in C++.
+    R_ref = R_WE_nominal if normal is None else turned_to_normal(R_WE_nominal, normal)
+    surface = law.surface if follow_surface else None
+    tool_pose = builder.AddNamedSystem(
+        "tool_pose", ToolPoseCommand(plant, tool_frame, R_ref, h, surface=surface)
     )
-    builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
+    builder.Connect(plant.get_state_output_port(), tool_pose.GetInputPort("state"))
+    tool_state = builder.AddNamedSystem("tool_state", SplitFrameState(3))
+    builder.Connect(tool_pose.GetOutputPort("x_WF"), tool_state.GetInputPort("x_WF"))
     ds = builder.AddNamedSystem(
         "ds",
         ModulatedDS(law, nominal, period=h, modulated=modulated, baseline=baseline, X_WS0=X_WS0),
     )
     builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
     builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
-
-    R_ref = R_WE_nominal if normal is None else turned_to_normal(R_WE_nominal, normal)
-    surface = law.surface if follow_surface else None
-    tool_pose = builder.AddNamedSystem(
-        "tool_pose",
-        ToolPoseCommand(plant, tool_frame, R_ref, h, surface=surface, state_context=state_context),
-    )
     builder.Connect(ds.GetOutputPort("x_cmd"), tool_pose.GetInputPort("x_cmd"))
-    builder.Connect(plant.get_state_output_port(), tool_pose.GetInputPort("state"))
 
     diff_ik = builder.AddNamedSystem(
         "diff_ik",
@@ -217,7 +212,7 @@ def AddContactController(
             joint_centering_gain=joint_centering_gain,
         ),
     )
-    builder.Connect(tool_pose.get_output_port(), diff_ik.GetInputPort("X_AE_desired"))
+    builder.Connect(tool_pose.GetOutputPort("X_WE_desired"), diff_ik.GetInputPort("X_AE_desired"))
     builder.Connect(arm_state, diff_ik.GetInputPort("robot_state"))
     use_state = builder.AddNamedSystem(
         "use_robot_state", ConstantValueSource(AbstractValue.Make(True))

@@ -36,7 +36,13 @@ class FrameKinematics(LeafSystem):
         # state into it.
         self._state_context = StateContext(plant) if state_context is None else state_context
         self._state = self.DeclareVectorInputPort("state", plant.num_multibody_states())
-        self.DeclareVectorOutputPort("x_WF", 2 * len(self._rows), self.CalcKinematics)
+        # A function of the state alone (a subclass may declare more inputs: ToolPoseCommand).
+        self.DeclareVectorOutputPort(
+            "x_WF",
+            2 * len(self._rows),
+            self.CalcKinematics,
+            prerequisites_of_calc={self.input_port_ticket(self._state.get_index())},
+        )
 
     def kinematics(self, x) -> np.ndarray:
         """``x_WF`` for the plant state ``x``: what ``x_WF`` outputs, without a context of this
@@ -85,6 +91,31 @@ def FrameState(plant, frame, components=(0, 1, 2), offset_W=None, state_context=
     split = builder.AddNamedSystem("split", Demultiplexer([k, k]))
     builder.Connect(kinematics.get_output_port(), split.get_input_port())
     builder.ExportInput(kinematics.get_input_port(), "state")
+    builder.ExportOutput(split.get_output_port(0), "p_WF")
+    builder.ExportOutput(split.get_output_port(1), "v_WF")
+    diagram = builder.Build()
+    diagram.set_name("FrameState")
+    return diagram
+
+
+def SplitFrameState(size: int) -> Diagram:
+    """``p_WF`` and ``v_WF`` from ``x_WF = [p_WF, v_WF]`` (``size`` each), in C++: the ports of a
+    ``FrameState`` on the kinematics a ``FrameKinematics`` computes elsewhere (an arm's
+    ``ToolPoseCommand``, which measures its frame and commands it in one Python system).
+
+    .. pydrake_system::
+
+        name: SplitFrameState
+        input_ports:
+        - x_WF
+        output_ports:
+        - p_WF
+        - v_WF
+    """
+    k = int(size)
+    builder = DiagramBuilder()
+    split = builder.AddNamedSystem("split", Demultiplexer([k, k]))
+    builder.ExportInput(split.get_input_port(), "x_WF")
     builder.ExportOutput(split.get_output_port(0), "p_WF")
     builder.ExportOutput(split.get_output_port(1), "v_WF")
     diagram = builder.Build()

@@ -5,9 +5,8 @@ from pydrake.common.eigen_geometry import AngleAxis
 from pydrake.common.value import AbstractValue
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import JacobianWrtVariable
-from pydrake.systems.framework import LeafSystem
 
-from drake_contact.systems.state_context import StateContext
+from drake_contact.systems.frame_state import FrameKinematics
 
 
 def turned_to_normal(R_ref: RotationMatrix, normal) -> RotationMatrix:
@@ -33,20 +32,26 @@ def turned_to_normal(R_ref: RotationMatrix, normal) -> RotationMatrix:
     return turn @ R_ref
 
 
-class ToolPoseCommand(LeafSystem):
-    """``X_WE_desired``: where frame E must be aimed for it to reach the DS's next velocity.
+class ToolPoseCommand(FrameKinematics):
+    """``X_WE_desired``: where frame E must be aimed for it to reach the DS's next velocity; and
+    ``x_WF``, frame E's measured kinematics (a ``FrameKinematics`` of E).
 
     .. pydrake_system::
 
         name: ToolPoseCommand
         input_ports:
-        - x_cmd
         - state
+        - x_cmd
         output_ports:
+        - x_WF
         - X_WE_desired
 
     Ports (SI units, world frame W):
 
+    - ``x_WF`` (6): ``[p_WE, v_WE]``, the measured position and velocity of E's origin
+      (``FrameKinematics``; a function of ``state`` alone): what the DS closes on, through a
+      ``SplitFrameState``. One Python system measures the tool and commands it, from one plant
+      context a tick: a ``FrameState`` beside it would be a second Python system in the loop.
     - ``x_cmd`` (6): the DS command ``[p + h v + h^2 a / 2, v_cmd]`` of ``ModulatedDS``, with
       ``v_cmd = v + h a`` the velocity the tool point should have one period ``h`` later.
     - ``state``: the plant's state ``[q, v]``.
@@ -72,15 +77,13 @@ class ToolPoseCommand(LeafSystem):
     The output is computed from the current inputs (no state), so a discrete consumer ticking at
     the DS's instants sees this tick's command, not the last one's. ``state_context`` (a
     ``StateContext``), when given, is the plant context the kinematics are computed in, shared
-    with the ``FrameState`` that measures the same state (the station passes one to both).
+    with other systems reading the same state.
     """
 
     def __init__(
         self, plant, frame_E, R_WE: RotationMatrix, period: float, surface=None, state_context=None
     ):
-        super().__init__()
-        self._plant = plant
-        self._frame = frame_E
+        super().__init__(plant, frame_E, state_context=state_context)
         self._world = plant.world_frame()
         self._R_WE = RotationMatrix(R_WE)
         self._surface = surface
@@ -90,11 +93,7 @@ class ToolPoseCommand(LeafSystem):
             )
         self._h = float(period)
         self._p_EoEo_E = np.zeros(3)
-        # A plant context made once (or shared, ``StateContext``): the callback only writes the
-        # state into it.
-        self._state_context = StateContext(plant) if state_context is None else state_context
         self._x_cmd = self.DeclareVectorInputPort("x_cmd", 6)
-        self._state = self.DeclareVectorInputPort("state", plant.num_multibody_states())
         self.DeclareAbstractOutputPort(
             "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self.CalcPose
         )
@@ -115,13 +114,13 @@ class ToolPoseCommand(LeafSystem):
         return turned_to_normal(self._R_WE, self._surface.normal_at(np.asarray(p_WE, float)))
 
     def CalcPose(self, context, output):
-        plant = self._plant
         ctx = self._state_context.at(self._state.Eval(context))
-        p_WE = self._frame.CalcPoseInWorld(ctx).translation()
-        bias = plant.CalcBiasTranslationalAcceleration(
+        # p_WE as x_WF holds it (cached for this state: the DS read it this tick).
+        p_WE = self.get_output_port(0).Eval(context)[:3]
+        bias = self._plant.CalcBiasTranslationalAcceleration(
             ctx, JacobianWrtVariable.kV, self._frame, self._p_EoEo_E, self._world, self._world
         )[:, 0]
-        v_cmd = np.asarray(self._x_cmd.Eval(context)[3:])
+        v_cmd = self._x_cmd.Eval(context)[3:]
         h = self._h
         p_cmd = p_WE + h * (v_cmd - h * bias)
-        output.set_value(RigidTransform(self.orientation_at(p_cmd), p_cmd))
+        output.get_mutable_value().set(self.orientation_at(p_cmd), p_cmd)
