@@ -59,22 +59,27 @@ class ForceSensor(LeafSystem):
             self._F = self.DeclareAbstractInputPort(
                 "contact_results", AbstractValue.Make(ContactResults())
             )
-        # Numbers only, no Python object in the context: the Simulator copies the whole state at
-        # every unrestricted update, and a generator held as abstract state costs a deepcopy
-        # there (12 % of a closed loop's CPU). The n-th sample's noise is the n-th draw of
-        # default_rng(seed), taken from a table this system extends (a function of seed and n
-        # alone); the context holds n and the last ticks + 1 samples, oldest first.
-        self._generator = np.random.default_rng(seed)
-        self._draws = np.empty((0, 3))
-        self._count = self.DeclareDiscreteState(1)
-        self._buffer = self.DeclareDiscreteState(3 * (self._ticks + 1))
         # The reading reported until the next sample: a state output, read without Python.
         self._reading = self.DeclareDiscreteState(3)
+        # An exact sensor (no delay, no noise) reports its sample: the reading is the whole state.
+        self._exact = self._ticks == 0 and self._noise == 0.0
+        if not self._exact:
+            # Numbers only, no Python object in the context: the Simulator copies the whole
+            # state at every unrestricted update, and a generator held as abstract state costs a
+            # deepcopy there (12 % of a closed loop's CPU). The n-th sample's noise is the n-th
+            # draw of default_rng(seed), taken from a table this system extends (a function of
+            # seed and n alone); the context holds n and the last ticks + 1 samples, oldest
+            # first.
+            self._generator = np.random.default_rng(seed)
+            self._draws = np.empty((0, 3))
+            self._count = self.DeclareDiscreteState(1)
+            self._buffer = self.DeclareDiscreteState(3 * (self._ticks + 1))
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self.Sample)
         self.DeclareInitializationUnrestrictedUpdateEvent(self.Sample)
         self.DeclareStateOutputPort("F_W_sensed", self._reading)
         if self._force is not None:
-            self._sampled = self.DeclareDiscreteState(3)
+            # The true force of the last sample: the reading itself when the sensor is exact.
+            self._sampled = self._reading if self._exact else self.DeclareDiscreteState(3)
             self.DeclareStateOutputPort("F_W_sampled", self._sampled)
 
     def _noise_draw(self, n: int) -> np.ndarray:
@@ -90,13 +95,13 @@ class ForceSensor(LeafSystem):
             F = np.array(self._F.Eval(context), dtype=float)
         else:
             F = self._force(self._F.Eval(context))
-            state.get_mutable_discrete_state(self._sampled).SetFromVector(F)
-        n = int(context.get_discrete_state(self._count).GetAtIndex(0))
-        if self._ticks == 0 and self._noise == 0.0:  # the reading is the sample itself
-            state.get_mutable_discrete_state(self._count).SetAtIndex(0, n + 1)
-            state.get_mutable_discrete_state(self._buffer).SetFromVector(F)
-            state.get_mutable_discrete_state(self._reading).SetFromVector(F)
+        discrete = state.get_mutable_discrete_state()
+        if self._exact:
+            discrete.set_value(self._reading, F)
             return
+        if self._force is not None:
+            discrete.set_value(self._sampled, F)
+        n = int(context.get_discrete_state(self._count).GetAtIndex(0))
         if self._noise > 0.0:
             F = F + self._noise_draw(n) * self._noise
         size = self._ticks + 1
