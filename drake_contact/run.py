@@ -180,13 +180,18 @@ def plant_step_logs(diagram, context, scenario: Scenario) -> dict:
         pose, twist = np.tile(flat, (len(t), 1)), np.zeros((len(t), 6))
     F = np.zeros((len(t), 3))
     # Only the steps with a contact force need the Jacobian: W = 0 exactly where tau_c = 0.
-    for k in np.flatnonzero(tau.any(axis=1)):
+    steps = np.flatnonzero(tau.any(axis=1))
+    J = np.empty((len(steps), 6, nv))
+    for i, k in enumerate(steps):
         plant.SetPositionsAndVelocities(plant_context, x[max(k - lag, 0)])
-        J = plant.CalcJacobianSpatialVelocity(
+        J[i] = plant.CalcJacobianSpatialVelocity(
             plant_context, JacobianWrtVariable.kV, tool_body.body_frame(), np.zeros(3),
             plant.world_frame(), plant.world_frame(),
         )  # fmt: skip
-        F[k] = np.linalg.lstsq(J.T, tau[k], rcond=None)[0][3:]
+    # The least-squares W of every step at once: the pseudo-inverse of J^T, from one stacked SVD
+    # (what np.linalg.lstsq solves step by step, to round-off: ~20 us a step in a Python loop).
+    if len(steps):
+        F[steps] = np.einsum("nij,nj->ni", np.linalg.pinv(J.transpose(0, 2, 1)), tau[steps])[:, 3:]
     plant_logs = {
         "p_WT": p, "v_WT": v, "F_T_W": F, "surface_pose": pose, "surface_velocity": twist,
     }  # fmt: skip
