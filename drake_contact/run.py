@@ -188,10 +188,8 @@ def plant_step_logs(diagram, context, scenario: Scenario) -> dict:
             plant_context, JacobianWrtVariable.kV, tool_body.body_frame(), np.zeros(3),
             plant.world_frame(), plant.world_frame(),
         )  # fmt: skip
-    # The least-squares W of every step at once: the pseudo-inverse of J^T, from one stacked SVD
-    # (what np.linalg.lstsq solves step by step, to round-off: ~20 us a step in a Python loop).
     if len(steps):
-        F[steps] = np.einsum("nij,nj->ni", np.linalg.pinv(J.transpose(0, 2, 1)), tau[steps])[:, 3:]
+        F[steps] = _least_squares_wrenches(J, tau[steps])[:, 3:]
     plant_logs = {
         "p_WT": p, "v_WT": v, "F_T_W": F, "surface_pose": pose, "surface_velocity": twist,
     }  # fmt: skip
@@ -200,6 +198,25 @@ def plant_step_logs(diagram, context, scenario: Scenario) -> dict:
     for name in ("F_T_W", "p_WT", "v_WT", "xn", "vn", "f_normal", "p_task"):
         out[f"{name}_plant"] = plant_logs[name]
     return out
+
+
+def _least_squares_wrenches(J: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """``W_k`` solving ``tau_k = J_k^T W_k`` in least squares for every k at once (what
+    ``np.linalg.lstsq`` solves step by step, ~20 us a step in a Python loop): a stacked QR of
+    ``J_k^T`` where it has full column rank (as many joints as wrench components, or more, away
+    from a singular posture), ``lstsq`` for the other steps (its minimum-norm solution)."""
+    A = J.transpose(0, 2, 1)  # (n, nv, 6)
+    W = np.empty((len(A), 6))
+    full = np.zeros(len(A), dtype=bool)
+    if A.shape[1] >= 6:
+        Q, R = np.linalg.qr(A)
+        d = np.abs(np.diagonal(R, axis1=1, axis2=2))
+        full = d.min(axis=1) > 1e-9 * d.max(axis=1)
+        Qt_tau = np.einsum("nji,nj->ni", Q[full], tau[full])
+        W[full] = np.linalg.solve(R[full], Qt_tau[..., None])[..., 0]
+    for k in np.flatnonzero(~full):
+        W[k] = np.linalg.lstsq(A[k], tau[k], rcond=None)[0]
+    return W
 
 
 def add_surface_kinematics(logs: dict, surface) -> None:
