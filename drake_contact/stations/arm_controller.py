@@ -41,11 +41,12 @@ IK_ANGLE_TOLERANCE = 1e-3
 def AddArmAndTool(plant, *, arm_model: str, base_frame: str, flange_frame: str):
     """Adds the arm model ``arm_model`` (a file of ``models/``) with its base frame welded to the world
     and drake_contact's contact tool welded to its flange. Returns ``(parser, arm, tool)``."""
-    from drake_contact.resources import MakeParser, model_url
+    from drake_contact.resources import MakeParser
+    from drake_contact.stations.common import AddPackageModel
 
     parser = MakeParser(plant)
-    (arm,) = parser.AddModels(url=model_url(arm_model))
-    (tool,) = parser.AddModels(url=model_url("contact_tool.sdf"))
+    (arm,) = AddPackageModel(parser, arm_model)
+    (tool,) = AddPackageModel(parser, "contact_tool.sdf")
     plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(base_frame, arm))
     plant.WeldFrames(
         plant.GetFrameByName(flange_frame, arm), plant.GetFrameByName("tool_mount", tool)

@@ -1,5 +1,8 @@
 """What every station shares: its logged signals, their export and its Meshcat visualisation."""
 
+import functools
+from pathlib import Path
+
 import numpy as np
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput
 
@@ -40,6 +43,21 @@ LATCHED = ("a_cmd", "x_cmd", "phase", "gamma", "F_T_W", "F_T_W_sensed")
 
 #: Name prefix of the loggers sampled at every plant step (``LogPlantSteps``).
 PLANT_LOGGER = "logger_plant"
+
+
+def AddPackageModel(parser, filename: str):
+    """``parser.AddModels(url=model_url(filename))`` for a model of ``drake_contact``'s package
+    that refers to no other file (no mesh): parsed from its text, which SDFormat does in ~0.3 ms
+    where the file costs ~40 ms (a campaign worker builds two plants a run). Returns the model
+    instances."""
+    return parser.AddModelsFromString(_model_text(filename), Path(filename).suffix[1:])
+
+
+@functools.cache
+def _model_text(filename: str) -> str:
+    from drake_contact.resources import models_dir
+
+    return (models_dir() / filename).read_text()
 
 
 def LogPlantSteps(builder, plant) -> None:

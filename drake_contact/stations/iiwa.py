@@ -28,7 +28,12 @@ from drake_contact.scenario import (
     validate_scenario,
 )
 from drake_contact.stations import arm_controller
-from drake_contact.stations.common import ConnectModulatedDS, FinishStation, true_surface_point
+from drake_contact.stations.common import (
+    AddPackageModel,
+    ConnectModulatedDS,
+    FinishStation,
+    true_surface_point,
+)
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.moving_surface import (
     AddDrivenSurface,
@@ -77,7 +82,7 @@ def AddSurfaceModel(plant, parser, scenario: Scenario):
     if scenario.fender is not None:
         return AddFenderModel(parser, plant, scenario)
     if surface_is_flat(scenario.surface):
-        (surface,) = parser.AddModels(url=model_url("surface.sdf"))
+        (surface,) = AddPackageModel(parser, "surface.sdf")
         surface_body = plant.GetBodyByName(SURFACE, surface)
         X_WS0 = X_WSurface(scenario.surface.normal, true_surface_point(scenario))
         if scenario.surface_motion is None:

@@ -11,14 +11,19 @@ from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ZeroOrderHold
 
 from drake_contact.registry import StationEntry, register_station
-from drake_contact.resources import MakeParser, model_url
+from drake_contact.resources import MakeParser
 from drake_contact.scenario import (
     Scenario,
     make_surface,
     surface_is_flat,
     validate_scenario,
 )
-from drake_contact.stations.common import AddModulatedDS, FinishStation, true_surface_point
+from drake_contact.stations.common import (
+    AddModulatedDS,
+    AddPackageModel,
+    FinishStation,
+    true_surface_point,
+)
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.moving_surface import AddDrivenSurface
 from drake_contact.systems import (
@@ -57,10 +62,10 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     builder = DiagramBuilder()
     plant, scene_graph = AddStationPlant(builder, scenario.plant)
     parser = MakeParser(plant)
-    (tool_instance,) = parser.AddModels(url=model_url("planar_tool.sdf"))
+    (tool_instance,) = AddPackageModel(parser, "planar_tool.sdf")
     motion = scenario.surface_motion
     if surface_is_flat(scenario.surface):
-        (surface_instance,) = parser.AddModels(url=model_url("planar_surface.sdf"))
+        (surface_instance,) = AddPackageModel(parser, "planar_surface.sdf")
         surface_body = plant.GetBodyByName("surface", surface_instance)
         X_WS0 = X_WSurface_planar(scenario.surface.normal, true_surface_point(scenario))
         if motion is None:
@@ -130,7 +135,7 @@ def MakeToolPlant(scenario: Scenario):
     from pydrake.multibody.plant import MultibodyPlant
 
     plant = MultibodyPlant(0.0)
-    MakeParser(plant).AddModels(url=model_url("planar_tool.sdf"))
+    AddPackageModel(MakeParser(plant), "planar_tool.sdf")
     plant.mutable_gravity_field().set_gravity_vector(scenario.plant.gravity)
     plant.Finalize()
     return plant
