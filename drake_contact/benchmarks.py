@@ -358,6 +358,62 @@ def _cxx_yardstick(scenario):
     return diagram
 
 
+def _plant_replay(scenario, station, set_state, sim_time: float):
+    """(b)'s plant alone: the station's plant (``AddIiwaPlant`` with its servo gains) driven open
+    loop by the desired state and actuation its plant received at every plant step of (b),
+    recorded here in a run of (b) stepped one plant step at a time, and replayed by C++
+    ``TrajectorySource``s (zero-order holds at the plant steps). The same motion, bit for bit
+    (checked: the final states are equal), so its time is what (b)'s plant costs alone: the
+    sliding, lifting tool of (b), not (a)'s resting one. Returns ``(diagram, x_final_of_b)``."""
+    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.framework import DiagramBuilder
+    from pydrake.systems.primitives import TrajectorySource
+    from pydrake.trajectories import PiecewisePolynomial
+
+    from drake_contact.stations import arm_controller
+    from drake_contact.stations.iiwa import JOINTS, AddIiwaPlant, nominal_mass_matrix_diagonal
+
+    plant = station.GetSubsystemByName("plant")
+    arm = plant.GetModelInstanceByName("iiwa14")
+    simulator = Simulator(station)
+    context = simulator.get_mutable_context()
+    set_state(context)
+    simulator.Initialize()
+    plant_context = plant.GetMyContextFromRoot(context)
+    h = plant.time_step()
+    times, desired, actuation = [], [], []
+    for j in range(int(round(sim_time / h))):
+        times.append(context.get_time())
+        desired.append(plant.get_desired_state_input_port(arm).Eval(plant_context).copy())
+        actuation.append(plant.get_actuation_input_port(arm).Eval(plant_context).copy())
+        simulator.AdvanceTo((j + 1) * h)
+    x_final = plant.GetPositionsAndVelocities(plant_context).copy()
+    builder = DiagramBuilder()
+    replay, _, replay_arm, _ = AddIiwaPlant(builder, scenario)
+    arm_controller.SetVelocityServoGains(
+        replay,
+        arm=replay_arm,
+        joint_actuators=JOINTS,
+        M_jj=nominal_mass_matrix_diagonal(),
+        servo_bandwidth=scenario.controller.servo_bandwidth,
+    )
+    replay.Finalize()
+    replay.set_name("plant")
+    breaks = np.append(times, times[-1] + h)
+    for values, port in (
+        (desired, replay.get_desired_state_input_port(replay_arm)),
+        (actuation, replay.get_actuation_input_port(replay_arm)),
+    ):
+        samples = np.array(values + values[-1:]).T
+        source = builder.AddSystem(
+            TrajectorySource(PiecewisePolynomial.ZeroOrderHold(breaks, samples))
+        )
+        builder.Connect(source.get_output_port(), port)
+    diagram = builder.Build()
+    diagram.set_name(f"plant_replay[{scenario.name}]")
+    return diagram, x_final
+
+
 def _timed_advance(diagram, set_state, sim_time: float):
     """Simulates ``diagram`` from ``set_state`` for ``sim_time`` s; returns (wall, cpu, context)."""
     from pydrake.systems.analysis import Simulator
@@ -415,8 +471,9 @@ def bench_station(
 ) -> dict:
     """The iiwa station's cost over its plant's, in one process, best of ``repeats``.
 
-    (a) the plant alone (``_plant_alone``), (c) the all-C++ yardstick loop (``_cxx_yardstick``)
-    and (b) the full closed loop (``MakeContactStation``), interleaved, all from the same state: at rest, the tool tip ``STATION_REST_DEPTH`` into the table at the
+    (a) the plant alone (``_plant_alone``), (c) the all-C++ yardstick loop (``_cxx_yardstick``),
+    (b) the full closed loop (``MakeContactStation``) and (b)'s plant replayed open loop
+    (``_plant_replay``), interleaved, all from the same state: at rest, the tool tip ``STATION_REST_DEPTH`` into the table at the
     contact point, for ``sim_time`` s; in (b) the law slides the tool to x^l and lifts it off. With
     ``full_run`` also the scenario as ``RunScenario`` runs it (its own start and duration), whose
     metrics, with those of a 3 s M = I run, check that the configuration keeps the physics.
@@ -455,7 +512,8 @@ def bench_station(
 
         return set_state
 
-    samples = {"a": [], "a_free": [], "c": [], "b": [], "run": []}
+    replay, x_final_b = _plant_replay(scenario, station, rest(station), sim_time)
+    samples = {"a": [], "a_free": [], "c": [], "b": [], "b_plant": [], "run": []}
     for _ in range(repeats):  # interleaved, so a change of load hits every case alike
         wall, cpu, context_a = _timed_advance(plant_alone, rest(plant_alone), sim_time)
         samples["a"].append((wall, cpu))
@@ -465,6 +523,8 @@ def bench_station(
         samples["c"].append((wall, cpu))
         wall, cpu, context_b = _timed_advance(station, rest(station), sim_time)
         samples["b"].append((wall, cpu))
+        wall, cpu, context_replay = _timed_advance(replay, rest(replay), sim_time)
+        samples["b_plant"].append((wall, cpu))
         if full_run:
             run = RunScenario(scenario)
             samples["run"].append((run.metrics["wall_time"], run.metrics["wall_time"]))
@@ -487,6 +547,17 @@ def bench_station(
     # What (b) costs beyond the all-C++ loop: the Python systems, their crossings, the extra
     # loggers (and the plant's extra work while the tool slides, which (c) does not do).
     b["beyond_yardstick_per_tick_us"] = 1e6 * (b["wall_s"] - c["wall_s"]) / ticks
+    # (b)'s own plant, replayed open loop: what the controller and logging cost beyond it.
+    b_plant = _timing(samples["b_plant"], sim_time)
+    replay_plant = replay.GetSubsystemByName("plant")
+    b_plant["same_motion"] = bool(
+        np.array_equal(
+            replay_plant.GetPositionsAndVelocities(replay_plant.GetMyContextFromRoot(context_replay)),
+            x_final_b,
+        )
+    )
+    b["plant_replay_s"] = b_plant["wall_s"]
+    b["controller_per_tick_us_replay"] = 1e6 * (b["wall_s"] - b_plant["wall_s"]) / ticks
     result = {
         "benchmark": "station",
         "scenario": scenario.name,
@@ -496,6 +567,7 @@ def bench_station(
         f"{STATION_REST_DEPTH * 1e3:g} mm into the table",
         "a_plant_alone": a,
         "a_plant_alone_free": a_free,
+        "b_plant_replay": b_plant,
         "c_cxx_yardstick": c,
         "b_closed_loop": b,
         "b_over_a": b["wall_s"] / a["wall_s"],
@@ -555,6 +627,13 @@ def print_station(result: dict) -> None:
         f"{b['plant_estimate_s']:.3f} s, controller and logging ~{b['controller_s']:.3f} s "
         f"({b['controller_per_tick_us']:.0f} us a tick)"
     )
+    if "b_plant_replay" in result:
+        line("    (b)'s plant replayed", result["b_plant_replay"])
+        same = "the same motion" if result["b_plant_replay"]["same_motion"] else "MOTION DIFFERS"
+        print(
+            f"      ({same}); controller and logging beyond it: "
+            f"{b['controller_per_tick_us_replay']:.0f} us a tick"
+        )
     line("(c) C++ yardstick", result["c_cxx_yardstick"])
     tick = b["controller_per_tick_us"]
     met = "met" if tick <= result["target_controller_per_tick_us"] else "NOT met"
