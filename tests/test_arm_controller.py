@@ -55,3 +55,40 @@ def test_adds_the_named_chain_and_closes_it_on_the_arm():
 def test_rejects_a_posture_of_the_wrong_size():
     with pytest.raises(ValueError, match="nominal_posture"):
         _add(NOMINAL_POSTURE[:6])
+
+
+@pytest.mark.parametrize("model", ["iiwa14.sdf", "ur5e.sdf", "contact_tool.sdf", "surface.sdf"])
+def test_a_model_parsed_from_its_text_is_the_model_of_its_file(model):
+    """``common.AddPackageModel`` (the text, ~0.3 ms) and ``Parser.AddModels`` of the file's URL
+    (~40 ms) give the same plant: names, masses, inertias and geometry."""
+    from pydrake.geometry import Role
+    from pydrake.multibody.tree import BodyIndex
+
+    from drake_contact.resources import MakeParser, model_url
+    from drake_contact.stations.common import AddPackageModel
+
+    def build(add):
+        builder = DiagramBuilder()
+        plant, scene_graph = AddMultibodyPlant(MultibodyPlantConfig(time_step=1e-3), builder)
+        add(MakeParser(plant))
+        plant.Finalize()
+        context = plant.CreateDefaultContext()
+        plant.SetPositions(context, np.linspace(0.1, 0.7, plant.num_positions()))
+        inspector = scene_graph.model_inspector()
+        geometries = [
+            (inspector.GetName(g), str(inspector.GetShape(g)), inspector.GetPoseInFrame(g).GetAsMatrix4().tolist())
+            for g in inspector.GetAllGeometryIds(Role.kProximity)
+        ] + [inspector.NumGeometriesWithRole(Role.kIllustration)]  # fmt: skip
+        return (
+            [
+                plant.get_body(BodyIndex(i)).scoped_name().get_full()
+                for i in range(plant.num_bodies())
+            ],
+            plant.CalcMassMatrix(context).tolist(),
+            plant.CalcGravityGeneralizedForces(context).tolist(),
+            geometries,
+        )
+
+    assert build(lambda parser: AddPackageModel(parser, model)) == build(
+        lambda parser: parser.AddModels(url=model_url(model))
+    )

@@ -143,3 +143,38 @@ def test_logged_command_is_the_law_of_the_sensed_force():
         logs["p_WT"], logs["v_WT"], F, logs["phase"].astype(int), f_measured=f_true
     )
     assert np.abs(other.acceleration - logs["a_cmd"]).max() > 1e-4
+
+
+@pytest.mark.parametrize("sensing", [[], ["sensing.force_delay=0.01", "sensing.force_noise=0.3"]])
+def test_the_logged_true_force_is_the_contact_force_of_each_tick(sensing):
+    """``F_T_W`` is the force sensor's latched true sample (no Python runs to log it; the sensor
+    sums the tool's contact force itself): realigned by collect_logs, row k is the net contact
+    force on the tool at tick k, as a ``ToolContactForce`` of the plant's contact results gives it
+    at that instant. An exact sensor (no delay, no noise) reads that force itself."""
+    from pydrake.systems.analysis import Simulator
+
+    from drake_contact.run import MakeStation, SetInitialState
+    from drake_contact.systems import ToolContactForce
+
+    overrides = ["initial_position=[-0.3, 0.01]", "duration=0.3", *sensing]
+    scenario = without_modulation(load_scenario("planar", overrides=overrides))
+    logs = RunScenario(scenario).logs
+    diagram = MakeStation(scenario)
+    plant = diagram.GetSubsystemByName("plant")
+    live = ToolContactForce(plant, plant.GetBodyByName("tool"))
+    live_context = live.CreateDefaultContext()
+    simulator = Simulator(diagram)
+    context = simulator.get_mutable_context()
+    SetInitialState(diagram, context, scenario)
+    simulator.Initialize()
+    F = []
+    for k in range(len(logs["t"])):
+        simulator.AdvanceTo(k * scenario.controller.period)  # where tick k's loggers sample
+        results = plant.get_contact_results_output_port().Eval(plant.GetMyContextFromRoot(context))
+        live.get_input_port().FixValue(live_context, results)
+        F.append(live.get_output_port().Eval(live_context).copy())
+    F = np.array(F)
+    assert np.abs(F).max() > 1.0  # the tool hits the surface and is pressed into it
+    np.testing.assert_array_equal(logs["F_T_W"], F)
+    if not sensing:
+        np.testing.assert_array_equal(logs["F_T_W_sensed"], F)

@@ -205,6 +205,53 @@ def test_a_shared_state_context_gives_each_system_the_state_it_reads():
             pose.GetInputPort("x_cmd").FixValue(cp, x_cmd)
             x_WF = kinematics.get_output_port().Eval(ck).copy()
             X = pose.GetOutputPort("X_WE_desired").Eval(cp)
-            out[key] = (x_WF, X.GetAsMatrix4())
+            # The pose command measures its frame too: a FrameKinematics of it.
+            x_WE = pose.GetOutputPort("x_WF").Eval(cp).copy()
+            out[key] = (x_WF, X.GetAsMatrix4(), x_WE, kinematics.kinematics(states[j]))
         np.testing.assert_array_equal(out["shared"][0], out["own"][0])
         np.testing.assert_array_equal(out["shared"][1], out["own"][1])
+        np.testing.assert_array_equal(out["shared"][2], out["own"][3])
+        np.testing.assert_array_equal(out["own"][2], out["own"][3])
+
+
+def test_the_iiwa_loop_runs_three_python_systems():
+    """Structure of the closed loop, not its speed: every Python system in the Diagram costs a
+    pybind11 call at every plant step (the Simulator's witness-function query), so the iiwa
+    station has one measuring and commanding the tool (``tool_pose``), the law (``ds``) and the
+    force sensor, which sums the tool's contact force itself; the rest is C++."""
+    from pydrake.systems.framework import Diagram
+
+    from drake_contact.run import MakeStation
+    from drake_contact.scenario import load_scenario
+
+    def python_systems(diagram, prefix=""):
+        for system in diagram.GetSystems():
+            name = prefix + system.get_name()
+            if isinstance(system, Diagram):
+                yield from python_systems(system, name + "/")
+            elif type(system).__module__.startswith("drake_contact"):
+                yield name
+
+    diagram = MakeStation(load_scenario("leave"))
+    assert sorted(python_systems(diagram)) == ["ds", "force_sensor", "tool_pose"]
+
+
+def test_the_stacked_least_squares_wrench_is_lstsq_of_each_step():
+    from drake_contact.run import _least_squares_wrenches
+
+    rng = np.random.default_rng(2)
+    J = rng.normal(size=(50, 6, 7))
+    J[7, :, 3] = J[7, :, 2]  # a singular posture: rank 5, lstsq's minimum-norm solution
+    J[7, 4] = J[7, 5]
+    tau = rng.normal(size=(50, 7))
+    W = _least_squares_wrenches(J, tau)
+    expected = np.array(
+        [np.linalg.lstsq(j.T, t, rcond=None)[0] for j, t in zip(J, tau, strict=True)]
+    )
+    np.testing.assert_allclose(W, expected, rtol=0, atol=1e-12)
+    # The planar tool: 2 joints, 6 wrench components, the minimum-norm solution of each step.
+    W2 = _least_squares_wrenches(J[:, :, :2], tau[:, :2])
+    expected2 = np.array(
+        [np.linalg.lstsq(j[:, :2].T, t[:2], rcond=None)[0] for j, t in zip(J, tau, strict=True)]
+    )
+    np.testing.assert_allclose(W2, expected2, rtol=0, atol=1e-12)
