@@ -158,6 +158,7 @@ def bench_assess(
     """The paired Table I campaign as ``drake-contact assess <scenario> --trials N --workers W
     --baseline identity`` runs it (each trial modulated and with the baseline, then the table and
     the plots), timed end to end: what a campaign user waits for."""
+    import resource
     import tempfile
 
     from drake_contact.assessment import write_assessment
@@ -166,14 +167,23 @@ def bench_assess(
     from drake_contact.scenario import load_scenario
 
     scenario = load_scenario(scenario_name)
+
+    def cpu(who):
+        usage = resource.getrusage(who)
+        return usage.ru_utime + usage.ru_stime
+
     with tempfile.TemporaryDirectory() as folder:
         start = time.perf_counter()
+        cpu_self, cpu_workers = cpu(resource.RUSAGE_SELF), cpu(resource.RUSAGE_CHILDREN)
         records = RunCampaign(
             scenario, trials, Path(folder), workers=workers, baseline=baseline, progress=False
         )
+        # The workers have exited (the pool is shut down): their CPU time is the children's.
+        cpu_workers = cpu(resource.RUSAGE_CHILDREN) - cpu_workers
         write_assessment(records, scenario.name, Path(folder), scenario.modulation.delta)
         save_campaign_plots(records, scenario, Path(folder))
         wall = time.perf_counter() - start
+        cpu_self = cpu(resource.RUSAGE_SELF) - cpu_self
     runs = len(records)
     result = {
         "benchmark": "assess",
@@ -186,6 +196,13 @@ def bench_assess(
         "wall_s": wall,
         "wall_per_trial_s": wall / trials,
         "estimate_30_trials_s": 30.0 * wall / trials,
+        # CPU time of the trials (all workers) and of this process (the table and plots): on a
+        # shared machine the wall time depends on the other jobs; this does not, much.
+        "workers_cpu_s": cpu_workers,
+        "main_cpu_s": cpu_self,
+        "cpu_per_trial_s": cpu_workers / trials,
+        # What the wall time would be with the workers' cores to themselves.
+        "estimate_30_trials_free_cores_s": 30.0 * (cpu_workers / workers + cpu_self) / trials,
         "load_average": list(os.getloadavg()),
         "target_30_trials_s": 90.0,
     }
@@ -204,6 +221,12 @@ def print_assess(result: dict) -> None:
         f"  wall {result['wall_s']:.1f} s ({result['wall_per_trial_s']:.2f} s a trial); 30 trials: "
         f"{est:.0f} s (target <= {result['target_30_trials_s']:.0f} s: {met})"
     )
+    if "workers_cpu_s" in result:
+        print(
+            f"  CPU: workers {result['workers_cpu_s']:.1f} s ({result['cpu_per_trial_s']:.2f} s a "
+            f"trial), table and plots {result['main_cpu_s']:.1f} s; 30 trials with {result['workers']} "
+            f"free cores: {result['estimate_30_trials_free_cores_s']:.0f} s"
+        )
     print(f"  load average (1, 5, 15 min): {', '.join(f'{x:.2f}' for x in result['load_average'])}")
 
 
@@ -552,7 +575,9 @@ def bench_station(
     replay_plant = replay.GetSubsystemByName("plant")
     b_plant["same_motion"] = bool(
         np.array_equal(
-            replay_plant.GetPositionsAndVelocities(replay_plant.GetMyContextFromRoot(context_replay)),
+            replay_plant.GetPositionsAndVelocities(
+                replay_plant.GetMyContextFromRoot(context_replay)
+            ),
             x_final_b,
         )
     )
