@@ -37,7 +37,7 @@ class FrameKinematics(LeafSystem):
         self._state_context = StateContext(plant) if state_context is None else state_context
         self._state = self.DeclareVectorInputPort("state", plant.num_multibody_states())
         # A function of the state alone (a subclass may declare more inputs: ToolPoseCommand).
-        self.DeclareVectorOutputPort(
+        self._x_WF = self.DeclareVectorOutputPort(
             "x_WF",
             2 * len(self._rows),
             self.CalcKinematics,

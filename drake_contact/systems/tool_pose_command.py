@@ -116,7 +116,7 @@ class ToolPoseCommand(FrameKinematics):
     def CalcPose(self, context, output):
         ctx = self._state_context.at(self._state.Eval(context))
         # p_WE as x_WF holds it (cached for this state: the DS read it this tick).
-        p_WE = self.get_output_port(0).Eval(context)[:3]
+        p_WE = self._x_WF.Eval(context)[:3]
         bias = self._plant.CalcBiasTranslationalAcceleration(
             ctx, JacobianWrtVariable.kV, self._frame, self._p_EoEo_E, self._world, self._world
         )[:, 0]
