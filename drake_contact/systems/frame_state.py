@@ -119,5 +119,5 @@ def SplitFrameState(size: int) -> Diagram:
     builder.ExportOutput(split.get_output_port(0), "p_WF")
     builder.ExportOutput(split.get_output_port(1), "v_WF")
     diagram = builder.Build()
-    diagram.set_name("FrameState")
+    diagram.set_name("SplitFrameState")
     return diagram
