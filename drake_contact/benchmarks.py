@@ -388,7 +388,7 @@ def _plant_replay(scenario, station, set_state, sim_time: float):
     ``TrajectorySource``s (zero-order holds at the plant steps). The same motion, bit for bit
     (checked: the final states are equal), so its time is what (b)'s plant costs alone: the
     sliding, lifting tool of (b), not (a)'s resting one. Returns ``(diagram, x_final_of_b)``."""
-    from pydrake.systems.analysis import Simulator
+    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import TrajectorySource
     from pydrake.trajectories import PiecewisePolynomial
@@ -399,6 +399,7 @@ def _plant_replay(scenario, station, set_state, sim_time: float):
     plant = station.GetSubsystemByName("plant")
     arm = plant.GetModelInstanceByName("iiwa14")
     simulator = Simulator(station)
+    ApplySimulatorConfig(scenario.simulator, simulator)
     context = simulator.get_mutable_context()
     set_state(context)
     simulator.Initialize()
@@ -437,11 +438,13 @@ def _plant_replay(scenario, station, set_state, sim_time: float):
     return diagram, x_final
 
 
-def _timed_advance(diagram, set_state, sim_time: float):
-    """Simulates ``diagram`` from ``set_state`` for ``sim_time`` s; returns (wall, cpu, context)."""
-    from pydrake.systems.analysis import Simulator
+def _timed_advance(diagram, set_state, sim_time: float, simulator_config=None):
+    """Simulates ``diagram`` from ``set_state`` for ``sim_time`` s under Drake's
+    ``simulator_config`` (a scenario's ``simulator``); returns (wall, cpu, context)."""
+    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 
     simulator = Simulator(diagram)
+    ApplySimulatorConfig(simulator_config or SimulatorConfig(), simulator)
     context = simulator.get_mutable_context()
     set_state(context)
     simulator.Initialize()
@@ -538,15 +541,21 @@ def bench_station(
     replay, x_final_b = _plant_replay(scenario, station, rest(station), sim_time)
     samples = {"a": [], "a_free": [], "c": [], "b": [], "b_plant": [], "run": []}
     for _ in range(repeats):  # interleaved, so a change of load hits every case alike
-        wall, cpu, context_a = _timed_advance(plant_alone, rest(plant_alone), sim_time)
+        wall, cpu, context_a = _timed_advance(
+            plant_alone, rest(plant_alone), sim_time, scenario.simulator
+        )
         samples["a"].append((wall, cpu))
-        wall, cpu, _ = _timed_advance(plant_free, rest(plant_free, q_free), sim_time)
+        wall, cpu, _ = _timed_advance(
+            plant_free, rest(plant_free, q_free), sim_time, scenario.simulator
+        )
         samples["a_free"].append((wall, cpu))
-        wall, cpu, _ = _timed_advance(yardstick, rest(yardstick), sim_time)
+        wall, cpu, _ = _timed_advance(yardstick, rest(yardstick), sim_time, scenario.simulator)
         samples["c"].append((wall, cpu))
-        wall, cpu, context_b = _timed_advance(station, rest(station), sim_time)
+        wall, cpu, context_b = _timed_advance(station, rest(station), sim_time, scenario.simulator)
         samples["b"].append((wall, cpu))
-        wall, cpu, context_replay = _timed_advance(replay, rest(replay), sim_time)
+        wall, cpu, context_replay = _timed_advance(
+            replay, rest(replay), sim_time, scenario.simulator
+        )
         samples["b_plant"].append((wall, cpu))
         if full_run:
             run = RunScenario(scenario)
@@ -588,6 +597,8 @@ def bench_station(
         "scenario": scenario.name,
         "overrides": list(overrides),
         "plant": scenario_to_dict(scenario)["plant"],
+        "contact": scenario_to_dict(scenario)["contact"],
+        "collision_geometry": scenario.surface.collision_geometry,
         "start": "both at rest, tool tip at the contact point "
         f"{STATION_REST_DEPTH * 1e3:g} mm into the table",
         "a_plant_alone": a,

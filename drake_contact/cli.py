@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 from pathlib import Path
 
@@ -242,12 +241,19 @@ def _reach(args) -> int:
 
 def _restitution(args) -> int:
     from drake_contact.restitution import MeasureRestitution
-    from drake_contact.scenario import CONTACT_PRESETS, ContactConfig, PlantConfig, validate_plant
+    from drake_contact.scenario import (
+        CONTACT_PRESETS,
+        ContactConfig,
+        default_plant_config,
+        validate_plant,
+    )
 
     presets = [args.preset] if args.preset else list(CONTACT_PRESETS)
-    plant = PlantConfig(time_step=args.time_step, discrete_contact_approximation=args.approximation)
+    plant = default_plant_config()
+    plant.time_step = args.time_step
+    plant.discrete_contact_approximation = args.approximation
     for preset in presets:
-        validate_plant(dataclasses.replace(plant, contact=ContactConfig(preset=preset)))
+        validate_plant(plant, contact=ContactConfig(preset=preset))
     print(
         f"free drop of contact_tool at {args.speed} m/s, time step {args.time_step} s, "
         f"{args.approximation}"
@@ -293,7 +299,8 @@ def build_parser() -> argparse.ArgumentParser:
         "--set",
         action="append",
         metavar="KEY=VALUE",
-        help="override a field, e.g. modulation.omega=5",
+        help="override a field, e.g. modulation.omega=5, contact.preset=damped, "
+        "plant.time_step=0.0005 (Drake's MultibodyPlantConfig), gravity=[0,0,-9.8]",
     )
     run.add_argument("--output-dir", default=None, help="where to write (default out/<scenario>)")
     run.add_argument("--html", action="store_true", help="also write replay.html (Meshcat)")
@@ -368,7 +375,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     bench.add_argument(
         "--set", action="append", metavar="KEY=VALUE",
-        help="'station': override a field, e.g. plant.surface_geometry=halfspace",
+        help="'station': override a field, e.g. surface.collision_geometry=halfspace",
     )  # fmt: skip
     bench.add_argument("--repeats", type=int, default=3, help="'station': best of (default 3)")
     bench.add_argument(

@@ -8,19 +8,19 @@ solver's own dissipation all enter), so maps and tables can read in COR, not in 
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass
 
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
+from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
 from drake_contact import validation as _v
 from drake_contact.resources import MakeParser, model_url
-from drake_contact.scenario import ContactConfig, PlantConfig, validate_plant
+from drake_contact.scenario import ContactConfig, default_plant_config, validate_plant
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.systems import ToolContactForce
 
@@ -44,20 +44,21 @@ class DropResult:
 
 def MeasureRestitution(
     contact: ContactConfig,
-    plant: PlantConfig | None = None,
+    plant: MultibodyPlantConfig | None = None,
     impact_speed: float = 0.5,
     tool: str = "contact_tool",
     duration: float = 0.5,
 ) -> DropResult:
-    """Drops the tool onto the surface at ``impact_speed`` (m/s) and measures the restitution."""
+    """Drops the tool onto the surface at ``impact_speed`` (m/s) and measures the restitution, on
+    Drake's ``plant`` config (default: the stations', ``scenario.default_plant_config``), without
+    gravity."""
     speed = _v.positive("impact_speed", impact_speed)
     _v.choice("tool", tool, tuple(TOOLS))
-    plant_config = dataclasses.replace(
-        plant or PlantConfig(), gravity=[0.0, 0.0, 0.0], contact=contact
-    )
-    validate_plant(plant_config)
+    plant_config = default_plant_config() if plant is None else plant
+    gravity = [0.0, 0.0, 0.0]
+    validate_plant(plant_config, contact=contact, gravity=gravity)
     builder = DiagramBuilder()
-    mbp, scene_graph = AddStationPlant(builder, plant_config)
+    mbp, scene_graph = AddStationPlant(builder, plant_config=plant_config, gravity=gravity)
     parser = MakeParser(mbp)
     filename, body_name, tip_name = TOOLS[tool]
     parser.AddModels(url=model_url(filename))
@@ -66,7 +67,7 @@ def MeasureRestitution(
     tool_body = mbp.GetBodyByName(body_name)
     surface_body = mbp.GetBodyByName("surface")
     mbp.WeldFrames(mbp.world_frame(), surface_body.body_frame(), RigidTransform())
-    ApplyContactProperties(mbp, scene_graph, tool_body, surface_body, contact)
+    ApplyContactProperties(mbp, scene_graph, tool_body, surface_body, contact=contact)
     mbp.Finalize()
     force = builder.AddSystem(ToolContactForce(mbp, tool_body))
     builder.Connect(mbp.get_contact_results_output_port(), force.get_input_port())

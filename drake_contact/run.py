@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import json
 import time
@@ -10,7 +11,7 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.multibody.tree import ModelInstanceIndex
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
 from drake_contact import records, registry
 from drake_contact.analysis import (
@@ -266,6 +267,7 @@ def RunScenario(scenario: Scenario, meshcat=None, recording: bool = False) -> Ru
     validate_scenario(scenario)
     diagram = MakeStation(scenario, meshcat=meshcat)
     simulator = Simulator(diagram)
+    ApplySimulatorConfig(scenario.simulator, simulator)
     context = simulator.get_mutable_context()
     SetInitialState(diagram, context, scenario)
     if meshcat is not None and recording:
@@ -332,12 +334,11 @@ CONVERGENCE_METRICS = records.convergence_floors()
 def refined(scenario: Scenario) -> Scenario:
     """The same scenario with the plant step halved and the hydroelastic mesh twice as fine."""
     contact = dataclasses.replace(
-        scenario.plant.contact, resolution_hint=scenario.plant.contact.resolution_hint / 2
+        scenario.contact, resolution_hint=scenario.contact.resolution_hint / 2
     )
-    plant = dataclasses.replace(
-        scenario.plant, time_step=scenario.plant.time_step / 2, contact=contact
-    )
-    return dataclasses.replace(scenario, plant=plant)
+    plant = copy.copy(scenario.plant)  # Drake's struct: copied, then changed
+    plant.time_step = scenario.plant.time_step / 2
+    return dataclasses.replace(scenario, plant=plant, contact=contact)
 
 
 def convergence_report(base: dict, fine: dict) -> dict:

@@ -15,6 +15,8 @@ from pathlib import Path
 
 import numpy as np
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
 
 from drake_contact import registry
 from drake_contact import validation as _v
@@ -75,6 +77,11 @@ class SurfaceConfig:
     point: list[float] = field(default_factory=lambda: [0.0, 0.0])
     radius: float = 0.0  # m, curved shapes
     axis: list[float] | None = None  # cylinder axis (3-D)
+    #: The physical surface's collision geometry: "box" (the model file's table top / plate, or
+    #: the curved body itself) or "halfspace" (a rigid ``HalfSpace`` through its top face that
+    #: touches the tool only; planes only). The same contact on the top face (leave: logs equal to
+    #: 1e-12), the tip-in-contact plant step about twice as fast (``drake-contact bench station``).
+    collision_geometry: str = "box"
 
 
 @dataclass
@@ -130,23 +137,22 @@ class ContactConfig:
     resolution_hint: float = 0.01  # m, compliant tip mesh resolution
 
 
-@dataclass
-class PlantConfig:
-    time_step: float = 1e-3  # s, discrete MultibodyPlant step
-    discrete_contact_approximation: str = "lagged"  # "sap", "lagged" or "similar"
-    gravity: list[float] = field(default_factory=lambda: [0.0, -9.81, 0.0])  # m/s^2, world frame
-    contact: ContactConfig = field(default_factory=ContactConfig)
-    #: The surface's collision geometry: "box" (the model file's table top / plate) or "halfspace"
-    #: (a rigid ``HalfSpace`` through its top face that touches the tool only; planes only). The
-    #: same contact on the top face (leave: logs equal to 1e-12), the tip-in-contact plant step
-    #: about twice as fast (``drake-contact bench station``).
-    surface_geometry: str = "box"
-    #: ``MultibodyPlantConfig.use_sampled_output_ports``. True (Drake's default): the plant's
-    #: update is an unrestricted update, which the simulator runs before the controllers' discrete
-    #: updates, so at a tick t_k they read the state x(t_k + time_step) while the loggers record
-    #: x(t_k). False: one simultaneous discrete update, the controllers read x(t_k) (a different
-    #: closed loop; contact results are then those of the step from the current state).
-    use_sampled_output_ports: bool = True
+def default_plant_config() -> MultibodyPlantConfig:
+    """What the stations simulate unless a scenario says otherwise: a 1 ms discrete plant, the
+    "lagged" approximation, hydroelastic contact with point-contact fallback (the tool tip is
+    compliant hydroelastic, ``ContactConfig``).
+
+    ``use_sampled_output_ports`` (Drake's default, True): the plant's update is an unrestricted
+    update, which the simulator runs before the controllers' discrete updates, so at a tick t_k
+    they read the state x(t_k + time_step) while the loggers record x(t_k). False: one
+    simultaneous discrete update, the controllers read x(t_k) (a different closed loop; contact
+    results are then those of the step from the current state)."""
+    return MultibodyPlantConfig(
+        time_step=1e-3,
+        discrete_contact_approximation="lagged",
+        contact_model="hydroelastic_with_fallback",
+        use_sampled_output_ports=True,
+    )
 
 
 @dataclass
@@ -204,7 +210,14 @@ class Scenario:
     modulation: ModulationConfig = field(default_factory=ModulationConfig)
     surface: SurfaceConfig = field(default_factory=SurfaceConfig)
     nominal: NominalConfig = field(default_factory=NominalConfig)
-    plant: PlantConfig = field(default_factory=PlantConfig)
+    #: Drake's own plant config, applied as is (``AddMultibodyPlant``); see
+    #: ``default_plant_config`` for what the stations simulate.
+    plant: MultibodyPlantConfig = field(default_factory=default_plant_config)
+    #: Drake's own simulator config (``ApplySimulatorConfig`` wherever a run's Simulator is made).
+    #: The stations' Diagrams have no continuous state, so its integrator fields do not matter.
+    simulator: SimulatorConfig = field(default_factory=SimulatorConfig)
+    gravity: list[float] = field(default_factory=lambda: [0.0, -9.81, 0.0])  # m/s^2, world frame
+    contact: ContactConfig = field(default_factory=ContactConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
     initial_position: list[float] = field(default_factory=lambda: [0.0, 0.3])
     initial_velocity: list[float] | None = None
@@ -230,6 +243,13 @@ class Scenario:
     duration: float = 8.0  # s, simulated
     seed: int = 0
 
+    def __eq__(self, other):
+        # Drake's config structs compare by identity: two scenarios are equal when they dump the
+        # same (every field, Drake's included).
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return yaml_dump_typed(self) == yaml_dump_typed(other)
+
 
 #: Named sets of contact properties. "elastic" lets an unmodulated impact bounce; "damped" is the
 #: dissipative contact most simulations default to. The restitution each gives is measured by the
@@ -240,7 +260,7 @@ CONTACT_PRESETS = {
 }
 
 
-def resolve_contact(contact: ContactConfig, where: str = "plant.contact") -> ContactConfig:
+def resolve_contact(contact: ContactConfig, where: str = "contact") -> ContactConfig:
     """The contact block with its preset's values in the fields it left ``None``.
 
     Raises ValueError naming a field whose value differs from its named preset's (an explicit
@@ -268,10 +288,10 @@ def resolve_contact(contact: ContactConfig, where: str = "plant.contact") -> Con
 def _preset_layer(data: dict, layer: dict) -> None:
     """A layer (a scenario file, the ``--set`` overrides) that names a contact preset resets the
     preset's fields it does not give itself, so they take the new preset's values."""
-    contact = ((layer.get("plant") or {}).get("contact")) or {}
+    contact = layer.get("contact") or {}
     if not isinstance(contact, dict) or "preset" not in contact:
         return
-    target = ((data.get("plant") or {}).get("contact")) or {}
+    target = data.get("contact") or {}
     if isinstance(target, dict):
         for key in CONTACT_PRESETS.get(contact["preset"], {}):
             if key not in contact:
@@ -317,31 +337,42 @@ def scenario_to_dict(scenario: Scenario) -> dict:
 
 def _set_dotted(data: dict, key: str, value) -> None:
     """Sets ``data[a][b]...[leaf] = value`` for ``key = "a.b...leaf"``, checked against the
-    dataclasses (a block that is ``None`` by default, like ``push``, is created)."""
+    schema (a block that is ``None`` by default, like ``push``, is created)."""
     node, cls = data, Scenario
     parts = key.split(".")
     for part in parts[:-1]:
-        fields = {f.name: f.type for f in dataclasses.fields(cls)}
-        block = _dataclass_of(fields.get(part))
+        block = _block_of(_fields_of(cls).get(part))
         if block is None:
             raise ValueError(f"key = {key!r} is unknown: no block {part!r}")
         if not isinstance(node.get(part), dict):
             node[part] = {}
         node, cls = node[part], block
-    known = {f.name for f in dataclasses.fields(cls)}
+    known = set(_fields_of(cls))
     if parts[-1] not in known:
         raise ValueError(f"key = {key!r} is unknown: allowed fields {', '.join(sorted(known))}")
     node[parts[-1]] = value
 
 
-def _dataclass_of(field_type):
-    """The dataclass a field holds (``X`` or ``X | None``), or None for a plain value."""
+def _is_block(cls) -> bool:
+    """A dataclass of ours or a Drake config struct (``__fields__``, as ``yaml_load_typed``)."""
+    return dataclasses.is_dataclass(cls) or hasattr(cls, "__fields__")
+
+
+def _fields_of(cls) -> dict:
+    """``{name: type}`` of a block's fields."""
+    if dataclasses.is_dataclass(cls):
+        return {f.name: f.type for f in dataclasses.fields(cls)}
+    return {f.name: f.type for f in cls.__fields__}
+
+
+def _block_of(field_type):
+    """The block a field holds (``X`` or ``X | None``), or None for a plain value."""
     if isinstance(field_type, str):
         field_type = globals().get(field_type)
-    if dataclasses.is_dataclass(field_type):
+    if isinstance(field_type, type) and _is_block(field_type):
         return field_type
     for arg in typing.get_args(field_type):
-        if dataclasses.is_dataclass(arg):
+        if isinstance(arg, type) and _is_block(arg):
             return arg
     return None
 
@@ -349,7 +380,7 @@ def _dataclass_of(field_type):
 def _schema_at(parts: list[str]):
     cls = Scenario
     for part in parts:
-        cls = _dataclass_of({f.name: f.type for f in dataclasses.fields(cls)}[part])
+        cls = _block_of(_fields_of(cls)[part])
     return cls
 
 
@@ -393,7 +424,7 @@ def load_scenario(
         alone = copy.deepcopy(base)
         _set_dotted(alone, key, value)
         parts = key.split(".")
-        field_type = {f.name: f.type for f in dataclasses.fields(_schema_at(parts[:-1]))}[parts[-1]]
+        field_type = _fields_of(_schema_at(parts[:-1]))[parts[-1]]
         _from_data(alone, f"--set {key} = {value!r} (a {_type_name(field_type)})")
     scenario = derive_parameters(_from_data(data, f"scenario {name or scenario_file}"))
     validate_scenario(scenario)
@@ -466,8 +497,7 @@ def derive_parameters(scenario: Scenario) -> Scenario:
     """Applies ``tilt_deg`` and the contact preset (``resolve_contact``), then fills v and omega
     from Proposition 4 when ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
     scenario = apply_tilt(apply_fender_plane(scenario))
-    plant = dataclasses.replace(scenario.plant, contact=resolve_contact(scenario.plant.contact))
-    scenario = dataclasses.replace(scenario, plant=plant)
+    scenario = dataclasses.replace(scenario, contact=resolve_contact(scenario.contact))
     scenario = derive_paper_nominal(scenario)
     m = scenario.modulation
     if m.eta_bar is None and m.entry_velocity is None:
@@ -511,7 +541,9 @@ def apply_fender_plane(scenario: Scenario) -> Scenario:
         _v.fail("tilt_deg", scenario.tilt_deg, "0 with a fender (the panel is fixed)")
 
     normal, point = plane_through_points(measured_markers(scenario))
-    surface = SurfaceConfig(shape="plane", normal=normal.tolist(), point=point.tolist())
+    surface = dataclasses.replace(
+        scenario.surface, shape="plane", normal=normal.tolist(), point=point.tolist()
+    )
     return dataclasses.replace(scenario, surface=surface)
 
 
@@ -736,10 +768,13 @@ def validate_scenario(scenario: Scenario) -> None:
     _v.positive("duration", scenario.duration)
     if scenario.seed < 0:
         _v.fail("seed", scenario.seed, ">= 0")
-    validate_plant(scenario.plant)
+    validate_plant(scenario.plant, contact=scenario.contact, gravity=scenario.gravity)
+    validate_simulator(scenario.simulator)
     p = scenario.plant
-    if p.surface_geometry == "halfspace" and not surface_is_flat(scenario.surface):
-        _v.fail("plant.surface_geometry", p.surface_geometry, "'box' for a curved surface")
+    geometry = scenario.surface.collision_geometry
+    _v.choice("surface.collision_geometry", geometry, ("box", "halfspace"))
+    if geometry == "halfspace" and not surface_is_flat(scenario.surface):
+        _v.fail("surface.collision_geometry", geometry, "'box' for a curved surface")
     k = scenario.controller
     period = _v.positive("controller.period", k.period)
     ratio = period / p.time_step
@@ -786,30 +821,54 @@ def validate_fender(scenario: Scenario) -> None:
     ):
         if value != allowed:
             _v.fail(name, value, f"{allowed!r} with a fender (the panel is fixed)")
-    if scenario.plant.surface_geometry != "box":
+    if scenario.surface.collision_geometry != "box":
         _v.fail(
-            "plant.surface_geometry",
-            scenario.plant.surface_geometry,
+            "surface.collision_geometry",
+            scenario.surface.collision_geometry,
             "'box' with a fender (its model's mesh)",
         )
 
 
-def validate_plant(p: PlantConfig) -> None:
-    """The plant and contact blocks' checks (also used by runs that have no scenario)."""
-    c = resolve_contact(p.contact)
-    _v.positive("plant.time_step", p.time_step)
+#: ``MultibodyPlantConfig.discrete_contact_approximation``s the stations support (TAMSI has no
+#: hydroelastic margin; "" would be TAMSI).
+DISCRETE_CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar")
+#: ``MultibodyPlantConfig.contact_model``s: the tool tip is compliant hydroelastic.
+CONTACT_MODELS = ("hydroelastic_with_fallback", "hydroelastic", "point")
+
+
+def validate_plant(
+    plant: MultibodyPlantConfig,
+    *,
+    contact: ContactConfig | None = None,
+    gravity=(0.0, 0.0, -9.81),
+) -> None:
+    """The plant's, contact's and gravity's checks (also used by runs that have no scenario)."""
+    _v.positive("plant.time_step", plant.time_step)
     _v.choice(
         "plant.discrete_contact_approximation",
-        p.discrete_contact_approximation,
-        ("sap", "lagged", "similar"),
+        plant.discrete_contact_approximation,
+        DISCRETE_CONTACT_APPROXIMATIONS,
     )
-    _v.vector("plant.gravity", p.gravity, 3)
-    _v.positive("plant.contact.hydroelastic_modulus", c.hydroelastic_modulus)
-    _v.nonnegative("plant.contact.hunt_crossley_dissipation", c.hunt_crossley_dissipation)
-    _v.nonnegative("plant.contact.relaxation_time", c.relaxation_time)
-    _v.nonnegative("plant.contact.friction", c.friction)
-    _v.nonnegative("plant.contact.margin", c.margin)
-    _v.positive("plant.contact.resolution_hint", c.resolution_hint)
-    _v.choice("plant.surface_geometry", p.surface_geometry, ("box", "halfspace"))
-    if not isinstance(p.use_sampled_output_ports, bool):
-        _v.fail("plant.use_sampled_output_ports", p.use_sampled_output_ports, "true or false")
+    _v.choice("plant.contact_model", plant.contact_model, CONTACT_MODELS)
+    if not isinstance(plant.use_sampled_output_ports, bool):
+        _v.fail("plant.use_sampled_output_ports", plant.use_sampled_output_ports, "true or false")
+    _v.vector("gravity", gravity, 3)
+    if contact is not None:
+        validate_contact(contact)
+
+
+def validate_contact(contact: ContactConfig) -> None:
+    c = resolve_contact(contact)
+    _v.positive("contact.hydroelastic_modulus", c.hydroelastic_modulus)
+    _v.nonnegative("contact.hunt_crossley_dissipation", c.hunt_crossley_dissipation)
+    _v.nonnegative("contact.relaxation_time", c.relaxation_time)
+    _v.nonnegative("contact.friction", c.friction)
+    _v.nonnegative("contact.margin", c.margin)
+    _v.positive("contact.resolution_hint", c.resolution_hint)
+
+
+def validate_simulator(config: SimulatorConfig) -> None:
+    """The run starts at t = 0 (its logs and ``duration`` count from there)."""
+    if config.start_time != 0.0:
+        _v.fail("simulator.start_time", config.start_time, "0 (a run starts at t = 0 s)")
+    _v.nonnegative("simulator.target_realtime_rate", config.target_realtime_rate)

@@ -62,8 +62,8 @@ def cell_overrides(scenario: Scenario, dissipation: float, delta: float, scale: 
     # Theorem 2 needs 0 < v <= -delta (Appendix E): v follows a smaller band down.
     v = min(scenario.modulation.v, -delta)
     return (
-        "plant.contact.preset=custom",
-        f"plant.contact.{dissipation_key(scenario)}={dissipation!r}",
+        "contact.preset=custom",
+        f"contact.{dissipation_key(scenario)}={dissipation!r}",
         f"modulation.delta={delta!r}",
         f"modulation.v={v!r}",
         f"nominal.time_scale={scale!r}",
@@ -135,7 +135,7 @@ def summarize_map(scenario, grid, records, baseline, trials_per_cell) -> dict:
             or entry[registry.LAW]["pre_transition_velocity"]
         )
         entry["impact_speed"] = abs(speed) if speed else None
-        contact = ContactConfig(**(vars(scenario.plant.contact) | {"preset": "custom"}))
+        contact = ContactConfig(**(vars(scenario.contact) | {"preset": "custom"}))
         setattr(contact, dissipation_key(scenario), d)
         entry["cor"] = None
         if entry["impact_speed"]:

@@ -134,10 +134,10 @@ BAD_INPUTS = [
     ),
     (["run", "leave", "--set", "contact_point=[0.45,0.0,0.31]"], "contact_point"),
     (
-        ["run", "planar", "--no-modulation", "--set", "plant.contact.hunt_crossley_dissipation=50"],
-        "plant.contact.hunt_crossley_dissipation = 50",
+        ["run", "planar", "--no-modulation", "--set", "contact.hunt_crossley_dissipation=50"],
+        "contact.hunt_crossley_dissipation = 50",
     ),
-    (["run", "planar", "--set", "plant.contact.preset=soft"], "plant.contact.preset = 'soft'"),
+    (["run", "planar", "--set", "contact.preset=soft"], "contact.preset = 'soft'"),
     (["run", "planar", "--set", "plant.time_step=0"], "plant.time_step"),
     (
         ["run", "planar", "--set", "plant.discrete_contact_approximation=tamsi"],
@@ -159,7 +159,7 @@ BAD_INPUTS = [
     (["assess", "planar", "--dask", "tcp://127.0.0.1:1"], "dask_address = 'tcp://127.0.0.1:1'"),
     (["map", "planar", "--delta=abc"], "--delta"),
     (["map", "planar", "--trials-per-cell", "0"], "trials_per_cell"),
-    (["restitution", "--preset", "soft"], "plant.contact.preset"),
+    (["restitution", "--preset", "soft"], "contact.preset"),
     (["restitution", "--time-step", "0"], "plant.time_step"),
 ]
 
@@ -205,7 +205,7 @@ def test_a_preset_named_by_set_writes_its_values_into_the_scenario():
     from drake_contact.scenario import CONTACT_PRESETS, load_scenario
 
     # Before: the dumped scenario held the elastic defaults while the damped values ran.
-    contact = load_scenario("planar", overrides=["plant.contact.preset=damped"]).plant.contact
+    contact = load_scenario("planar", overrides=["contact.preset=damped"]).contact
     for key, value in CONTACT_PRESETS["damped"].items():
         assert getattr(contact, key) == value
 
@@ -214,22 +214,22 @@ def test_a_layer_naming_a_preset_resets_its_fields(tmp_path):
     from drake_contact.scenario import apply_overrides, load_scenario
 
     file = tmp_path / "damped.yaml"
-    file.write_text("plant: {contact: {preset: damped}}\n")
-    contact = load_scenario("planar", scenario_file=file).plant.contact
+    file.write_text("contact: {preset: damped}\n")
+    contact = load_scenario("planar", scenario_file=file).contact
     assert (contact.hunt_crossley_dissipation, contact.relaxation_time) == (50.0, 0.1)
     # A resolved scenario holds every field; naming another preset replaces them, nothing else.
     back = apply_overrides(
-        load_scenario("planar", scenario_file=file), ["plant.contact.preset=elastic"]
+        load_scenario("planar", scenario_file=file), ["contact.preset=elastic"]
     )
-    assert back.plant.contact == load_scenario("planar").plant.contact
+    assert back.contact == load_scenario("planar").contact
 
 
 def test_an_explicit_dissipation_is_simulated_and_the_dumped_scenario_reruns_the_same(tmp_path):
     """``preset: custom`` with d = 50 s/m: the unmodulated touch differs from the elastic default's,
     and running the dumped scenario.yaml gives the same metrics (what is dumped is what ran)."""
     common = ["--no-modulation", "--set", "duration=1.2"]
-    custom = ["--set", "plant.contact.preset=custom",
-              "--set", "plant.contact.hunt_crossley_dissipation=50"]  # fmt: skip
+    custom = ["--set", "contact.preset=custom",
+              "--set", "contact.hunt_crossley_dissipation=50"]  # fmt: skip
     assert main(["run", "planar", *common, "--output-dir", str(tmp_path / "e")]) == 0
     assert main(["run", "planar", *common, *custom, "--output-dir", str(tmp_path / "d")]) == 0
     dumped = str(tmp_path / "d" / "scenario.yaml")

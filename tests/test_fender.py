@@ -165,7 +165,7 @@ def test_fender_scenario_dump_reloads_to_the_same_plane(tmp_path):
         ("fender.markers=[[0.35,-0.05,0.3],[0.55,-0.05,0.2934339437895155],[0.45,0.3,0.2947]]",
          "fender.markers\\[0\\]"),
         ("fender.marker_noise=-0.001", "fender.marker_noise"),
-        ("plant.surface_geometry=halfspace", "plant.surface_geometry"),
+        ("surface.collision_geometry=halfspace", "surface.collision_geometry"),
         ("surface_offset=0.01", "surface_offset"),
         ("tilt_deg=5", "tilt_deg"),
         ("contact_point=[0.45,0.0,0.3]", "contact_point"),

@@ -38,8 +38,9 @@ duration: 0.5
 plant:
   time_step: 0.001
   discrete_contact_approximation: lagged
-  gravity: [0.0, 0.0, -9.81]
-  contact: {preset: elastic}
+  contact_model: hydroelastic_with_fallback
+gravity: [0.0, 0.0, -9.81]
+contact: {preset: elastic}
 controller: {period: 0.005, servo_bandwidth: 100.0}
 """
 

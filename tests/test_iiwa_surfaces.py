@@ -211,7 +211,7 @@ def test_station_welds_a_rigid_curved_surface_of_the_scenario_radius(name):
     assert props.HasProperty("hydroelastic", "compliance_type")
     assert not props.HasProperty("hydroelastic", "hydroelastic_modulus")
     hint = props.GetProperty("hydroelastic", "resolution_hint")
-    assert hint == scenario.plant.contact.resolution_hint
+    assert hint == scenario.contact.resolution_hint
     frame_id = inspector.GetFrameId(geometry)
     assert len(inspector.GetGeometries(frame_id, Role.kIllustration)) == 1
     X_WS = body.EvalPoseInWorld(plant.CreateDefaultContext())

@@ -3,17 +3,19 @@
 import pytest
 
 from drake_contact.restitution import MeasureRestitution
-from drake_contact.scenario import ContactConfig, PlantConfig
+from drake_contact.scenario import ContactConfig, default_plant_config
 
 
 def cor(speed=0.5, time_step=1e-3, **contact):
     contact = ContactConfig(**({"preset": "custom"} | contact)) if contact else ContactConfig()
-    return MeasureRestitution(contact, PlantConfig(time_step=time_step), speed)
+    plant = default_plant_config()
+    plant.time_step = time_step
+    return MeasureRestitution(contact, plant, speed)
 
 
 def test_restitution_is_a_fraction_and_the_elastic_preset_bounces_most():
     elastic = cor()
-    damped = MeasureRestitution(ContactConfig(preset="damped"), PlantConfig(), 0.5)
+    damped = MeasureRestitution(ContactConfig(preset="damped"), default_plant_config(), 0.5)
     assert elastic.separated and 0.0 < elastic.cor <= 1.0
     assert 0.0 <= damped.cor < elastic.cor
     # Measured 0.56 (elastic) vs 0.04 (damped) at 0.5 m/s and 1 ms.
@@ -33,4 +35,4 @@ def test_the_discrete_solver_itself_dissipates_less_at_a_finer_step():
 
 def test_bad_speed_is_named():
     with pytest.raises(ValueError, match=r"^impact_speed = -1"):
-        MeasureRestitution(ContactConfig(), PlantConfig(), -1.0)
+        MeasureRestitution(ContactConfig(), default_plant_config(), -1.0)

@@ -64,16 +64,18 @@ contact_point: [0.45, -0.10565456543517486, 0.2765769467591625]
 leave_point: [0.45, 0.10565456543517486, 0.2765769467591625]
 duration: 11.0   # s: departure at ~10.0 s, then ~1 s of the nominal DS lifting the tool
 seed: 0
-plant:
+plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001
   discrete_contact_approximation: lagged
-  gravity: [0.0, 0.0, -9.81]
-  contact:
-    preset: elastic   # no dissipation: an unmodulated impact bounces
-    # m: the rigid cylinder's hydroelastic mesh (and the tip's) at 5 mm, not 10: at 1 cm its facets
-    # ripple the held force under the sliding tip by -28 % / +24 % of contact_force; at 5 mm the
-    # held force stays within -13 % / +2 % (README, "A contact that is held").
-    resolution_hint: 0.005
+  contact_model: hydroelastic_with_fallback
+  use_sampled_output_ports: true
+gravity: [0.0, 0.0, -9.81]
+contact:
+  preset: elastic   # no dissipation: an unmodulated impact bounces
+  # m: the rigid cylinder's hydroelastic mesh (and the tip's) at 5 mm, not 10: at 1 cm its facets
+  # ripple the held force under the sliding tip by -28 % / +24 % of contact_force; at 5 mm the
+  # held force stays within -13 % / +2 % (README, "A contact that is held").
+  resolution_hint: 0.005
 controller:
   period: 0.005   # 200 Hz, as on the paper's robot
   servo_bandwidth: 100.0

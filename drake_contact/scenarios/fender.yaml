@@ -41,5 +41,5 @@ modulation:
   contact_detection: force
 contact_point: [0.45, 0.0, 0.29742160055970956]   # on the panel
 leave_point: [0.45, 0.25, 0.2966327736747451]     # on the panel
-plant:
-  surface_geometry: box   # the fender model's own mesh (a half-space is for planes)
+surface:
+  collision_geometry: box   # the fender model's own mesh (a half-space is for planes)

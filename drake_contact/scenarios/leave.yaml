@@ -54,6 +54,9 @@ modulation:
 surface:
   normal: [0.0, 0.0, 1.0]
   point: [0.8, 0.0, 0.3]   # the centre of the table top (the plane z = 0.3 m)
+  # A rigid half-space in place of the box's top: the same contact (logs identical to 1e-12), the
+  # in-contact plant twice as fast (`drake-contact bench station`).
+  collision_geometry: halfspace
 nominal:
   # f = -8 xdot - K (x - x^t): coupled like the paper's [[400,0,0],[0,400,0],[4000,4000,400]] (the
   # normal row is driven by the tangential error), scaled to the arm's limits: peak tool speed
@@ -72,15 +75,14 @@ contact_point: [0.45, 0.0, 0.3]
 leave_point: [0.45, 0.25, 0.3]
 duration: 12.0  # s: departure at ~8.6 s from the nominal start, later from the campaign's farther ones
 seed: 0
-plant:
+plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001
   discrete_contact_approximation: lagged
-  # A rigid half-space in place of the box's top: the same contact (logs identical to 1e-12), the
-  # in-contact plant twice as fast (`drake-contact bench station`).
-  surface_geometry: halfspace
-  gravity: [0.0, 0.0, -9.81]
-  contact:
-    preset: elastic   # no dissipation: an unmodulated impact bounces
+  contact_model: hydroelastic_with_fallback
+  use_sampled_output_ports: true
+gravity: [0.0, 0.0, -9.81]
+contact:
+  preset: elastic   # no dissipation: an unmodulated impact bounces
 controller:
   period: 0.005   # 200 Hz, as on the paper's robot
   # rad/s: the joint velocity servo, Kd = 2 M_jj omega_s. The unmodulated impact bounces at 50, 100

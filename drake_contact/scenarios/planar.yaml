@@ -35,12 +35,14 @@ contact_point: [-0.3, 0.0]
 leave_point: [0.0, 0.0]
 duration: 6.0
 seed: 0
-plant:
+plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001
   discrete_contact_approximation: lagged
-  gravity: [0.0, -9.81, 0.0]
-  contact:
-    preset: elastic
+  contact_model: hydroelastic_with_fallback
+  use_sampled_output_ports: true
+gravity: [0.0, -9.81, 0.0]
+contact:
+  preset: elastic
 controller:
   period: 0.005
   servo_bandwidth: 100.0   # rad/s: a stiffer servo (300) pins the unmodulated tool down, no bounce

@@ -31,12 +31,14 @@ initial_position: [-0.6, 0.3]
 contact_point: [-0.15, -0.04019237886466844]   # centre + 0.3 (-sin 30, cos 30)
 leave_point: [0.0, 0.0]                        # the top
 duration: 6.0
-plant:
+plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001
   discrete_contact_approximation: lagged
-  gravity: [0.0, -9.81, 0.0]
-  contact:
-    preset: elastic
+  contact_model: hydroelastic_with_fallback
+  use_sampled_output_ports: true
+gravity: [0.0, -9.81, 0.0]
+contact:
+  preset: elastic
 controller:
   period: 0.005
   servo_bandwidth: 100.0

@@ -74,12 +74,14 @@ contact_point: [0.45, -0.12, 0.27037011669191546]
 leave_point: [0.45, 0.12, 0.27037011669191546]
 duration: 10.5   # s: departure at ~9.4 s, then ~1 s of the nominal DS lifting the tool
 seed: 0
-plant:
+plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001
   discrete_contact_approximation: lagged
-  gravity: [0.0, 0.0, -9.81]
-  contact:
-    preset: elastic   # no dissipation: an unmodulated impact bounces
+  contact_model: hydroelastic_with_fallback
+  use_sampled_output_ports: true
+gravity: [0.0, 0.0, -9.81]
+contact:
+  preset: elastic   # no dissipation: an unmodulated impact bounces
 controller:
   period: 0.005   # 200 Hz, as on the paper's robot
   servo_bandwidth: 100.0

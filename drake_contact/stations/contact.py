@@ -1,4 +1,5 @@
-"""The plant and the tool-surface contact model, configured from a scenario's ``plant`` block."""
+"""The plant (Drake's ``MultibodyPlantConfig``, a scenario's ``plant``) and the tool-surface contact
+model (a scenario's ``contact``)."""
 
 import logging
 
@@ -17,7 +18,7 @@ from pydrake.geometry import (
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
 from pydrake.multibody.tree import BodyIndex
 
-from drake_contact.scenario import ContactConfig, PlantConfig, resolve_contact
+from drake_contact.scenario import ContactConfig, resolve_contact
 
 #: What Drake 1.51 logs (once a process) when a context is made for a SceneGraph holding any
 #: proximity HalfSpace, whatever its properties: every proximity geometry is offered to deformable
@@ -42,16 +43,12 @@ def contact_properties(contact: ContactConfig) -> ContactConfig:
     return resolve_contact(contact)
 
 
-def AddStationPlant(builder, plant_config: PlantConfig):
-    """A discrete MultibodyPlant + SceneGraph with hydroelastic contact (point contact fallback)."""
-    config = MultibodyPlantConfig(
-        time_step=plant_config.time_step,
-        discrete_contact_approximation=plant_config.discrete_contact_approximation,
-        contact_model="hydroelastic_with_fallback",
-        use_sampled_output_ports=plant_config.use_sampled_output_ports,
-    )
-    plant, scene_graph = AddMultibodyPlant(config, builder)
-    plant.mutable_gravity_field().set_gravity_vector(plant_config.gravity)
+def AddStationPlant(builder, *, plant_config: MultibodyPlantConfig, gravity):
+    """A MultibodyPlant + SceneGraph of Drake's ``plant_config`` (a scenario's ``plant``: the
+    stations' is discrete, hydroelastic with point-contact fallback) under ``gravity`` (m/s^2,
+    world frame)."""
+    plant, scene_graph = AddMultibodyPlant(plant_config, builder)
+    plant.mutable_gravity_field().set_gravity_vector(np.asarray(gravity, float))
     return plant, scene_graph
 
 
@@ -65,8 +62,9 @@ def ApplyContactProperties(
     scene_graph,
     tool_body,
     surface_body,
+    *,
     contact: ContactConfig,
-    surface_geometry: str = "box",
+    collision_geometry: str = "box",
     surface_normal_B=(0.0, 0.0, 1.0),
 ):
     """Replaces the model files' proximity properties with the scenario's, on both bodies.
@@ -76,7 +74,7 @@ def ApplyContactProperties(
     hydroelastic pair Drake takes the compliant body's Hunt-Crossley d, sums the relaxation times
     (the surface's is 0) and combines equal friction coefficients to themselves.
 
-    ``surface_geometry="halfspace"`` (``plant.surface_geometry``, before ``Finalize``): the surface
+    ``collision_geometry="halfspace"`` (``surface.collision_geometry``, before ``Finalize``): the surface
     body's model geometry loses its proximity role and a rigid ``HalfSpace`` with the same
     properties takes its place, bounded by the plane through the body origin normal to
     ``surface_normal_B`` (the body frame's outward normal of the top face).
@@ -98,7 +96,7 @@ def ApplyContactProperties(
     surface.AddProperty("material", "relaxation_time", 0.0)
     surface.AddProperty("hydroelastic", "margin", c.margin)
     _replace(plant, scene_graph, surface_body, surface)
-    if surface_geometry == "halfspace":
+    if collision_geometry == "halfspace":
         for geometry_id in plant.GetCollisionGeometriesForBody(surface_body):
             scene_graph.RemoveRole(plant.get_source_id(), geometry_id, Role.kProximity)
         X_BG = HalfSpace.MakePose(np.asarray(surface_normal_B, float), np.zeros(3))
@@ -119,8 +117,9 @@ def ApplyContactProperties(
                     GeometrySet([half_space]), GeometrySet(others)
                 )
             )
-    elif surface_geometry != "box":
+    elif collision_geometry != "box":
         raise ValueError(
-            f"plant.surface_geometry = {surface_geometry!r} is invalid: allowed 'box', 'halfspace'"
+            f"surface.collision_geometry = {collision_geometry!r} is invalid: allowed 'box', "
+            "'halfspace'"
         )
     return c

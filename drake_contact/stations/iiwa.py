@@ -145,7 +145,9 @@ def AddIiwaPlant(builder, scenario: Scenario):
     """The station's plant and scene graph in ``builder``, not finalized: the arm, its tool and the
     table top of ``scenario`` with the scenario's plant and contact configuration (no actuator
     gains). Returns ``(plant, scene_graph, arm, tool_body)``; also what ``bench station`` times."""
-    plant, scene_graph = AddStationPlant(builder, scenario.plant)
+    plant, scene_graph = AddStationPlant(
+        builder, plant_config=scenario.plant, gravity=scenario.gravity
+    )
     arm, tool, surface = _add_models(plant, scenario)
     tool_body = plant.GetBodyByName("tool", tool)
     surface_body = plant.GetBodyByName(SURFACE, surface)
@@ -154,8 +156,8 @@ def AddIiwaPlant(builder, scenario: Scenario):
         scene_graph,
         tool_body,
         surface_body,
-        scenario.plant.contact,
-        surface_geometry=scenario.plant.surface_geometry,
+        contact=scenario.contact,
+        collision_geometry=scenario.surface.collision_geometry,
     )
     return plant, scene_graph, arm, tool_body
 
@@ -164,7 +166,7 @@ def MakeControlPlant(scenario: Scenario) -> MultibodyPlant:
     """The arm and its tool alone (no surface), finalized: what DiffIK and the feed-forward use."""
     plant = MultibodyPlant(0.0)
     _add_models(plant, None)
-    plant.mutable_gravity_field().set_gravity_vector(scenario.plant.gravity)
+    plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)
     plant.Finalize()
     return plant
 
@@ -225,7 +227,7 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     law keeps the believed plane) and its +z along ``surface.normal`` (any orientation: a tilted
     scenario tilts the table); or, for ``surface.shape`` sphere or cylinder, a welded rigid sphere
     or cylinder (``AddCurvedSurfaceBody``); a compliant-hydroelastic tool tip on a rigid surface,
-    properties from ``plant.contact``.
+    properties from ``contact``.
 
     Control, a stand-in for KUKA's dynamics-compensated joint position control at 200 Hz
     (``h = controller.period``):

@@ -60,7 +60,9 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
         raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'planar' here")
     h = scenario.controller.period
     builder = DiagramBuilder()
-    plant, scene_graph = AddStationPlant(builder, scenario.plant)
+    plant, scene_graph = AddStationPlant(
+        builder, plant_config=scenario.plant, gravity=scenario.gravity
+    )
     parser = MakeParser(plant)
     (tool_instance,) = AddPackageModel(parser, "planar_tool.sdf")
     motion = scenario.surface_motion
@@ -76,8 +78,8 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
         surface_body = AddCurvedSurfaceBody(plant, scenario)
     tool_body = plant.GetBodyByName("tool", tool_instance)
     ApplyContactProperties(
-        plant, scene_graph, tool_body, surface_body, scenario.plant.contact,
-        surface_geometry=scenario.plant.surface_geometry, surface_normal_B=(0.0, 1.0, 0.0),
+        plant, scene_graph, tool_body, surface_body, contact=scenario.contact,
+        collision_geometry=scenario.surface.collision_geometry, surface_normal_B=(0.0, 1.0, 0.0),
     )  # fmt: skip
     carriage = plant.GetBodyByName("carriage_x", tool_instance)
     moved_mass = {
@@ -136,7 +138,7 @@ def MakeToolPlant(scenario: Scenario):
 
     plant = MultibodyPlant(0.0)
     AddPackageModel(MakeParser(plant), "planar_tool.sdf")
-    plant.mutable_gravity_field().set_gravity_vector(scenario.plant.gravity)
+    plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)
     plant.Finalize()
     return plant
 

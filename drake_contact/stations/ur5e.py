@@ -49,7 +49,7 @@ def MakeUR5eStation(scenario: Scenario, meshcat=None):
 
     Plant (``plant``, discrete at ``plant.time_step``): the UR5e welded to the world at identity
     (its base frame, z up), ``contact_tool`` welded at ``ur5e_flange``, and the surface as on the
-    iiwa station (``iiwa.AddSurfaceModel``), contact properties from ``plant.contact``. Control:
+    iiwa station (``iiwa.AddSurfaceModel``), contact properties from ``contact``. Control:
     ``iiwa.AddArmContactLoop`` (the generic ``arm_controller.AddContactController``, the joint
     velocity servo ``Kd = 2 M_jj omega_s`` at ``NOMINAL_POSTURE``). Exported ports and loggers:
     those of ``iiwa.MakeContactStation`` (``plant.state`` holds the 6 joints).
@@ -58,16 +58,18 @@ def MakeUR5eStation(scenario: Scenario, meshcat=None):
     if scenario.station != ARM:
         raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'ur5e' here")
     builder = DiagramBuilder()
-    plant, scene_graph = AddStationPlant(builder, scenario.plant)
+    plant, scene_graph = AddStationPlant(
+        builder, plant_config=scenario.plant, gravity=scenario.gravity
+    )
     parser, arm, tool = _add_models(plant)
     surface = AddSurfaceModel(plant, parser, scenario)
     tool_body = plant.GetBodyByName("tool", tool)
     ApplyContactProperties(
         plant, scene_graph, tool_body, plant.GetBodyByName(SURFACE, surface),
-        scenario.plant.contact, surface_geometry=scenario.plant.surface_geometry,
+        contact=scenario.contact, collision_geometry=scenario.surface.collision_geometry,
     )  # fmt: skip
     control = arm_controller.MakeArmControlPlant(
-        lambda p: _add_models(p), gravity=scenario.plant.gravity
+        lambda p: _add_models(p), gravity=scenario.gravity
     )
     arm_controller.SetVelocityServoGains(
         plant, arm=arm, joint_actuators=JOINTS, M_jj=_nominal_mass_matrix_diagonal(),
