@@ -283,10 +283,15 @@ def _plant_alone(scenario, in_contact: bool = True):
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantVectorSource
 
-    from drake_contact.stations.iiwa import JOINTS, AddIiwaPlant, nominal_mass_matrix_diagonal
+    from drake_contact.stations.iiwa import (
+        JOINTS,
+        AddIiwaPlant,
+        PlantBlocks,
+        nominal_mass_matrix_diagonal,
+    )
 
     builder = DiagramBuilder()
-    plant, _, arm, tool_body = AddIiwaPlant(builder, scenario)
+    plant, _, arm, tool_body = AddIiwaPlant(builder, **PlantBlocks(scenario))
     w = scenario.controller.servo_bandwidth
     for name, m in zip(JOINTS, nominal_mass_matrix_diagonal(), strict=True):
         plant.GetJointActuatorByName(name, arm).set_controller_gains(
@@ -329,20 +334,21 @@ def _cxx_yardstick(scenario):
         AddIiwaPlant,
         MakeControlPlant,
         MakeDiffIK,
+        PlantBlocks,
         nominal_mass_matrix_diagonal,
     )
     from drake_contact.systems.joint_servo_command import JointServoCommand
 
     h, w = scenario.controller.period, scenario.controller.servo_bandwidth
     builder = DiagramBuilder()
-    plant, _, arm, tool_body = AddIiwaPlant(builder, scenario)
+    plant, _, arm, tool_body = AddIiwaPlant(builder, **PlantBlocks(scenario))
     for name, m in zip(JOINTS, nominal_mass_matrix_diagonal(), strict=True):
         plant.GetJointActuatorByName(name, arm).set_controller_gains(
             PdControllerGains(p=0.0, d=2.0 * m * w)
         )
     plant.Finalize()
     plant.set_name("plant")
-    control = MakeControlPlant(scenario)
+    control = MakeControlPlant(gravity=scenario.gravity)
     q0 = _rest_posture(control, scenario)
     control_context = control.CreateDefaultContext()
     control.SetPositions(control_context, q0)
@@ -508,17 +514,18 @@ def bench_station(
     import dataclasses
 
     from drake_contact.run import RunScenario, collect_logs, without_modulation
-    from drake_contact.scenario import load_scenario, scenario_to_dict
+    from drake_contact.scenario import load_setup, scenario_to_dict
     from drake_contact.stations.iiwa import MakeContactStation
     from drake_contact.systems.joint_servo_command import SetJointServoSample
 
-    scenario = load_scenario(scenario_name, overrides=list(overrides))
+    setup = load_setup(scenario_name, overrides=list(overrides))
+    scenario = setup.scenario
     if scenario.station != "iiwa":
         raise ValueError(f"--scenario = {scenario_name!r} is invalid: allowed an iiwa scenario")
     plant_alone, q0, tool_body = _plant_alone(scenario)
     plant_free, q_free, _ = _plant_alone(scenario, in_contact=False)
     yardstick = _cxx_yardstick(scenario)
-    station = MakeContactStation(scenario)
+    station = MakeContactStation(setup)
 
     def rest(diagram, q=q0):
         def set_state(context):
@@ -558,14 +565,14 @@ def bench_station(
         )
         samples["b_plant"].append((wall, cpu))
         if full_run:
-            run = RunScenario(scenario)
+            run = RunScenario(setup)
             samples["run"].append((run.metrics["wall_time"], run.metrics["wall_time"]))
     a = _timing(samples["a"], sim_time)
     a.update(_tool_contact(plant_alone, context_a, tool_body))
     a_free = _timing(samples["a_free"], sim_time)
     c = _timing(samples["c"], sim_time)
     b = _timing(samples["b"], sim_time)
-    logs = collect_logs(station, context_b, scenario)
+    logs = collect_logs(station, context_b, setup)
     b["contact_fraction"] = float(np.mean(logs["f_normal"] > 0.0))
     b["max_normal_force_N"] = float(np.max(logs["f_normal"]))
     # The plant's share of (b), estimated from (a) and the free plant in (b)'s contact mix; the

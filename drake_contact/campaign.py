@@ -127,6 +127,9 @@ def trial_scenario(spec: TrialSpec) -> Scenario:
     scenario = dataclasses.replace(
         scenario,
         modulation=modulation,
+        # The nominal DS as the campaign derived it (``nominal.form: paper`` is fitted from the
+        # scenario's own start): kept, so that resolving the trial does not fit it to its start.
+        nominal=dataclasses.replace(scenario.nominal, form="matrices"),
         initial_position=list(spec.initial_position),
         surface_offset=spec.surface_offset,
         seed=trial_seed(*spec.seed),

@@ -68,21 +68,21 @@ def _run(args) -> int:
 
     from drake_contact.plotting import save_comparison_plots, save_run_plots
     from drake_contact.run import RunScenario, without_modulation, write_result
-    from drake_contact.scenario import law_name, load_scenario
+    from drake_contact.scenario import law_name, load_setup
 
-    scenario = load_scenario(args.scenario, args.scenario_file, args.set or [])
+    # Resolved once: the law's case runs this Setup; the baseline is the same scenario, law off.
+    setup = load_setup(args.scenario, args.scenario_file, args.set or [])
+    scenario = setup.scenario
     if args.no_modulation and args.compare:
         raise CliError("--no-modulation and --compare exclude each other: --compare runs both")
     out = Path(args.output_dir or Path("out") / scenario.name)
-    if args.no_modulation:
-        scenario = without_modulation(scenario, args.baseline)
     baseline = without_modulation(scenario, args.baseline)
-    cases = [scenario, baseline] if args.compare else [scenario]
+    cases = [setup, baseline] if args.compare else [baseline if args.no_modulation else setup]
     meshcat = _meshcat() if args.html else None
     results = []
     for case in cases:
-        where = out / law_name(case) if args.compare else out
         result = RunScenario(case, meshcat=meshcat, recording=meshcat is not None)
+        where = out / law_name(result.scenario) if args.compare else out
         write_result(result, where)
         save_run_plots(result, where)
         if meshcat is not None:

@@ -169,7 +169,7 @@ class TaskChecker:
         self.normal = _unit_normal(scenario)
         self.step = _v.positive("step", step)
         self.joint_margin = _v.nonnegative("joint_margin", joint_margin)
-        self.plant = MakeControlPlant(scenario)
+        self.plant = MakeControlPlant(gravity=scenario.gravity)
         self.context = self.plant.CreateDefaultContext()
         self.tip = self.plant.GetFrameByName(TIP_FRAME)
         self.qdot_max = np.minimum(

@@ -50,9 +50,10 @@ class BaselineEntry:
 
 @dataclass(frozen=True)
 class StationEntry:
-    """A station: ``make_station(scenario, meshcat=None) -> Diagram``,
-    ``set_initial_state(diagram, context, scenario)``, the dimension ``dim`` of its task space
-    (2 or 3), the name of its tool body, and whether it can hold the fender of set-up 2."""
+    """A station: ``make_station(setup, meshcat=None) -> Diagram`` and
+    ``set_initial_state(diagram, context, setup)`` of a resolved ``scenario.Setup`` (each also
+    takes a Scenario, which it resolves first), the dimension ``dim`` of its task space (2 or 3),
+    the name of its tool body, and whether it can hold the fender of set-up 2."""
 
     name: str
     dim: int

@@ -13,7 +13,7 @@ import numpy as np
 from pydrake.multibody.tree import ModelInstanceIndex
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
-from drake_contact import records, registry
+from drake_contact import records
 from drake_contact.analysis import (
     ImpactSpec,
     arm_metrics,
@@ -21,29 +21,30 @@ from drake_contact.analysis import (
     objective1_metrics,
 )
 from drake_contact.records import RunMetrics
-from drake_contact.scenario import (
-    Scenario,
-    dump_scenario,
-    law_name,
-    make_law,
-    validate_scenario,
-)
+from drake_contact.scenario import Scenario, Setup, dump_scenario, law_name, resolve
 
 
 @dataclass
 class RunResult:
+    """A run: the scenario simulated (``setup.scenario``, what ``write_result`` dumps), its logs and
+    metrics, and the ``Setup`` it ran."""
+
     scenario: Scenario
     logs: dict
     metrics: dict
+    setup: Setup | None = None
 
 
-def MakeStation(scenario: Scenario, meshcat=None):
-    """The station's Diagram for ``scenario.station`` (its ``registry.StationEntry``)."""
-    return registry.station(scenario.station).make_station(scenario, meshcat=meshcat)
+def MakeStation(setup: Setup | Scenario, meshcat=None):
+    """The station's Diagram for ``setup`` (a Scenario is resolved first): its
+    ``registry.StationEntry``'s ``make_station``."""
+    setup = resolve(setup)
+    return setup.station.make_station(setup, meshcat=meshcat)
 
 
-def SetInitialState(diagram, context, scenario: Scenario) -> None:
-    registry.station(scenario.station).set_initial_state(diagram, context, scenario)
+def SetInitialState(diagram, context, setup: Setup | Scenario) -> None:
+    setup = resolve(setup)
+    setup.station.set_initial_state(diagram, context, setup)
 
 
 def impact_spec(scenario: Scenario) -> ImpactSpec:
@@ -77,10 +78,11 @@ def arm_limits(diagram) -> dict:
     }
 
 
-def collect_logs(diagram, context, scenario: Scenario) -> dict:
+def collect_logs(diagram, context, setup: Setup | Scenario) -> dict:
     """Every ``logger.<name>`` as an array with one row per controller tick, plus derived signals."""
     from drake_contact.stations.common import DERIVED, LATCHED, LOGGED
 
+    setup = resolve(setup)
     logs = {}
     for name in LOGGED:
         if not diagram.HasSubsystemNamed(f"logger.{name}"):
@@ -96,8 +98,8 @@ def collect_logs(diagram, context, scenario: Scenario) -> dict:
     logs.update(_derived_logs(diagram, logs["state"], DERIVED))
     logs["phase"] = logs["phase"][:, 0]
     logs["gamma"] = logs["gamma"][:, 0]
-    add_surface_kinematics(logs, make_law(scenario).surface)
-    logs.update(plant_step_logs(diagram, context, scenario))
+    add_surface_kinematics(logs, setup.surface)
+    logs.update(plant_step_logs(diagram, context, setup))
     return logs
 
 
@@ -128,7 +130,7 @@ def tool_kinematics(diagram):
     return diagram.GetSubsystemByName("tool_pose")
 
 
-def plant_step_logs(diagram, context, scenario: Scenario) -> dict:
+def plant_step_logs(diagram, context, setup: Setup) -> dict:
     """The tool's contact at every plant step, from the plant-step loggers (``LogPlantSteps``).
 
     ``t_plant``; ``F_T_W_plant`` (N, world): the net contact force on the tool, the force part of
@@ -144,7 +146,6 @@ def plant_step_logs(diagram, context, scenario: Scenario) -> dict:
     """
     from pydrake.multibody.tree import JacobianWrtVariable
 
-    from drake_contact.scenario import true_surface
     from drake_contact.stations.common import PLANT_LOGGER
 
     plant = diagram.GetSubsystemByName("plant")
@@ -163,7 +164,7 @@ def plant_step_logs(diagram, context, scenario: Scenario) -> dict:
     # With sampled output ports the forces logged at t_k are those of the step from t_(k-1), whose
     # Jacobian is the one at q(t_(k-1)) (at q(t_k) the reconstruction differs by ~1e-4 relative on
     # the moving iiwa; at q(t_(k-1)) it matches the contact results to round-off).
-    lag = 1 if scenario.plant.use_sampled_output_ports else 0
+    lag = 1 if setup.scenario.plant.use_sampled_output_ports else 0
     plant_context = plant.CreateDefaultContext()
     x_WF = _frame_kinematics(diagram, x)
     d = x_WF.shape[1] // 2
@@ -194,7 +195,7 @@ def plant_step_logs(diagram, context, scenario: Scenario) -> dict:
     plant_logs = {
         "p_WT": p, "v_WT": v, "F_T_W": F, "surface_pose": pose, "surface_velocity": twist,
     }  # fmt: skip
-    add_surface_kinematics(plant_logs, true_surface(scenario))
+    add_surface_kinematics(plant_logs, setup.true_surface)
     out = {"t_plant": t}
     for name in ("F_T_W", "p_WT", "v_WT", "xn", "vn", "f_normal", "p_task"):
         out[f"{name}_plant"] = plant_logs[name]
@@ -262,14 +263,16 @@ def add_surface_kinematics(logs: dict, surface) -> None:
     logs["f_normal"] = np.einsum("ni,ni->n", logs["F_T_W"], n3)
 
 
-def RunScenario(scenario: Scenario, meshcat=None, recording: bool = False) -> RunResult:
-    """Simulates ``scenario`` for ``scenario.duration`` seconds and measures its impacts."""
-    validate_scenario(scenario)
-    diagram = MakeStation(scenario, meshcat=meshcat)
+def RunScenario(scenario: Scenario | Setup, meshcat=None, recording: bool = False) -> RunResult:
+    """Simulates ``scenario`` (resolved once here, unless it is a ``Setup`` already) for its
+    ``duration`` seconds and measures its impacts."""
+    setup = resolve(scenario)
+    scenario = setup.scenario
+    diagram = setup.station.make_station(setup, meshcat=meshcat)
     simulator = Simulator(diagram)
     ApplySimulatorConfig(scenario.simulator, simulator)
     context = simulator.get_mutable_context()
-    SetInitialState(diagram, context, scenario)
+    setup.station.set_initial_state(diagram, context, setup)
     if meshcat is not None and recording:
         meshcat.StartRecording(set_visualizations_while_recording=False)
     simulator.Initialize()
@@ -278,7 +281,7 @@ def RunScenario(scenario: Scenario, meshcat=None, recording: bool = False) -> Ru
     wall = time.perf_counter() - start
     if meshcat is not None and recording:
         meshcat.StopRecording()  # published by ``replay.WriteReplay``, with the force arrow
-    logs = collect_logs(diagram, context, scenario)
+    logs = collect_logs(diagram, context, setup)
     # Built as the schema: a key that is not a ``RunMetrics`` field is a TypeError here.
     record = RunMetrics(
         scenario=scenario.name,
@@ -286,13 +289,13 @@ def RunScenario(scenario: Scenario, meshcat=None, recording: bool = False) -> Ru
         law=law_name(scenario),
         **impact_metrics(logs, impact_spec(scenario)),
         **arm_metrics(logs, scenario.modulation.delta, **arm_limits(diagram)),
-        **objective1_metrics(logs, make_law(scenario).params, scenario.surface_offset),
+        **objective1_metrics(logs, setup.law.params, scenario.surface_offset),
         sim_time=float(scenario.duration),
         wall_time=wall,
         realtime_factor=scenario.duration / wall if wall > 0 else None,
     )
     metrics = dataclasses.asdict(record)
-    return RunResult(scenario, logs, metrics)
+    return RunResult(scenario, logs, metrics, setup)
 
 
 def without_modulation(scenario: Scenario, baseline: str | None = None) -> Scenario:

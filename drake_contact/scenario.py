@@ -1,9 +1,14 @@
 """Typed scenarios: loaded and dumped with ``pydrake.common.yaml``, overridable by dotted keys.
 
 A scenario is everything one run needs: the law's parameters, the surface, the nominal DS, the task
-points, the plant and contact model, the controller and the duration. Named scenarios ship as YAML in
+points, the plant (Drake's ``MultibodyPlantConfig``), gravity and contact model, the simulator (Drake's
+``SimulatorConfig``), the controller and the duration. Named scenarios ship as YAML in
 ``drake_contact/scenarios/``; ``load_scenario("planar", overrides=["modulation.omega=5"])`` returns a
-validated ``Scenario``. ``validate_scenario`` runs every check before any simulation starts.
+resolved, validated ``Scenario``.
+
+``resolve(scenario) -> Setup`` is the one step between a scenario and a run: the derived fields
+filled (``derive_parameters``), every check run once (``validate_scenario``), and what the builders
+use made once: the law, the nominal DS, the law's and the true surface, the station's registry entry.
 """
 
 import copy
@@ -401,7 +406,17 @@ def load_scenario(
     scenario_file: str | Path | None = None,
     overrides: list[str] = (),
 ) -> Scenario:
-    """A named scenario, then a YAML file's fields over it, then ``KEY=VALUE`` overrides; validated."""
+    """A named scenario, then a YAML file's fields over it, then ``KEY=VALUE`` overrides; resolved
+    and validated (``load_setup``'s scenario)."""
+    return load_setup(name, scenario_file, overrides).scenario
+
+
+def load_setup(
+    name: str | None = None,
+    scenario_file: str | Path | None = None,
+    overrides: list[str] = (),
+) -> "Setup":
+    """``load_scenario``'s scenario as a ``Setup`` (``resolve``): what a run takes."""
     data = _resolve_base(_read_yaml(_named_yaml(name), f"scenario = {name!r}")) if name else {}
     if scenario_file is not None:
         path = Path(scenario_file)
@@ -426,9 +441,7 @@ def load_scenario(
         parts = key.split(".")
         field_type = _fields_of(_schema_at(parts[:-1]))[parts[-1]]
         _from_data(alone, f"--set {key} = {value!r} (a {_type_name(field_type)})")
-    scenario = derive_parameters(_from_data(data, f"scenario {name or scenario_file}"))
-    validate_scenario(scenario)
-    return scenario
+    return resolve(_from_data(data, f"scenario {name or scenario_file}"))
 
 
 def tilt_rotation(d: int, angle_deg: float) -> np.ndarray:
@@ -547,13 +560,15 @@ def apply_fender_plane(scenario: Scenario) -> Scenario:
     return dataclasses.replace(scenario, surface=surface)
 
 
-def true_surface(scenario: Scenario):
+def true_surface(scenario: Scenario, law_surface=None):
     """The physical surface: the fender's (``fender.FenderSurface``), or the law's moved by
-    ``surface_offset`` along its normal."""
+    ``surface_offset`` along its normal (``law_surface`` itself, when given, for no offset)."""
     if scenario.fender is not None:
         from drake_contact.fender import FenderSurface
 
         return FenderSurface(tuple(_v.vector("fender.point", scenario.fender.point, 3)))
+    if law_surface is not None and scenario.surface_offset == 0.0:
+        return law_surface
     return make_surface(scenario.surface, scenario.surface_offset)
 
 
@@ -681,22 +696,70 @@ def make_law(scenario: Scenario) -> ContactTransitionLaw:
     return ContactTransitionLaw(surface, params, task)
 
 
+@dataclass(frozen=True, eq=False)
+class Setup:
+    """A scenario resolved once (``resolve``): what every builder, the run and its analysis read.
+
+    ``scenario`` is the resolved scenario (presets applied, tilt, fender plane, the paper's nominal
+    and Proposition 4 derived, validated; a copy of its own): what is simulated and what is dumped.
+    ``law`` (its ``surface`` is the one the law believes in), ``nominal``, ``true_surface`` (the
+    physical one: moved by ``surface_offset``, or the fender's) and ``station`` (the registry entry)
+    are built from it here, once."""
+
+    scenario: Scenario
+    law: ContactTransitionLaw
+    nominal: LinearSecondOrderDS
+    true_surface: object
+    station: registry.StationEntry
+
+    @property
+    def surface(self):
+        """The surface the law believes in (``law.surface``)."""
+        return self.law.surface
+
+
+def resolve(scenario: "Scenario | Setup") -> Setup:
+    """The ``Setup`` of ``scenario`` (a ``Setup`` is returned as it is): derived
+    (``derive_parameters``) and validated once, the law, nominal DS and surfaces built once.
+    Raises ValueError naming a bad field."""
+    if isinstance(scenario, Setup):
+        return scenario
+    if not isinstance(scenario, Scenario):
+        raise TypeError(f"scenario = {scenario!r} is invalid: allowed a Scenario or a Setup")
+    resolved = copy.deepcopy(derive_parameters(scenario))
+    law, true, nominal = _checked(resolved)
+    return Setup(
+        scenario=resolved,
+        law=law,
+        nominal=nominal,
+        true_surface=true,
+        station=registry.station(resolved.station),
+    )
+
+
 def make_nominal(scenario: Scenario) -> LinearSecondOrderDS:
     n = scenario.nominal
     return LinearSecondOrderDS(n.D, n.K, n.target, n.time_scale)
 
 
 def validate_scenario(scenario: Scenario) -> None:
-    """Every check that can fail, run before any simulation starts."""
+    """Every check that can fail, run before any simulation starts (``resolve`` runs them once)."""
+    _checked(scenario)
+
+
+def _checked(scenario: Scenario):
+    """``validate_scenario``'s checks; returns what they built: ``(law, true surface, nominal)``."""
     _v.choice("station", scenario.station, registry.station_names())
     _v.choice("modulation.baseline", scenario.modulation.baseline, registry.baseline_names())
     fender = scenario.fender
+    panel = None
     if fender is not None:
-        validate_fender(scenario)
+        panel = validate_fender(scenario)
     law = make_law(scenario)
+    true = panel if panel is not None else true_surface(scenario, law.surface)
     d = law.dim
     # A fender's task points are on the panel the tool touches, not on the law's plane.
-    on = law.surface if fender is None else true_surface(scenario)
+    on = law.surface if fender is None else true
     for name in ("contact_point", "leave_point", "stop_point"):
         point = getattr(law.task, name)
         if point is not None:
@@ -763,7 +826,7 @@ def validate_scenario(scenario: Scenario) -> None:
                 "surface_offset_range", scenario.surface_offset_range, "[low, high], low <= high"
             )
     start = np.array(scenario.initial_position, float)
-    if not (law.surface.distance(start) > 0.0 and true_surface(scenario).distance(start) > 0.0):
+    if not (law.surface.distance(start) > 0.0 and true.distance(start) > 0.0):
         _v.fail("initial_position", scenario.initial_position, "a point above the surface")
     _v.positive("duration", scenario.duration)
     if scenario.seed < 0:
@@ -790,11 +853,13 @@ def validate_scenario(scenario: Scenario) -> None:
             sensing.force_delay,
             f"a whole multiple of controller.period = {period}",
         )
+    return law, true, nominal
 
 
-def validate_fender(scenario: Scenario) -> None:
+def validate_fender(scenario: Scenario):
     """A fender's checks: its block's values, markers on the panel, and what it cannot combine
-    with (the law's surface is the markers' plane; the panel does not move)."""
+    with (the law's surface is the markers' plane; the panel does not move). Returns the panel
+    (``true_surface``)."""
     from drake_contact.fender import plane_through_points
 
     f = scenario.fender
@@ -827,6 +892,7 @@ def validate_fender(scenario: Scenario) -> None:
             scenario.surface.collision_geometry,
             "'box' with a fender (its model's mesh)",
         )
+    return panel
 
 
 #: ``MultibodyPlantConfig.discrete_contact_approximation``s the stations support (TAMSI has no

@@ -218,9 +218,7 @@ def test_a_layer_naming_a_preset_resets_its_fields(tmp_path):
     contact = load_scenario("planar", scenario_file=file).contact
     assert (contact.hunt_crossley_dissipation, contact.relaxation_time) == (50.0, 0.1)
     # A resolved scenario holds every field; naming another preset replaces them, nothing else.
-    back = apply_overrides(
-        load_scenario("planar", scenario_file=file), ["contact.preset=elastic"]
-    )
+    back = apply_overrides(load_scenario("planar", scenario_file=file), ["contact.preset=elastic"])
     assert back.contact == load_scenario("planar").contact
 
 

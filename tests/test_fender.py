@@ -237,17 +237,17 @@ def test_tip_on_the_panel_makes_a_hydroelastic_contact_surface():
     from pydrake.geometry import HydroelasticContactRepresentation
     from pydrake.systems.framework import DiagramBuilder
 
-    from drake_contact.stations.iiwa import AddIiwaPlant, MakeControlPlant, SolveToolIK
+    from drake_contact.stations.iiwa import AddIiwaPlant, MakeControlPlant, PlantBlocks, SolveToolIK
 
     scenario = load_scenario("fender")
     builder = DiagramBuilder()
-    plant, scene_graph, arm, _ = AddIiwaPlant(builder, scenario)
+    plant, scene_graph, arm, _ = AddIiwaPlant(builder, **PlantBlocks(scenario))
     plant.Finalize()
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     # The tip 0.5 mm into the panel at x^c (along z, about its normal there).
     p = np.array(scenario.contact_point) - [0.0, 0.0, 5e-4]
-    q = SolveToolIK(MakeControlPlant(scenario), p, scenario.surface.normal)
+    q = SolveToolIK(MakeControlPlant(gravity=scenario.gravity), p, scenario.surface.normal)
     plant.SetPositions(plant.GetMyMutableContextFromRoot(context), arm, q)
     query = scene_graph.get_query_output_port().Eval(scene_graph.GetMyContextFromRoot(context))
     surfaces, points = query.ComputeContactSurfacesWithFallback(

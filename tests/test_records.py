@@ -64,7 +64,7 @@ def test_a_run_writes_the_schema(tmp_path):
     delta = scenario.modulation.delta
     arm = analysis.arm_metrics(logs, delta)
     assert set(arm) == set(records.keys(RunMetrics, "arm"))
-    objective1 = analysis.objective1_metrics(logs, run.make_law(scenario).params)
+    objective1 = analysis.objective1_metrics(logs, result.setup.law.params)
     assert set(objective1) == set(records.keys(RunMetrics, "objective1"))
 
 

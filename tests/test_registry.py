@@ -88,10 +88,11 @@ def test_a_registered_station_is_validated_and_dispatched(tmp_path):
     planar = registry.station("planar")
     built = []
 
-    def make(scenario, meshcat=None):
-        built.append(scenario.station)
+    def make(setup, meshcat=None):
+        built.append(setup.scenario.station)
         return planar.make_station(
-            load_scenario("planar", overrides=[f"duration={scenario.duration}"]), meshcat=meshcat
+            load_scenario("planar", overrides=[f"duration={setup.scenario.duration}"]),
+            meshcat=meshcat,
         )
 
     entry = registry.StationEntry(
@@ -135,7 +136,8 @@ def test_a_registered_curved_shape_gives_the_arm_stations_their_rigid_body():
         scenario = load_scenario("sphere", overrides=["surface.shape=ball"])
         builder = DiagramBuilder()
         plant, _ = AddMultibodyPlantSceneGraph(builder, 0.001)
-        body = AddCurvedSurfaceBody(plant, scenario)
+        radius = scenario.surface.radius + scenario.surface_offset
+        body = AddCurvedSurfaceBody(plant, surface=scenario.surface, radius=radius)
     finally:
         registry.unregister("surface shape", "ball")
     assert calls == [scenario.surface.radius + scenario.surface_offset]

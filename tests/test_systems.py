@@ -182,7 +182,7 @@ def test_a_shared_state_context_gives_each_system_the_state_it_reads():
     from drake_contact.systems.state_context import StateContext
     from drake_contact.systems.tool_pose_command import ToolPoseCommand
 
-    plant = MakeControlPlant(load_scenario("leave"))
+    plant = MakeControlPlant(gravity=load_scenario("leave").gravity)
     tip = plant.GetFrameByName(TIP_FRAME)
     R = tip.CalcPoseInWorld(plant.CreateDefaultContext()).rotation()
     shared = StateContext(plant)

@@ -105,42 +105,75 @@ def AddMeshcat(builder, plant, scene_graph, meshcat) -> None:
     ContactVisualizer.AddToBuilder(builder, plant, meshcat, params)
 
 
-def AddModulatedDS(builder, plant, scenario, tool_state, tool_body, surface_body, dim: int):
+def AddModulatedDS(
+    builder,
+    *,
+    plant,
+    law,
+    nominal,
+    modulation,
+    period: float,
+    tool_state,
+    tool_body,
+    surface_body,
+    sensing,
+    seed: int,
+    surface_motion=None,
+    push=None,
+    dim: int,
+):
     """What every station wires the same way around its own robot and servo: the ``ModulatedDS``
-    of the scenario closed on ``tool_state`` (a ``FrameState``), and around it
+    of ``law`` and ``nominal`` (``modulation.enabled``, ``modulation.baseline``, ticking every
+    ``period`` s) closed on ``tool_state`` (a ``FrameState``), and around it
     ``ConnectModulatedDS``'s surface state, driven surface, push, contact force and force sensor.
 
     Returns ``(ds, ports)``: the DS, and the exported ports every station has (``tool.*``,
     ``ds.*``, ``plant.*``, ``surface.*``; see ``LOGGED``).
     """
-    from drake_contact.scenario import make_law, make_nominal
     from drake_contact.systems import ModulatedDS
 
     ds = builder.AddNamedSystem(
         "ds",
         ModulatedDS(
-            make_law(scenario),
-            make_nominal(scenario),
-            period=scenario.controller.period,
-            modulated=scenario.modulation.enabled,
-            baseline=scenario.modulation.baseline,
+            law,
+            nominal,
+            period=period,
+            modulated=modulation.enabled,
+            baseline=modulation.baseline,
             X_WS0=surface_body.EvalPoseInWorld(plant.CreateDefaultContext()),
         ),
     )
     builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
     builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
     ports = ConnectModulatedDS(
-        builder, plant, scenario, ds, tool_state, tool_body, surface_body, dim
-    )
+        builder, plant=plant, ds=ds, tool_state=tool_state, tool_body=tool_body,
+        surface_body=surface_body, period=period, sensing=sensing, seed=seed,
+        surface_motion=surface_motion, push=push, dim=dim,
+    )  # fmt: skip
     return ds, ports
 
 
-def ConnectModulatedDS(builder, plant, scenario, ds, tool_state, tool_body, surface_body, dim: int):
+def ConnectModulatedDS(
+    builder,
+    *,
+    plant,
+    ds,
+    tool_state,
+    tool_body,
+    surface_body,
+    period: float,
+    sensing,
+    seed: int,
+    surface_motion=None,
+    push=None,
+    dim: int,
+):
     """Wires what surrounds a station's ``ds`` (a ``ModulatedDS`` already closed on
-    ``tool_state``): the surface body's state, a driven surface (its sensed pose into the DS's
-    ``X_WS`` and ``V_WS``) and a push when the scenario has them, and the tool's contact force,
-    which reaches the DS's ``F_T_W`` through a ``ForceSensor`` (``scenario.sensing.force_noise``,
-    ``force_delay``).
+    ``tool_state``): the surface body's state, a driven surface (``surface_motion``, a
+    ``SurfaceMotionConfig``: its sensed pose into the DS's ``X_WS`` and ``V_WS``) and a ``push``
+    (a ``PushConfig``) when given, and the tool's contact force, which reaches the DS's ``F_T_W``
+    through a ``ForceSensor`` sampling every ``period`` s (``sensing.force_noise``,
+    ``force_delay``; noise from ``seed``).
 
     Returns the exported ports every station has (``tool.*``, ``ds.*``, ``plant.*``,
     ``surface.*``; see ``LOGGED``).
@@ -152,10 +185,10 @@ def ConnectModulatedDS(builder, plant, scenario, ds, tool_state, tool_body, surf
     # velocity are constants, and every Python system in the Diagram costs a pybind11 call per
     # plant step even when nothing evaluates it (the Simulator's witness-function query).
     surface_state = None
-    if scenario.surface_motion is not None:
+    if surface_motion is not None:
         surface_state = builder.AddNamedSystem("surface_state", BodyState(plant, surface_body))
         builder.Connect(plant.get_state_output_port(), surface_state.get_input_port())
-    if scenario.surface_motion is None:
+    if surface_motion is None:
         X_WS = surface_body.EvalPoseInWorld(plant.CreateDefaultContext())
         flat = np.concatenate([X_WS.translation(), X_WS.rotation().matrix().ravel()])
         pose = builder.AddNamedSystem("surface_pose", ConstantVectorSource(flat))
@@ -166,22 +199,24 @@ def ConnectModulatedDS(builder, plant, scenario, ds, tool_state, tool_body, surf
             surface_state.GetOutputPort("X_WB_flat"),
             surface_state.GetOutputPort("V_WB"),
         )
-    if scenario.surface_motion is not None:
-        drive = surface_body.model_instance()
-        ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim=dim)
-    if scenario.push is not None:
-        ConnectPush(builder, plant, tool_body, scenario.push)
+    if surface_motion is not None:
+        ConnectSurfaceDrive(
+            builder, plant=plant, drive=surface_body.model_instance(),
+            surface_state=surface_state, ds=ds, motion=surface_motion, sensing=sensing,
+            period=period, seed=seed, dim=dim,
+        )  # fmt: skip
+    if push is not None:
+        ConnectPush(builder, plant=plant, body=tool_body, push=push)
     # The law's contact row tracks modulation.contact_force from what a wrist F/T sensor reads.
     # The sensor sums the tool's contact force itself, from the plant's contact results: one
     # Python system a tick (a ToolContactForce feeding it would be a second).
-    sensing = scenario.sensing
     force_sensor = builder.AddNamedSystem(
         "force_sensor",
         ForceSensor(
-            period=scenario.controller.period,
+            period=period,
             delay=sensing.force_delay,
             noise=sensing.force_noise,
-            seed=(scenario.seed, FORCE_SENSOR_STREAM),
+            seed=(seed, FORCE_SENSOR_STREAM),
             plant=plant,
             tool_body=tool_body,
         ),
@@ -215,12 +250,28 @@ def true_surface_point(scenario):
     return make_surface(scenario.surface, scenario.surface_offset).point
 
 
-def FinishStation(builder, plant, scene_graph, ports: dict, scenario, meshcat, kind: str):
-    """Exports and logs ``ports``, adds Meshcat when given one, and builds the named Diagram."""
-    ExportAndLog(builder, ports, scenario.controller.period)
+def FinishStation(
+    builder, *, plant, scene_graph, ports: dict, period: float, name: str, meshcat=None, kind: str
+):
+    """Exports and logs ``ports`` (every ``period`` s), adds Meshcat when given one, and builds the
+    Diagram, named ``"<kind>_station[<name>]"``."""
+    ExportAndLog(builder, ports, period)
     LogPlantSteps(builder, plant)
     if meshcat is not None:
         AddMeshcat(builder, plant, scene_graph, meshcat)
     diagram = builder.Build()
-    diagram.set_name(f"{kind}_station[{scenario.name}]")
+    diagram.set_name(f"{kind}_station[{name}]")
     return diagram
+
+
+def DsBlocks(setup) -> dict:
+    """The scenario's blocks ``AddModulatedDS`` / ``ConnectModulatedDS`` take, from a ``Setup``
+    (each station's ``Make...Station`` dispatches them)."""
+    s = setup.scenario
+    return dict(
+        period=s.controller.period,
+        sensing=s.sensing,
+        seed=s.seed,
+        surface_motion=s.surface_motion,
+        push=s.push,
+    )

@@ -20,19 +20,21 @@ from drake_contact import validation as _v
 from drake_contact.registry import StationEntry, register_station
 from drake_contact.resources import model_url
 from drake_contact.scenario import (
+    ContactConfig,
+    FenderConfig,
     Scenario,
-    make_law,
-    make_nominal,
-    make_surface,
+    Setup,
+    SurfaceConfig,
+    SurfaceMotionConfig,
+    resolve,
     surface_is_flat,
-    validate_scenario,
 )
 from drake_contact.stations import arm_controller
 from drake_contact.stations.common import (
     AddPackageModel,
     ConnectModulatedDS,
+    DsBlocks,
     FinishStation,
-    true_surface_point,
 )
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.moving_surface import (
@@ -66,34 +68,42 @@ def X_WSurface(normal, point) -> RigidTransform:
     return RigidTransform(RotationMatrix.MakeFromOneVector(np.asarray(normal, float), 2), point)
 
 
-def _add_models(plant, scenario: Scenario):
+def _add_models(plant):
     parser, arm, tool = arm_controller.AddArmAndTool(
         plant, arm_model="iiwa14.sdf", base_frame="iiwa_link_0", flange_frame="iiwa_flange"
     )
-    surface = None if scenario is None else AddSurfaceModel(plant, parser, scenario)
-    return arm, tool, surface
+    return parser, arm, tool
 
 
-def AddSurfaceModel(plant, parser, scenario: Scenario):
-    """The scenario's surface in ``plant`` (any arm station's): the fender of set-up 2
-    (``AddFenderModel``), the table top ``surface.sdf`` welded at ``X_WSurface`` of the true plane
-    (or driven, with ``surface_motion``), or a curved surface (``AddCurvedSurfaceBody``). Returns
-    its model instance."""
-    if scenario.fender is not None:
-        return AddFenderModel(parser, plant, scenario)
-    if surface_is_flat(scenario.surface):
-        (surface,) = AddPackageModel(parser, "surface.sdf")
-        surface_body = plant.GetBodyByName(SURFACE, surface)
-        X_WS0 = X_WSurface(scenario.surface.normal, true_surface_point(scenario))
-        if scenario.surface_motion is None:
+def AddSurfaceModel(
+    plant,
+    parser,
+    *,
+    surface: SurfaceConfig,
+    true_surface,
+    surface_motion: SurfaceMotionConfig | None = None,
+    fender: FenderConfig | None = None,
+):
+    """The physical surface in ``plant`` (any arm station's): the ``fender`` of set-up 2
+    (``AddFenderModel``), or the shape of ``surface`` where ``true_surface`` (its law surface moved
+    by ``surface_offset``, ``Setup.true_surface``) is: the table top ``surface.sdf`` welded at
+    ``X_WSurface`` of the plane (or driven along ``surface_motion``), or a curved body
+    (``AddCurvedSurfaceBody``) of its radius. Returns its model instance."""
+    if fender is not None:
+        return AddFenderModel(parser, plant, fender=fender)
+    if surface_is_flat(surface):
+        (instance,) = AddPackageModel(parser, "surface.sdf")
+        surface_body = plant.GetBodyByName(SURFACE, instance)
+        X_WS0 = X_WSurface(surface.normal, true_surface.point)
+        if surface_motion is None:
             plant.WeldFrames(plant.world_frame(), surface_body.body_frame(), X_WS0)
         else:
-            AddDrivenSurface(plant, surface_body, X_WS0, scenario.surface_motion, dim=3)
-        return surface
-    return AddCurvedSurfaceBody(plant, scenario).model_instance()
+            AddDrivenSurface(plant, surface_body, X_WS0, surface_motion, dim=3)
+        return instance
+    return AddCurvedSurfaceBody(plant, surface=surface, radius=true_surface.radius).model_instance()
 
 
-def AddFenderModel(parser, plant, scenario: Scenario):
+def AddFenderModel(parser, plant, *, fender: FenderConfig):
     """The fender of set-up 2 (``models/fender.sdf``: its body ``surface`` carries the rigid
     mesh ``models/fender.obj``), welded with its frame at ``fender.point``; returns its model
     instance. ``ApplyContactProperties`` then sets its proximity properties like the table's (a
@@ -101,21 +111,21 @@ def AddFenderModel(parser, plant, scenario: Scenario):
     from drake_contact.fender import FENDER_MODEL
 
     (instance,) = parser.AddModels(url=model_url(FENDER_MODEL))
-    X_WF = RigidTransform(np.asarray(scenario.fender.point, float))
+    X_WF = RigidTransform(np.asarray(fender.point, float))
     plant.WeldFrames(plant.world_frame(), plant.GetBodyByName(SURFACE, instance).body_frame(), X_WF)
     return instance
 
 
-def AddCurvedSurfaceBody(plant, scenario: Scenario):
+def AddCurvedSurfaceBody(plant, *, surface: SurfaceConfig, radius: float):
     """A welded rigid sphere, or cylinder (``CYLINDER_LENGTH`` long, centred at ``surface.point``
-    along ``surface.axis``), named ``surface``, of radius ``surface.radius + surface_offset``.
+    along ``surface.axis``), named ``surface``, of ``radius`` (the physical one:
+    ``surface.radius + surface_offset``).
 
     Its collision geometry gets empty proximity properties here: ``ApplyContactProperties`` makes
     it rigid hydroelastic with the scenario's resolution hint (which sizes its surface mesh), like
     the table top.
     """
-    c = scenario.surface
-    radius = c.radius + scenario.surface_offset
+    c = surface
     instance = plant.AddModelInstance("curved_surface")
     # The shape's registry entry gives the body (``drake_contact.surfaces``).
     shape, inertia, X_WS = registry.surface_shape(c.shape).rigid_body(
@@ -132,43 +142,70 @@ def AddCurvedSurfaceBody(plant, scenario: Scenario):
     return body
 
 
-def start_normal(scenario: Scenario) -> np.ndarray:
+def start_normal(setup: Setup | Scenario) -> np.ndarray:
     """The surface's outward normal at ``initial_position``: the plane's normal, or the local
     normal of a curved surface there (the one the tool starts along)."""
+    setup = resolve(setup)
+    scenario = setup.scenario
     if surface_is_flat(scenario.surface):
         n = np.asarray(scenario.surface.normal, float)
         return n / np.linalg.norm(n)
-    return make_surface(scenario.surface).normal_at(np.asarray(scenario.initial_position, float))
+    return setup.surface.normal_at(np.asarray(scenario.initial_position, float))
 
 
-def AddIiwaPlant(builder, scenario: Scenario):
-    """The station's plant and scene graph in ``builder``, not finalized: the arm, its tool and the
-    table top of ``scenario`` with the scenario's plant and contact configuration (no actuator
-    gains). Returns ``(plant, scene_graph, arm, tool_body)``; also what ``bench station`` times."""
-    plant, scene_graph = AddStationPlant(
-        builder, plant_config=scenario.plant, gravity=scenario.gravity
-    )
-    arm, tool, surface = _add_models(plant, scenario)
+def AddIiwaPlant(
+    builder,
+    *,
+    plant_config,
+    gravity,
+    contact: ContactConfig,
+    surface: SurfaceConfig,
+    true_surface,
+    surface_motion: SurfaceMotionConfig | None = None,
+    fender: FenderConfig | None = None,
+):
+    """The station's plant and scene graph in ``builder``, not finalized: the arm and its tool
+    (Drake's ``plant_config``, ``gravity``), the physical surface (``AddSurfaceModel``), the
+    ``contact`` model between the tool and it (no actuator gains). Returns ``(plant, scene_graph,
+    arm, tool_body)``; also what ``bench station`` times (``PlantBlocks`` gives the arguments)."""
+    plant, scene_graph = AddStationPlant(builder, plant_config=plant_config, gravity=gravity)
+    parser, arm, tool = _add_models(plant)
+    instance = AddSurfaceModel(
+        plant, parser, surface=surface, true_surface=true_surface,
+        surface_motion=surface_motion, fender=fender,
+    )  # fmt: skip
     tool_body = plant.GetBodyByName("tool", tool)
-    surface_body = plant.GetBodyByName(SURFACE, surface)
+    surface_body = plant.GetBodyByName(SURFACE, instance)
     ApplyContactProperties(
         plant,
         scene_graph,
         tool_body,
         surface_body,
-        contact=scenario.contact,
-        collision_geometry=scenario.surface.collision_geometry,
+        contact=contact,
+        collision_geometry=surface.collision_geometry,
     )
     return plant, scene_graph, arm, tool_body
 
 
-def MakeControlPlant(scenario: Scenario) -> MultibodyPlant:
-    """The arm and its tool alone (no surface), finalized: what DiffIK and the feed-forward use."""
-    plant = MultibodyPlant(0.0)
-    _add_models(plant, None)
-    plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)
-    plant.Finalize()
-    return plant
+def PlantBlocks(setup: Setup | Scenario) -> dict:
+    """The blocks ``AddIiwaPlant`` takes, from ``setup`` (a Scenario is resolved first)."""
+    setup = resolve(setup)
+    scenario = setup.scenario
+    return dict(
+        plant_config=scenario.plant,
+        gravity=scenario.gravity,
+        contact=scenario.contact,
+        surface=scenario.surface,
+        true_surface=setup.true_surface,
+        surface_motion=scenario.surface_motion,
+        fender=scenario.fender,
+    )
+
+
+def MakeControlPlant(*, gravity) -> MultibodyPlant:
+    """The arm and its tool alone (no surface), finalized, under ``gravity`` (m/s^2, world): what
+    DiffIK and the feed-forward use."""
+    return arm_controller.MakeArmControlPlant(_add_models, gravity=gravity)
 
 
 def nominal_mass_matrix_diagonal() -> np.ndarray:
@@ -181,7 +218,7 @@ def nominal_mass_matrix_diagonal() -> np.ndarray:
 def _nominal_mass_matrix_diagonal() -> np.ndarray:
     # A constant of the models: parsed once a process (a campaign worker runs many stations).
     plant = MultibodyPlant(0.0)
-    _add_models(plant, None)
+    _add_models(plant)
     plant.Finalize()
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, NOMINAL_POSTURE)
@@ -218,8 +255,10 @@ def MakeDiffIK(control, period: float) -> DifferentialInverseKinematicsIntegrato
     )
 
 
-def MakeContactStation(scenario: Scenario, meshcat=None):
-    """Builds the iiwa 14 closed loop of ``scenario``; returns the Diagram.
+def MakeContactStation(setup: Setup | Scenario, meshcat=None):
+    """Builds the iiwa 14 closed loop of ``setup`` (a Scenario is resolved first); returns the
+    Diagram. The one place (with ``AddArmContactLoop``) that hands the scenario's blocks to the
+    builders.
 
     Plant (``plant``, discrete at ``plant.time_step``): the iiwa 14 welded to the world at identity,
     ``contact_tool`` welded at ``iiwa_flange``, the table top ``surface`` welded with its top-face
@@ -256,14 +295,15 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     controller period; ``p_WT`` and ``v_WT`` are derived after the run from the logged state
     (``common.DERIVED``).
     """
-    validate_scenario(scenario)
+    setup = resolve(setup)
+    scenario = setup.scenario
     if scenario.station != STATION.name:
         raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'iiwa' here")
     builder = DiagramBuilder()
-    plant, scene_graph, arm, tool_body = AddIiwaPlant(builder, scenario)
+    plant, scene_graph, arm, tool_body = AddIiwaPlant(builder, **PlantBlocks(setup))
     # DiffIK and the feed-forward see the arm and its tool alone (a control plant): a driven
     # surface's joints are not the robot's.
-    control = MakeControlPlant(scenario)
+    control = MakeControlPlant(gravity=scenario.gravity)
     arm_controller.SetVelocityServoGains(
         plant,
         arm=arm,
@@ -274,7 +314,7 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
     plant.Finalize()
     plant.set_name("plant")
     diagram = AddArmContactLoop(
-        builder, scenario, plant=plant, scene_graph=scene_graph, arm=arm, tool_body=tool_body,
+        builder, setup, plant=plant, scene_graph=scene_graph, arm=arm, tool_body=tool_body,
         control_plant=control, nominal_posture=NOMINAL_POSTURE, meshcat=meshcat, kind="iiwa",
     )  # fmt: skip
     return diagram
@@ -282,7 +322,7 @@ def MakeContactStation(scenario: Scenario, meshcat=None):
 
 def AddArmContactLoop(
     builder,
-    scenario: Scenario,
+    setup: Setup,
     *,
     plant,
     scene_graph,
@@ -293,14 +333,15 @@ def AddArmContactLoop(
     meshcat=None,
     kind: str,
 ):
-    """The closed loop of ``scenario`` around an arm station's finalized ``plant``: the generic
+    """The closed loop of ``setup`` around an arm station's finalized ``plant``: the generic
     ``arm_controller.AddContactController`` on the ``TIP_FRAME`` of ``tool_body``'s instance,
     the tool held normal to the surface (the plane's normal, or a curved surface's local normal
     at the commanded point), and ``common.ConnectModulatedDS`` around its DS. Builds the Diagram
     (named ``"<kind>_station[<scenario>]"``), which keeps the controller as
     ``diagram.contact_controller`` for ``SetArmInitialState``."""
+    scenario = setup.scenario
     tip = plant.GetFrameByName(TIP_FRAME, tool_body.model_instance())
-    law = make_law(scenario)
+    law = setup.law
     surface_body = plant.GetBodyByName(SURFACE)
     plane = surface_is_flat(scenario.surface)
     controller = arm_controller.AddContactController(
@@ -310,7 +351,7 @@ def AddArmContactLoop(
         tool_frame=tip,
         control_plant=control_plant,
         law=law,
-        nominal=make_nominal(scenario),
+        nominal=setup.nominal,
         period=scenario.controller.period,
         servo_bandwidth=scenario.controller.servo_bandwidth,
         nominal_posture=nominal_posture,
@@ -323,10 +364,14 @@ def AddArmContactLoop(
         follow_surface=not plane,
     )
     ports = ConnectModulatedDS(
-        builder, plant, scenario, controller.ds, controller.tool_state, tool_body, surface_body, 3
-    )
+        builder, plant=plant, ds=controller.ds, tool_state=controller.tool_state,
+        tool_body=tool_body, surface_body=surface_body, dim=3, **DsBlocks(setup),
+    )  # fmt: skip
     ports["diff_ik.joint_positions"] = controller.diff_ik.GetOutputPort("joint_positions")
-    diagram = FinishStation(builder, plant, scene_graph, ports, scenario, meshcat, kind)
+    diagram = FinishStation(
+        builder, plant=plant, scene_graph=scene_graph, ports=ports,
+        period=scenario.controller.period, name=scenario.name, meshcat=meshcat, kind=kind,
+    )  # fmt: skip
     diagram.contact_controller = controller
     return diagram
 
@@ -340,7 +385,7 @@ def SolveToolIK(plant, p_WT, normal, q_seed=NOMINAL_POSTURE) -> np.ndarray | Non
     return arm_controller.SolveToolIK(plant, tip, p_WT, R_WE, q_seed)
 
 
-def SetArmInitialState(diagram, context, scenario: Scenario) -> None:
+def SetArmInitialState(diagram, context, setup: Setup | Scenario) -> None:
     """Puts the tool tip of an arm station (``AddArmContactLoop``) at ``initial_position``, normal
     to the surface, at ``initial_velocity``.
 
@@ -352,9 +397,11 @@ def SetArmInitialState(diagram, context, scenario: Scenario) -> None:
     The differential IK and the servo start from that state. Raises ValueError naming
     ``initial_position`` when the arm cannot reach it with the tool normal to the surface.
     """
+    setup = resolve(setup)
+    scenario = setup.scenario
     controller = diagram.contact_controller
     control, tip = controller.control_plant, controller.control_tool_frame
-    normal = start_normal(scenario)
+    normal = start_normal(setup)
     R_WE = turned_to_normal(controller.R_WE_nominal, normal)
     q0 = arm_controller.SolveToolIK(
         control, tip, scenario.initial_position, R_WE, controller.nominal_posture
@@ -378,7 +425,7 @@ def SetArmInitialState(diagram, context, scenario: Scenario) -> None:
             control.world_frame(),
         )
         v_start = np.asarray(scenario.initial_velocity, float)
-        V = np.concatenate([_normal_turn_rate(scenario, normal, v_start), v_start])
+        V = np.concatenate([_normal_turn_rate(setup, normal, v_start), v_start])
         v0 = np.linalg.lstsq(J, V, rcond=None)[0]
     plant = diagram.GetSubsystemByName("plant")
     arm_controller.SetContactControllerState(controller, plant, context, q0=q0, v0=v0)
@@ -388,12 +435,13 @@ def SetArmInitialState(diagram, context, scenario: Scenario) -> None:
 SetIiwaInitialState = SetArmInitialState
 
 
-def _normal_turn_rate(scenario: Scenario, normal, velocity) -> np.ndarray:
+def _normal_turn_rate(setup: Setup, normal, velocity) -> np.ndarray:
     """``w = n x dn/dt``: the angular velocity (rad/s, world) of a tool kept along ``-n`` while
     its tip moves at ``velocity`` from ``initial_position`` (zero on a plane)."""
+    scenario = setup.scenario
     if surface_is_flat(scenario.surface):
         return np.zeros(3)
-    surface = make_surface(scenario.surface)
+    surface = setup.surface
     x, eps = np.asarray(scenario.initial_position, float), 1e-6
     n_dot = (surface.normal_at(x + eps * velocity) - surface.normal_at(x - eps * velocity)) / (
         2 * eps

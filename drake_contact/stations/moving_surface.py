@@ -71,12 +71,15 @@ def AddDrivenSurface(plant, surface_body, X_WS0: RigidTransform, motion: Surface
     return instance
 
 
-def ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim: int) -> None:
-    """Drives the surface's joints along the scenario's motion and shows the DS the surface's pose
-    and velocity, through a ``PoseSensor`` (the true pose when sensing has no delay or noise)."""
+def ConnectSurfaceDrive(
+    builder, *, plant, drive, surface_state, ds, motion, sensing, period, seed, dim: int
+) -> None:
+    """Drives the surface's joints (model instance ``drive``) along ``motion`` (a
+    ``SurfaceMotionConfig``) and shows the DS the surface's pose and velocity, through a
+    ``PoseSensor`` sampling every ``period`` s (``sensing``: a ``SensingConfig``; the true pose when
+    it has no delay or noise; its noise drawn from ``seed``)."""
     from drake_contact.systems import PoseSensor, SurfaceTrajectory
 
-    motion, sensing = scenario.surface_motion, scenario.sensing
     trajectory = builder.AddNamedSystem(
         "surface_trajectory",
         SurfaceTrajectory(joint_amplitudes(dim, motion), motion.frequency, motion.start),
@@ -85,11 +88,11 @@ def ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim:
     sensor = builder.AddNamedSystem(
         "surface_sensor",
         PoseSensor(
-            scenario.controller.period,
+            period,
             delay=sensing.delay,
             position_noise=sensing.position_noise,
             angle_noise=np.radians(sensing.angle_noise_deg),
-            seed=scenario.seed,
+            seed=seed,
         ),
     )
     builder.Connect(surface_state.GetOutputPort("X_WB"), sensor.GetInputPort("X_WB"))
@@ -99,7 +102,7 @@ def ConnectSurfaceDrive(builder, plant, drive, surface_state, ds, scenario, dim:
         builder.Connect(sensor.GetOutputPort("V_WB_sensed"), ds.GetInputPort("V_WS"))
 
 
-def ConnectPush(builder, plant, body, push) -> None:
+def ConnectPush(builder, *, plant, body, push) -> None:
     """A ``ForcePulse`` on ``body`` into the plant's applied spatial forces."""
     from drake_contact.systems import ForcePulse
 

@@ -12,18 +12,8 @@ from pydrake.systems.primitives import ZeroOrderHold
 
 from drake_contact.registry import StationEntry, register_station
 from drake_contact.resources import MakeParser
-from drake_contact.scenario import (
-    Scenario,
-    make_surface,
-    surface_is_flat,
-    validate_scenario,
-)
-from drake_contact.stations.common import (
-    AddModulatedDS,
-    AddPackageModel,
-    FinishStation,
-    true_surface_point,
-)
+from drake_contact.scenario import Scenario, Setup, SurfaceConfig, resolve, surface_is_flat
+from drake_contact.stations.common import AddModulatedDS, AddPackageModel, DsBlocks, FinishStation
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.moving_surface import AddDrivenSurface
 from drake_contact.systems import (
@@ -39,8 +29,9 @@ def X_WSurface_planar(normal, point) -> RigidTransform:
     return RigidTransform(RotationMatrix.MakeZRotation(angle), [point[0], point[1], 0.0])
 
 
-def MakePlanarStation(scenario: Scenario, meshcat=None):
-    """Builds the planar closed loop of ``scenario``; returns the Diagram.
+def MakePlanarStation(setup: Setup | Scenario, meshcat=None):
+    """Builds the planar closed loop of ``setup`` (a Scenario is resolved first); returns the
+    Diagram. The one place that hands the scenario's blocks to the builders.
 
     Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
     point, x-y), ``tool.F_T_W`` (net contact force on the tool, N, 3-D), ``ds.a_cmd``, ``ds.x_cmd``,
@@ -55,7 +46,8 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     held for the period, plus inverse-dynamics feed-forward of the commanded acceleration (gravity
     included): a stand-in for a dynamics-compensated position-controlled robot.
     """
-    validate_scenario(scenario)
+    setup = resolve(setup)
+    scenario = setup.scenario
     if scenario.station != STATION.name:
         raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'planar' here")
     h = scenario.controller.period
@@ -66,16 +58,19 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     parser = MakeParser(plant)
     (tool_instance,) = AddPackageModel(parser, "planar_tool.sdf")
     motion = scenario.surface_motion
-    if surface_is_flat(scenario.surface):
+    flat = surface_is_flat(scenario.surface)
+    if flat:
         (surface_instance,) = AddPackageModel(parser, "planar_surface.sdf")
         surface_body = plant.GetBodyByName("surface", surface_instance)
-        X_WS0 = X_WSurface_planar(scenario.surface.normal, true_surface_point(scenario))
+        X_WS0 = X_WSurface_planar(scenario.surface.normal, setup.true_surface.point)
         if motion is None:
             plant.WeldFrames(plant.world_frame(), surface_body.body_frame(), X_WS0)
         else:
             AddDrivenSurface(plant, surface_body, X_WS0, motion, dim=2)
     else:
-        surface_body = AddCurvedSurfaceBody(plant, scenario)
+        surface_body = AddCurvedSurfaceBody(
+            plant, surface=scenario.surface, radius=setup.true_surface.radius
+        )
     tool_body = plant.GetBodyByName("tool", tool_instance)
     ApplyContactProperties(
         plant, scene_graph, tool_body, surface_body, contact=scenario.contact,
@@ -97,13 +92,17 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     # The tool point is the sphere's point nearest the surface, centre - r n: on a tilted or curved
     # surface that is not the model's tool_tip (its lowest point along -y).
     center = tool_body.body_frame()
-    offset_W = _tip_offset(plant, tool_instance, scenario)
+    offset_W = _tip_offset(plant, tool_instance, setup.surface, flat=flat)
     tool_state = builder.AddNamedSystem(
         "tool_state", FrameState(plant, center, components=(0, 1), offset_W=offset_W)
     )
     builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
 
-    ds, ports = AddModulatedDS(builder, plant, scenario, tool_state, tool_body, surface_body, 2)
+    ds, ports = AddModulatedDS(
+        builder, plant=plant, law=setup.law, nominal=setup.nominal,
+        modulation=scenario.modulation, tool_state=tool_state, tool_body=tool_body,
+        surface_body=surface_body, dim=2, **DsBlocks(setup),
+    )  # fmt: skip
 
     # The joints are the tip's coordinates up to a constant offset (the tool does not rotate).
     context = plant.CreateDefaultContext()
@@ -119,7 +118,7 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     # The feed-forward sees the tool alone (a control plant), as the iiwa's does: a driven
     # surface's joints are not the tool's.
     hold_accel = builder.AddNamedSystem("feedforward_hold", ZeroOrderHold(h, 2))
-    tool_plant = MakeToolPlant(scenario)
+    tool_plant = MakeToolPlant(gravity=scenario.gravity)
     feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(tool_plant))
     feedforward.control_plant = tool_plant  # the binding keeps no reference to its plant
     builder.Connect(ds.GetOutputPort("a_cmd"), hold_accel.get_input_port())
@@ -129,42 +128,45 @@ def MakePlanarStation(scenario: Scenario, meshcat=None):
     )
     builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(tool_instance))
 
-    return FinishStation(builder, plant, scene_graph, ports, scenario, meshcat, "planar")
+    return FinishStation(
+        builder, plant=plant, scene_graph=scene_graph, ports=ports, period=h,
+        name=scenario.name, meshcat=meshcat, kind="planar",
+    )  # fmt: skip
 
 
-def MakeToolPlant(scenario: Scenario):
-    """The planar tool alone, finalized, under the scenario's gravity: the feed-forward's model."""
+def MakeToolPlant(*, gravity):
+    """The planar tool alone, finalized, under ``gravity`` (m/s^2, world): the feed-forward's
+    model."""
     from pydrake.multibody.plant import MultibodyPlant
 
     plant = MultibodyPlant(0.0)
     AddPackageModel(MakeParser(plant), "planar_tool.sdf")
-    plant.mutable_gravity_field().set_gravity_vector(scenario.gravity)
+    plant.mutable_gravity_field().set_gravity_vector(np.asarray(gravity, float))
     plant.Finalize()
     return plant
 
 
-def _tip_offset(plant, tool_instance, scenario: Scenario):
-    """``-r n`` (3-D, world) from the sphere's centre to its point nearest the surface: a constant
-    for a plane, a function of the centre's position for a curved surface."""
+def _tip_offset(plant, tool_instance, surface, *, flat: bool):
+    """``-r n`` (3-D, world) from the sphere's centre to its point nearest the law's ``surface``: a
+    constant for a plane (``flat``), a function of the centre's position for a curved surface."""
     tip = plant.GetFrameByName("tool_tip", tool_instance)
     radius = np.linalg.norm(tip.GetFixedPoseInBodyFrame().translation())
-    surface = make_surface(scenario.surface)
 
     def offset(p_center):
         n = np.zeros(3)
         n[:2] = surface.local_frame(np.asarray(p_center, float)[None, :2])[1][0, :, 0]
         return -radius * n
 
-    return offset if not surface_is_flat(scenario.surface) else offset(np.zeros(3))
+    return offset if not flat else offset(np.zeros(3))
 
 
-def AddCurvedSurfaceBody(plant, scenario: Scenario):
-    """A welded rigid cylinder along z (a circle in the x-y plane) of the scenario's radius.
+def AddCurvedSurfaceBody(plant, *, surface: SurfaceConfig, radius: float):
+    """A welded rigid cylinder along z (a circle in the x-y plane) about ``surface.point`` of
+    ``radius`` (the physical one: ``surface.radius + surface_offset``).
 
     Its proximity properties are set by ``ApplyContactProperties`` like the plane's.
     """
-    c = scenario.surface
-    radius = c.radius + scenario.surface_offset
+    c = surface
     body = plant.AddRigidBody(
         "surface", plant.AddModelInstance("planar_curved_surface"),
         SpatialInertia.SolidCylinderWithMass(10.0, radius, 0.2, [0.0, 0.0, 1.0]),
@@ -180,8 +182,10 @@ def AddCurvedSurfaceBody(plant, scenario: Scenario):
     return body
 
 
-def SetPlanarInitialState(diagram, context, scenario: Scenario) -> None:
+def SetPlanarInitialState(diagram, context, setup: Setup | Scenario) -> None:
     """Puts the tool tip at ``initial_position`` (x-y) with ``initial_velocity`` (default rest)."""
+    setup = resolve(setup)
+    scenario = setup.scenario
     plant = diagram.GetSubsystemByName("plant")
     plant_context = plant.GetMyMutableContextFromRoot(context)
     tool = plant.GetModelInstanceByName("planar_tool")
@@ -192,8 +196,7 @@ def SetPlanarInitialState(diagram, context, scenario: Scenario) -> None:
         plant.GetFrameByName("tool_tip", tool).GetFixedPoseInBodyFrame().translation()
     )
     start = np.asarray(scenario.initial_position, float)
-    law_surface = make_surface(scenario.surface)
-    n = law_surface.local_frame(start[None, :])[1][0, :, 0]
+    n = setup.surface.local_frame(start[None, :])[1][0, :, 0]
     q = start + radius * n - p_center0
     v = np.zeros(2) if scenario.initial_velocity is None else np.asarray(scenario.initial_velocity)
     plant.SetPositions(plant_context, tool, q)

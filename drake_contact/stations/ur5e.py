@@ -10,7 +10,7 @@ import numpy as np
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_contact.registry import StationEntry, register_station
-from drake_contact.scenario import Scenario, validate_scenario
+from drake_contact.scenario import Scenario, Setup, resolve
 from drake_contact.stations import arm_controller
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.iiwa import (
@@ -44,8 +44,9 @@ def _nominal_mass_matrix_diagonal() -> np.ndarray:
     return arm_controller.mass_matrix_diagonal(control, NOMINAL_POSTURE)
 
 
-def MakeUR5eStation(scenario: Scenario, meshcat=None):
-    """Builds the UR5e closed loop of ``scenario``; returns the Diagram.
+def MakeUR5eStation(setup: Setup | Scenario, meshcat=None):
+    """Builds the UR5e closed loop of ``setup`` (a Scenario is resolved first); returns the
+    Diagram.
 
     Plant (``plant``, discrete at ``plant.time_step``): the UR5e welded to the world at identity
     (its base frame, z up), ``contact_tool`` welded at ``ur5e_flange``, and the surface as on the
@@ -54,7 +55,8 @@ def MakeUR5eStation(scenario: Scenario, meshcat=None):
     velocity servo ``Kd = 2 M_jj omega_s`` at ``NOMINAL_POSTURE``). Exported ports and loggers:
     those of ``iiwa.MakeContactStation`` (``plant.state`` holds the 6 joints).
     """
-    validate_scenario(scenario)
+    setup = resolve(setup)
+    scenario = setup.scenario
     if scenario.station != ARM:
         raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'ur5e' here")
     builder = DiagramBuilder()
@@ -62,15 +64,16 @@ def MakeUR5eStation(scenario: Scenario, meshcat=None):
         builder, plant_config=scenario.plant, gravity=scenario.gravity
     )
     parser, arm, tool = _add_models(plant)
-    surface = AddSurfaceModel(plant, parser, scenario)
+    surface = AddSurfaceModel(
+        plant, parser, surface=scenario.surface, true_surface=setup.true_surface,
+        surface_motion=scenario.surface_motion, fender=scenario.fender,
+    )  # fmt: skip
     tool_body = plant.GetBodyByName("tool", tool)
     ApplyContactProperties(
         plant, scene_graph, tool_body, plant.GetBodyByName(SURFACE, surface),
         contact=scenario.contact, collision_geometry=scenario.surface.collision_geometry,
     )  # fmt: skip
-    control = arm_controller.MakeArmControlPlant(
-        lambda p: _add_models(p), gravity=scenario.gravity
-    )
+    control = arm_controller.MakeArmControlPlant(lambda p: _add_models(p), gravity=scenario.gravity)
     arm_controller.SetVelocityServoGains(
         plant, arm=arm, joint_actuators=JOINTS, M_jj=_nominal_mass_matrix_diagonal(),
         servo_bandwidth=scenario.controller.servo_bandwidth,
@@ -78,7 +81,7 @@ def MakeUR5eStation(scenario: Scenario, meshcat=None):
     plant.Finalize()
     plant.set_name("plant")
     return AddArmContactLoop(
-        builder, scenario, plant=plant, scene_graph=scene_graph, arm=arm, tool_body=tool_body,
+        builder, setup, plant=plant, scene_graph=scene_graph, arm=arm, tool_body=tool_body,
         control_plant=control, nominal_posture=NOMINAL_POSTURE, meshcat=meshcat, kind="ur5e",
     )  # fmt: skip
 

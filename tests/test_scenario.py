@@ -1,0 +1,136 @@
+"""The scenario's layout (Drake's own config structs embedded) and the one resolve step."""
+
+import copy
+import dataclasses
+
+import pytest
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
+
+from drake_contact import scenario as scenario_module
+from drake_contact.run import RunScenario
+from drake_contact.scenario import (
+    Scenario,
+    Setup,
+    apply_overrides,
+    load_scenario,
+    load_setup,
+    resolve,
+    scenario_names,
+)
+
+
+def test_the_plant_and_simulator_blocks_are_drakes_own_structs():
+    scenario = load_scenario("leave")
+    assert isinstance(scenario.plant, MultibodyPlantConfig)
+    assert isinstance(scenario.simulator, SimulatorConfig)
+    # What the stations simulate, stated in the YAML (Drake's defaults are not relied on).
+    plant = scenario.plant
+    assert (plant.time_step, plant.discrete_contact_approximation, plant.contact_model) == (
+        0.001,
+        "lagged",
+        "hydroelastic_with_fallback",
+    )
+    assert scenario.gravity == [0.0, 0.0, -9.81]
+    assert scenario.contact.preset == "elastic"
+    assert scenario.surface.collision_geometry == "halfspace"
+
+
+@pytest.mark.parametrize("name", scenario_names())
+def test_every_named_scenario_copies_compares_and_reloads_equal(name):
+    """Drake's structs compare by identity; a Scenario compares by its dump, so a deep copy, a
+    replace and a dump reloaded are equal, and a changed Drake field is not."""
+    scenario = load_scenario(name)
+    assert copy.deepcopy(scenario) == scenario
+    assert dataclasses.replace(scenario) == scenario
+    assert yaml_load_typed(schema=Scenario, data=yaml_dump_typed(scenario)) == scenario
+    other = copy.deepcopy(scenario)
+    other.plant.time_step = 0.0005
+    assert other != scenario and scenario.plant.time_step == 0.001
+
+
+def test_drakes_fields_are_overridden_by_dotted_keys():
+    scenario = load_scenario(
+        "planar", overrides=["plant.time_step=0.0005", "controller.period=0.005"]
+    )
+    assert scenario.plant.time_step == 0.0005
+    again = apply_overrides(scenario, ["plant.discrete_contact_approximation=sap"])
+    assert again.plant.discrete_contact_approximation == "sap" and again.plant.time_step == 0.0005
+    assert load_scenario("planar", overrides=["simulator.target_realtime_rate=1.0"]).simulator.target_realtime_rate == 1.0  # fmt: skip
+
+
+@pytest.mark.parametrize(
+    "override, named",
+    [
+        ("plant.gravity=[0,0,-9.81]", "plant.gravity"),  # the old layout's keys are unknown
+        ("plant.contact.preset=damped", "plant.contact.preset"),
+        ("plant.surface_geometry=box", "plant.surface_geometry"),
+        ("plant.time_step=0", "plant.time_step"),
+        ("plant.discrete_contact_approximation=tamsi", "plant.discrete_contact_approximation"),
+        ("plant.contact_model=rigid", "plant.contact_model"),
+        ("plant.time_step=fast", "plant.time_step"),
+        ("simulator.start_time=1.0", "simulator.start_time"),
+        ("gravity=[0,-9.81]", "gravity"),
+        ("contact.friction=-1", "contact.friction"),
+        ("surface.collision_geometry=mesh", "surface.collision_geometry"),
+    ],
+)
+def test_a_bad_field_of_the_new_layout_is_named(override, named):
+    with pytest.raises(ValueError, match=named.replace(".", r"\.")):
+        load_scenario("planar", overrides=[override])
+
+
+def test_resolve_gives_a_frozen_setup_of_a_copy_and_returns_a_setup_as_it_is():
+    scenario = load_scenario("uncertain")
+    setup = resolve(scenario)
+    assert isinstance(setup, Setup) and resolve(setup) is setup
+    assert setup.scenario == scenario and setup.scenario is not scenario
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        setup.law = None
+    before = list(scenario.initial_position)
+    scenario.initial_position[0] += 1.0  # the user's object changes, the setup's does not
+    assert setup.scenario.initial_position == before
+    # The law believes in the surface; the true one is moved by surface_offset along its normal.
+    assert setup.surface is setup.law.surface
+    offset = setup.scenario.surface_offset
+    assert setup.true_surface.point == pytest.approx(setup.surface.point + offset * setup.surface.normal)  # fmt: skip
+    assert setup.station.name == setup.scenario.station == "iiwa"
+
+
+def test_resolve_applies_the_derivations_to_a_scenario_built_by_hand():
+    """A Scenario made in code (not loaded) is derived when resolved: its tilt is applied."""
+    raw = dataclasses.replace(load_scenario("planar"), tilt_deg=10.0)
+    assert raw.tilt_deg == 10.0
+    setup = resolve(raw)
+    assert setup.scenario.tilt_deg == 0.0
+    assert setup.surface.normal == pytest.approx([-0.17364817766693033, 0.984807753012208])
+
+
+def test_a_run_of_a_setup_builds_no_law_surface_nor_validation_of_its_own(monkeypatch):
+    """Everything a run needs was built by resolve: with the builders of law, surfaces and the
+    checks made to fail, a Setup still runs (here 0.2 s of planar)."""
+    setup = load_setup("planar", overrides=["duration=0.2"])
+
+    def refuse(*args, **kwargs):
+        raise AssertionError("built again during the run")
+
+    for name in ("make_law", "make_surface", "make_nominal", "_checked", "derive_parameters"):
+        monkeypatch.setattr(scenario_module, name, refuse)
+    result = RunScenario(setup)
+    assert result.setup is setup and result.scenario is setup.scenario
+    assert result.logs["t"][-1] == pytest.approx(0.195)
+
+
+def test_a_campaign_trial_keeps_the_nominal_the_campaign_derived():
+    """``nominal.form: paper`` is fitted from the scenario's start; a trial, which starts
+    elsewhere, runs the campaign's D and K (resolving it does not fit them again)."""
+    from drake_contact.campaign import trial_scenario, trial_specs
+
+    campaign = load_scenario("leave_paper")
+    spec = trial_specs(campaign, trials=2, seed=0, baseline=None)[1]
+    assert list(spec.initial_position) != campaign.initial_position
+    trial = resolve(trial_scenario(spec)).scenario
+    assert trial.nominal.D == campaign.nominal.D and trial.nominal.K == campaign.nominal.K
+    refit = resolve(dataclasses.replace(campaign, initial_position=list(spec.initial_position)))
+    assert refit.scenario.nominal.D != campaign.nominal.D  # what a re-fit would have run
