@@ -14,7 +14,7 @@ import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.math import SpatialVelocity
 from pydrake.multibody.plant import MultibodyPlantConfig
-from pydrake.systems.analysis import Simulator
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorConfig
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
@@ -48,10 +48,11 @@ def MeasureRestitution(
     impact_speed: float = 0.5,
     tool: str = "contact_tool",
     duration: float = 0.5,
+    simulator_config: SimulatorConfig | None = None,
 ) -> DropResult:
     """Drops the tool onto the surface at ``impact_speed`` (m/s) and measures the restitution, on
     Drake's ``plant`` config (default: the stations', ``scenario.default_plant_config``), without
-    gravity."""
+    gravity, under Drake's ``simulator_config`` (default: Drake's)."""
     speed = _v.positive("impact_speed", impact_speed)
     _v.choice("tool", tool, tuple(TOOLS))
     plant_config = default_plant_config() if plant is None else plant
@@ -77,6 +78,7 @@ def MeasureRestitution(
     diagram = builder.Build()
 
     simulator = Simulator(diagram)
+    ApplySimulatorConfig(simulator_config or SimulatorConfig(), simulator)
     context = simulator.get_mutable_context()
     plant_context = mbp.GetMyMutableContextFromRoot(context)
     tip = mbp.GetFrameByName(tip_name)

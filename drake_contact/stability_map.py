@@ -139,11 +139,16 @@ def summarize_map(scenario, grid, records, baseline, trials_per_cell) -> dict:
         setattr(contact, dissipation_key(scenario), d)
         entry["cor"] = None
         if entry["impact_speed"]:
-            drop = MeasureRestitution(contact, scenario.plant, entry["impact_speed"], tool=tool)
+            drop = MeasureRestitution(
+                contact, scenario.plant, entry["impact_speed"], tool=tool,
+                simulator_config=scenario.simulator,
+            )  # fmt: skip
             entry["cor"] = drop.cor
         # Hunt-Crossley restitution depends on speed (about 1 - 2 d v / 3): at the law's |delta|
         # a dissipative contact is nearly elastic again.
-        entry["cor_at_delta"] = MeasureRestitution(contact, scenario.plant, -delta, tool=tool).cor
+        entry["cor_at_delta"] = MeasureRestitution(
+            contact, scenario.plant, -delta, tool=tool, simulator_config=scenario.simulator
+        ).cor
         cells.append(entry)
     return {
         "scenario": scenario.name,
