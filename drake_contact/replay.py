@@ -17,7 +17,7 @@ import numpy as np
 from pydrake.geometry import Box, Cylinder, MeshcatCone, Rgba, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_contact.scenario import make_law
+from drake_contact.scenario import resolve
 
 #: Meshcat path of everything added here (under /drake, so ``Meshcat.Delete()`` clears it).
 PREFIX = "/drake/replay"
@@ -74,12 +74,14 @@ def task_points(scenario) -> dict:
     return points
 
 
-def camera_pose(scenario) -> tuple[np.ndarray, np.ndarray]:
+def camera_pose(setup) -> tuple[np.ndarray, np.ndarray]:
     """``(p_WCamera, p_WTarget)``: a side view of the start, the foot of the normal through it on
     the law's surface and the task points, across the task's path from the side away from the
     world origin (the arm's base), 30 deg above the surface, close enough that the tool is more
-    than a dot and far enough for Meshcat's 75 deg field of view to hold them all."""
-    surface = make_law(scenario).surface
+    than a dot and far enough for Meshcat's 75 deg field of view to hold them all. ``setup``: a
+    ``Setup`` (or a Scenario, resolved)."""
+    setup = resolve(setup)
+    scenario, surface = setup.scenario, setup.surface
     start = np.asarray(scenario.initial_position, float)
     foot = surface.project(start)
     points = [_p3(start), _p3(foot), *task_points(scenario).values()]
@@ -110,17 +112,20 @@ def camera_pose(scenario) -> tuple[np.ndarray, np.ndarray]:
     return target + distance * view, target
 
 
-def AddTaskMarkers(meshcat, scenario) -> list[str]:
+def AddTaskMarkers(meshcat, setup) -> list[str]:
     """x^c, x^l / x^s as spheres, and the transition region's boundary (the law's surface moved
     out by rho) as a translucent sheet. Returns the paths it set. They are fixed in the world: on
-    a moving surface they mark where the task starts, not where it is later."""
+    a moving surface they mark where the task starts, not where it is later. ``setup``: a
+    ``Setup`` (or a Scenario, resolved)."""
+    setup = resolve(setup)
+    scenario = setup.scenario
     paths = []
     for name, p in task_points(scenario).items():
         path = f"{PREFIX}/{name}"
         meshcat.SetObject(path, Sphere(0.012), COLORS[name])
         meshcat.SetTransform(path, RigidTransform(p))
         paths.append(path)
-    surface = make_law(scenario).surface
+    surface = setup.surface
     rho = scenario.modulation.rho
     path = f"{PREFIX}/transition_boundary"
     d = surface.dim
@@ -195,10 +200,11 @@ def WriteReplay(meshcat, result, path: Path) -> Path:
     """Finishes the recording of ``result`` (run with ``recording=True`` on ``meshcat``): markers,
     force arrow, camera; publishes it and writes Meshcat's standalone page to ``path``. Clears
     ``meshcat`` (scene and recording) for the next run."""
-    AddTaskMarkers(meshcat, result.scenario)
+    setup = result.setup or resolve(result.scenario)
+    AddTaskMarkers(meshcat, setup)
     AddForceArrow(meshcat, result.logs)
     meshcat.PublishRecording()
-    camera, target = camera_pose(result.scenario)
+    camera, target = camera_pose(setup)
     meshcat.SetCameraPose(camera, target)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text(meshcat.StaticHtml())

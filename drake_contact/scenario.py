@@ -324,7 +324,40 @@ def _named_yaml(name: str) -> str:
     return (resources.files("drake_contact") / "scenarios" / f"{name}.yaml").read_text()
 
 
+#: Keys of the layout before Drake's ``MultibodyPlantConfig`` was embedded, and where they are now.
+MOVED_KEYS = {
+    "plant.gravity": "gravity",
+    "plant.contact": "contact",
+    "plant.surface_geometry": "surface.collision_geometry",
+}
+
+
+def _unknown_key(key: str, known) -> ValueError:
+    for old, new in MOVED_KEYS.items():
+        if key == old or key.startswith(old + "."):
+            return ValueError(f"key = {key!r} is unknown: it moved to {new + key[len(old) :]!r}")
+    return ValueError(f"key = {key!r} is unknown: allowed fields {', '.join(sorted(known))}")
+
+
+def _check_keys(data, cls, prefix: str = "") -> None:
+    """Names the first key of ``data`` that ``cls``'s schema does not have (dotted, from the top)."""
+    if not isinstance(data, dict):
+        return
+    fields = _fields_of(cls)
+    for key, value in data.items():
+        dotted = f"{prefix}{key}"
+        if key not in fields:
+            raise _unknown_key(dotted, fields)
+        block = _block_of(fields[key])
+        if block is not None:
+            _check_keys(value, block, dotted + ".")
+
+
 def _from_data(data: dict, where: str) -> Scenario:
+    try:
+        _check_keys(data, Scenario)
+    except ValueError as error:
+        raise ValueError(f"{where} is invalid: {error}") from None
     try:
         return yaml_load_typed(schema=Scenario, data=yaml_dump_plain(data))
     except (RuntimeError, ValueError, TypeError, AssertionError) as error:
@@ -348,13 +381,15 @@ def _set_dotted(data: dict, key: str, value) -> None:
     for part in parts[:-1]:
         block = _block_of(_fields_of(cls).get(part))
         if block is None:
+            if any(key.startswith(old + ".") or key == old for old in MOVED_KEYS):
+                raise _unknown_key(key, ())
             raise ValueError(f"key = {key!r} is unknown: no block {part!r}")
         if not isinstance(node.get(part), dict):
             node[part] = {}
         node, cls = node[part], block
     known = set(_fields_of(cls))
     if parts[-1] not in known:
-        raise ValueError(f"key = {key!r} is unknown: allowed fields {', '.join(sorted(known))}")
+        raise _unknown_key(key, known)
     node[parts[-1]] = value
 
 

@@ -134,3 +134,22 @@ def test_a_campaign_trial_keeps_the_nominal_the_campaign_derived():
     assert trial.nominal.D == campaign.nominal.D and trial.nominal.K == campaign.nominal.K
     refit = resolve(dataclasses.replace(campaign, initial_position=list(spec.initial_position)))
     assert refit.scenario.nominal.D != campaign.nominal.D  # what a re-fit would have run
+
+
+@pytest.mark.parametrize(
+    "old, new",
+    [
+        ("plant.gravity", "gravity"),
+        ("plant.contact.preset", "contact.preset"),
+        ("plant.surface_geometry", "surface.collision_geometry"),
+    ],
+)
+def test_a_key_of_the_old_layout_names_where_it_moved(tmp_path, old, new):
+    with pytest.raises(ValueError, match=f"key = '{old}' is unknown: it moved to '{new}'"):
+        load_scenario("planar", overrides=[f"{old}=1"])
+    block, *rest = old.split(".")
+    text = f"{block}:\n  {rest[0]}: " + ("{preset: damped}" if len(rest) > 1 else "1")
+    file = tmp_path / "old.yaml"
+    file.write_text(text + "\n")
+    with pytest.raises(ValueError, match="it moved to"):
+        load_scenario("planar", scenario_file=file)
