@@ -153,3 +153,24 @@ def test_a_key_of_the_old_layout_names_where_it_moved(tmp_path, old, new):
     file.write_text(text + "\n")
     with pytest.raises(ValueError, match="it moved to"):
         load_scenario("planar", scenario_file=file)
+
+
+def test_a_run_applies_the_scenarios_simulator_config(monkeypatch):
+    from drake_contact import run as run_module
+
+    made = []
+
+    class Simulator(run_module.Simulator):
+        def __init__(self, *args):
+            super().__init__(*args)
+            made.append(self)
+
+    monkeypatch.setattr(run_module, "Simulator", Simulator)
+    overrides = ["duration=0.05", "simulator.max_step_size=0.02", "simulator.accuracy=0.01"]
+    overrides.append("simulator.target_realtime_rate=1000.0")  # no slow-down of a 50 ms run
+    RunScenario(load_scenario("planar", overrides=overrides))
+    (simulator,) = made
+    assert simulator.get_target_realtime_rate() == 1000.0
+    integrator = simulator.get_integrator()
+    assert integrator.get_maximum_step_size() == 0.02
+    assert integrator.get_target_accuracy() == 0.01
