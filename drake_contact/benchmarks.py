@@ -400,7 +400,12 @@ def _plant_replay(scenario, station, set_state, sim_time: float):
     from pydrake.trajectories import PiecewisePolynomial
 
     from drake_contact.stations import arm_controller
-    from drake_contact.stations.iiwa import JOINTS, AddIiwaPlant, nominal_mass_matrix_diagonal
+    from drake_contact.stations.iiwa import (
+        JOINTS,
+        AddIiwaPlant,
+        PlantBlocks,
+        nominal_mass_matrix_diagonal,
+    )
 
     plant = station.GetSubsystemByName("plant")
     arm = plant.GetModelInstanceByName("iiwa14")
@@ -419,7 +424,7 @@ def _plant_replay(scenario, station, set_state, sim_time: float):
         simulator.AdvanceTo((j + 1) * h)
     x_final = plant.GetPositionsAndVelocities(plant_context).copy()
     builder = DiagramBuilder()
-    replay, _, replay_arm, _ = AddIiwaPlant(builder, scenario)
+    replay, _, replay_arm, _ = AddIiwaPlant(builder, **PlantBlocks(scenario))
     arm_controller.SetVelocityServoGains(
         replay,
         arm=replay_arm,
