@@ -29,6 +29,7 @@ from drake_contact.modulation import (
     ContactTransitionLaw,
     ModulationParams,
     Task,
+    proposition1,
     proposition4,
 )
 from drake_contact.nominal import LinearSecondOrderDS
@@ -55,6 +56,10 @@ class ModulationConfig:
     #: entry state (xn0 = rho, vn0 = entry_velocity) and the uncertainty bound eta_bar.
     eta_bar: float | None = None
     entry_velocity: float | None = None
+    #: [vn_max (m/s), an_max (m/s^2)]: the arm's normal velocity and acceleration limits over the
+    #: task (``drake-contact reach``, ``arm_limits.ArmNormalLimits``). When set, rho and omega are
+    #: derived from them by Proposition 1 (ERRATA item 1) at load, and the dump shows both.
+    normal_limits: list[float] | None = None
     stop_tolerance: float = 2e-3  # m
     stop_speed: float = 5e-3  # m/s
     #: Beyond the paper (modulation.py's docstring): m, >= 0, the approach's band acts on the height
@@ -542,12 +547,20 @@ def apply_overrides(scenario: Scenario, overrides) -> Scenario:
 
 
 def derive_parameters(scenario: Scenario) -> Scenario:
-    """Applies ``tilt_deg`` and the contact preset (``resolve_contact``), then fills v and omega
-    from Proposition 4 when ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
+    """Applies ``tilt_deg`` and the contact preset (``resolve_contact``), then fills rho and omega
+    from Proposition 1 when ``modulation.normal_limits`` is set (ERRATA 1), and v and omega from
+    Proposition 4 when ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
     scenario = apply_tilt(apply_fender_plane(scenario))
     scenario = dataclasses.replace(scenario, contact=resolve_contact(scenario.contact))
     scenario = derive_paper_nominal(scenario)
     m = scenario.modulation
+    if m.normal_limits is not None:
+        limits = _v.vector("modulation.normal_limits", m.normal_limits, 2)
+        if not np.all(limits > 0.0):
+            _v.fail("modulation.normal_limits", m.normal_limits, "[vn_max, an_max], both > 0")
+        rho, omega = proposition1(*limits)
+        m = dataclasses.replace(m, rho=rho, omega=omega)
+        scenario = dataclasses.replace(scenario, modulation=m)
     if m.eta_bar is None and m.entry_velocity is None:
         return scenario
     if m.eta_bar is None or m.entry_velocity is None:

@@ -20,31 +20,30 @@ modulation:
   # delta and rho as in the paper (Table I); v = -delta (Eq. 16, ERRATA item 2).
   rho: 0.2
   sigma: 0.01
-  # omega: condition (5) needs |vn0| / rho = 0.262 / 0.2 = 1.31 <= omega at the measured entry;
-  # Proposition 1 (ERRATA item 1) with this arm's own normal limits over the task's path allows up
-  # to 1.80 (`drake-contact reach leave`, arm_limits.ArmNormalLimits). A larger omega brings vn to
-  # delta higher above the table and lengthens the approach at |delta|, so the smallest value that
-  # keeps condition (5) with a margin is used.
-  omega: 1.4
+  # rho and omega from Proposition 1 (ERRATA item 1) with this arm's own limits along the normal
+  # over the task's path (`drake-contact reach leave`, arm_limits.ArmNormalLimits): rho =
+  # 3 vn_max^2 / an_max = 0.097 m, omega = an_max / (3 vn_max) = 1.80 1/s. The nominal DS below
+  # enters at 0.14-0.17 m/s <= rho omega = vn_max, so Eq 26 holds with a margin (>= 9 mm ideal).
+  normal_limits: [0.174, 0.936]
   v: 0.01
   delta: -0.01
   elastic: false
   tangential: attractor
   departure: latch
   # Beyond the paper (README "A contact that is held"). approach_depth: the band acts on the height
-  # above a plane 20 mm below the table, about 2-3 v/omega: the ideal touch is at
-  # |delta| D / (D + v/omega) = 0.74 |delta| (0.69 for omega = 1.11) for every entry that reaches
-  # delta (ideal_touch); more depth gains < 0.3 s and brings the touch toward |delta|, which the
-  # servo's lag could then exceed. contact_force: 0.5 N, the preload the arm holds within the 5 mm
+  # above a plane 20 mm below the table, about 3.6 v/omega: the ideal touch is at
+  # |delta| D / (D + v/omega) = 0.78 |delta| for every entry that reaches delta (ideal_touch);
+  # more depth gains < 0.3 s and brings the touch toward |delta|, which the servo's lag could then
+  # exceed. contact_force: 0.5 N, the preload the arm holds within the 5 mm
   # lift-off target (it gives way ~5 mm/N across the slide). force_gain 0.6 m/s^2/N: a 6 % droop of
   # the held force (m* g ~ 18); force_damping 40 1/s damps the tip-on-arm contact mode (2 omega
-  # rings at 4.5 Hz). departure_lead 0.02 s: the preloaded tip unloads and lifts 15-20 ms after
-  # the switch, so it lifts off at x^l.
+  # rings at 4.5 Hz). departure_lead 0.065 s: after the switch the nominal DS lifts the preloaded
+  # tip gently (0.08 m/s^2, from K's coupling), so it unloads and lifts off 60-70 ms later, at x^l (moving: 2.9 mm).
   approach_depth: 0.02
   contact_force: 0.5
   force_gain: 0.6
   force_damping: 40.0
-  departure_lead: 0.02
+  departure_lead: 0.065
   # contact_detection "either" (beyond the paper): CONTACT also latches when the sensed normal
   # force reaches 0.1 N (5 sigma of a 0.02 N sensor; measured 22-30 ms after the touch), so a
   # surface a little above the believed one is still found; with the surface known exactly the
@@ -58,14 +57,16 @@ surface:
   # in-contact plant twice as fast (`drake-contact bench station`).
   collision_geometry: halfspace
 nominal:
-  # f = -8 xdot - K (x - x^t): coupled like the paper's [[400,0,0],[0,400,0],[4000,4000,400]] (the
-  # normal row is driven by the tangential error), scaled to the arm's limits: peak tool speed
-  # 0.32 m/s, peak |f| 2.5 m/s^2, joint 4 (the elbow) at 76 % of its 75 deg/s limit. While
-  # y < y^t the -6 (y - y^t) term pulls the tool down, so the unmodulated DS hits the table although
-  # its target is 0.1 m above it; after departure at x^l (y - y^t = +0.25 m) it pulls the tool up.
-  D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
-  K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
-  target: [0.45, 0.0, 0.4]   # x^t: 0.1 m above x^c
+  # f = -D xdot - K (x - x^t), our own design for this arm (README "The nominal DS"): tangentially
+  # critically damped at 1.5 1/s, so the tool is over x^c before it touches; normally underdamped
+  # (0.6 1/s, damping ratio 0.3) toward x^t 10 mm above x^c, so the unmodulated DS overshoots into
+  # the table at ~0.16 m/s and bounces, while the modulated one enters the transition region at
+  # 0.14-0.17 m/s over the campaign's starts, i.e. at most Proposition 1's vn_max; the small
+  # coupling -0.3 (y - y^t) lifts the tool after the departure at x^l (y - y^t = +0.25 m).
+  # Peak tool speed 0.26 m/s, peak |f| 0.92 m/s^2 (ideal, over the campaign's box).
+  D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.36]]
+  K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 0.36]]
+  target: [0.45, 0.0, 0.31]   # x^t: 10 mm above x^c
 initial_position: [0.45, -0.35, 0.6]
 # m, campaigns: starts drawn in initial_position +- this. On this placement the whole task is feasible
 # from only 52 % of Table I's +-0.2/0.4/0.1 m box (`drake-contact reach`), so campaigns use +-5 cm along
@@ -73,7 +74,7 @@ initial_position: [0.45, -0.35, 0.6]
 initial_position_range: [0.05, 0.05, 0.02]
 contact_point: [0.45, 0.0, 0.3]
 leave_point: [0.45, 0.25, 0.3]
-duration: 12.0  # s: departure at ~8.6 s from the nominal start, later from the campaign's farther ones
+duration: 8.5  # s: departure at ~6.1 s from the nominal start (by ~7 s from the campaign's), then the lift away
 seed: 0
 plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001

@@ -2,8 +2,9 @@
 # the table top is at z = 0.3 m (the `surface` block); the true top lies eta above it, drawn in
 # campaigns uniformly in [0, eta_bar] with eta_bar = 0.15 m as in the paper (Proposition 4's premise
 # 0 <= eta < q1^T x0; Table II reports eta = 0.06 +- 0.04). v and omega come from Eq. 16 with eta_bar
-# and the entry state (xn0 = rho = 0.2 m, vn0 = -0.263 m/s, the measured entry of `leave`): v = 0.01
-# m/s, omega = (delta - vn0) / (rho - eta_bar) = 5.06 1/s, so vn reaches delta by xn = eta_bar.
+# and the entry state (xn0 = rho = 0.2 m, as in the paper's Table II, not leave's Proposition 1
+# value, which is below eta_bar; vn0 = -0.134 m/s, measured on `leave` with rho = 0.2): v = 0.01
+# m/s, omega = (delta - vn0) / (rho - eta_bar) = 2.48 1/s, so vn reaches delta by xn = eta_bar.
 # With the paper's position latch the law never sees the contact (xn stays eta > 0), so x* stays x^c
 # and the tool does not slide on to x^l (as in 28 of the paper's 30 trials): it presses where it
 # touched. Here CONTACT latches on the sensed force instead (contact_detection: force, beyond the
@@ -17,9 +18,11 @@ description: >-
   Table II: Scenario 1 with the table top eta above where the controller believes it; Proposition 4's
   v and omega bring the normal velocity to delta before the highest possible surface.
 modulation:
-  # v and omega (leave's 0.01 m/s and 1.4 1/s) are replaced at load by Eq. 16 from these two.
+  normal_limits: null     # rho as in the paper (Proposition 4 needs eta_bar < rho)
+  rho: 0.2                # m
+  # v and omega (leave's) are replaced at load by Eq. 16 from these two.
   eta_bar: 0.15           # m
-  entry_velocity: -0.263  # m/s: vn when Gamma first reaches rho, measured on `leave`
+  entry_velocity: -0.134  # m/s: vn when Gamma first reaches rho = 0.2, measured on `leave`
   contact_detection: force   # latch on the true table (0.1 N sensed), wherever eta puts it
 initial_position_range: [0.05, 0.05, 0.0]   # m, campaigns (the arm's reach is tight: see leave.yaml)
 surface_offset: 0.06                         # m, eta of a single run (Table II's mean)
