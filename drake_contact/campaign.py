@@ -66,15 +66,25 @@ class TrialSpec:
         return (self.index, self.case)
 
 
-def draw_trial(scenario: Scenario, seed: int, index: int) -> tuple[list[float], float, tuple]:
+def draw_trial(
+    scenario: Scenario, seed: int, index: int, checker=None
+) -> tuple[list[float], float, tuple]:
     """Trial ``index``'s draws, a function of (seed, index) alone: its initial position, surface
-    offset, and overrides for a push or a surface motion whose direction is random."""
+    offset, and overrides for a push or a surface motion whose direction is random.
+
+    With ``initial_position_draw: feasible`` the start is ``reachability.draw_start``'s (redrawn
+    until the whole task is feasible; ``checker`` is its ``TaskChecker``, built once per campaign);
+    the other draws come from the same generator after the box's first draw, as before."""
     rng = np.random.default_rng([seed, index])
     center = np.asarray(scenario.initial_position, float)
     spread = np.zeros_like(center)
     if scenario.initial_position_range is not None:
         spread = np.asarray(scenario.initial_position_range, float)
     position = center + rng.uniform(-1.0, 1.0, center.shape) * spread
+    if scenario.initial_position_draw == "feasible":
+        from drake_contact.reachability import draw_start
+
+        position, _ = draw_start(scenario, seed, index, checker=checker)
     offset = scenario.surface_offset
     if scenario.surface_offset_range is not None:
         offset = float(rng.uniform(*scenario.surface_offset_range))
@@ -109,8 +119,13 @@ def trial_specs(
     text = yaml_dump_typed(scenario)
     cases = [registry.LAW] + ([baseline] if baseline else [])
     specs = []
+    checker = None
+    if scenario.initial_position_draw == "feasible":
+        from drake_contact.reachability import TaskChecker
+
+        checker = TaskChecker(scenario)
     for index in range(trials):
-        position, offset, overrides = draw_trial(scenario, seed, index)
+        position, offset, overrides = draw_trial(scenario, seed, index, checker)
         for case in cases:
             specs.append(TrialSpec(index, case, [seed, index], position, offset, text, overrides))
     return specs

@@ -233,6 +233,9 @@ class Scenario:
     initial_velocity: list[float] | None = None
     #: m: campaigns draw initial positions uniformly in initial_position +- this (per axis).
     initial_position_range: list[float] | None = None
+    #: campaigns: "box" draws starts uniformly in the box; "feasible" redraws a start until the
+    #: whole task is feasible from it (``reachability.draw_start``; iiwa scenarios on a plane).
+    initial_position_draw: str = "box"
     #: m: where the true surface is, along the normal, from the plane the law believes in
     #: (Proposition 4's eta; 0 = known surface). The law always uses ``surface``.
     surface_offset: float = 0.0
@@ -552,7 +555,6 @@ def derive_parameters(scenario: Scenario) -> Scenario:
     Proposition 4 when ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
     scenario = apply_tilt(apply_fender_plane(scenario))
     scenario = dataclasses.replace(scenario, contact=resolve_contact(scenario.contact))
-    scenario = derive_paper_nominal(scenario)
     m = scenario.modulation
     if m.normal_limits is not None:
         limits = _v.vector("modulation.normal_limits", m.normal_limits, 2)
@@ -561,6 +563,8 @@ def derive_parameters(scenario: Scenario) -> Scenario:
         rho, omega = proposition1(*limits)
         m = dataclasses.replace(m, rho=rho, omega=omega)
         scenario = dataclasses.replace(scenario, modulation=m)
+    scenario = derive_paper_nominal(scenario)
+    m = scenario.modulation
     if m.eta_bar is None and m.entry_velocity is None:
         return scenario
     if m.eta_bar is None or m.entry_velocity is None:
@@ -836,6 +840,7 @@ def _checked(scenario: Scenario):
         spread = _v.vector("initial_position_range", scenario.initial_position_range, d)
         if np.any(spread < 0):
             _v.fail("initial_position_range", spread, "half-widths >= 0")
+    _v.choice("initial_position_draw", scenario.initial_position_draw, ("box", "feasible"))
     _v.finite_scalar("surface_offset", scenario.surface_offset)
     motion = scenario.surface_motion
     if motion is not None:

@@ -21,18 +21,19 @@ modulation:
   rho: 0.2
   sigma: 0.01
   # rho and omega from Proposition 1 (ERRATA item 1) with this arm's own limits along the normal
-  # over the task's path (`drake-contact reach leave`, arm_limits.ArmNormalLimits): rho =
-  # 3 vn_max^2 / an_max = 0.097 m, omega = an_max / (3 vn_max) = 1.80 1/s. The nominal DS below
-  # enters at 0.14-0.17 m/s <= rho omega = vn_max, so Eq 26 holds with a margin (>= 9 mm ideal).
-  normal_limits: [0.174, 0.936]
+  # over the task's paths from the campaign's box, the tool held normal (`drake-contact reach
+  # leave`, arm_limits.ArmNormalLimits, "held"): rho = 3 vn_max^2 / an_max = 0.109 m, omega =
+  # an_max / (3 vn_max) = 1.97 1/s. The nominal DS below enters at 0.17-0.20 m/s < rho omega =
+  # vn_max, so Eq 26 keeps a margin of >= 11 mm over the box (ideal).
+  normal_limits: [0.2144, 1.265]
   v: 0.01
   delta: -0.01
   elastic: false
   tangential: attractor
   departure: latch
   # Beyond the paper (README "A contact that is held"). approach_depth: the band acts on the height
-  # above a plane 20 mm below the table, about 3.6 v/omega: the ideal touch is at
-  # |delta| D / (D + v/omega) = 0.78 |delta| for every entry that reaches delta (ideal_touch);
+  # above a plane 20 mm below the table, about 4 v/omega: the ideal touch is at
+  # |delta| D / (D + v/omega) = 0.80 |delta| for every entry that reaches delta (ideal_touch);
   # more depth gains < 0.3 s and brings the touch toward |delta|, which the servo's lag could then
   # exceed. contact_force: 0.5 N, the preload the arm holds within the 5 mm
   # lift-off target (it gives way ~5 mm/N across the slide). force_gain 0.6 m/s^2/N: a 6 % droop of
@@ -59,13 +60,13 @@ surface:
 nominal:
   # f = -D xdot - K (x - x^t), our own design for this arm (README "The nominal DS"): tangentially
   # critically damped at 1.5 1/s, so the tool is over x^c before it touches; normally underdamped
-  # (0.6 1/s, damping ratio 0.3) toward x^t 10 mm above x^c, so the unmodulated DS overshoots into
-  # the table at ~0.16 m/s and bounces, while the modulated one enters the transition region at
-  # 0.14-0.17 m/s over the campaign's starts, i.e. at most Proposition 1's vn_max; the small
-  # coupling -0.3 (y - y^t) lifts the tool after the departure at x^l (y - y^t = +0.25 m).
-  # Peak tool speed 0.26 m/s, peak |f| 0.92 m/s^2 (ideal, over the campaign's box).
-  D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.36]]
-  K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 0.36]]
+  # (0.95 1/s, damping ratio 0.4) toward x^t 10 mm above x^c, so the unmodulated DS overshoots into
+  # the table at ~0.17 m/s and bounces, while the modulated one enters the transition region at
+  # 0.17-0.20 m/s over the campaign's starts, below Proposition 1's vn_max; the small coupling
+  # -0.3 (y - y^t) lifts the tool after the departure at x^l (y - y^t = +0.25 m).
+  # Peak tool speed 0.30 m/s, peak |f| 0.98 m/s^2 (ideal, over the campaign's box).
+  D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.76]]
+  K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 0.9025]]
   target: [0.45, 0.0, 0.31]   # x^t: 10 mm above x^c
 initial_position: [0.45, -0.35, 0.6]
 # m, campaigns: starts drawn in initial_position +- this. On this placement the whole task is feasible
