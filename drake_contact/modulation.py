@@ -66,7 +66,7 @@ Beyond the paper (both zero by default, which is the paper's law exactly)
   steady state is ``xn = -F_d / k``, i.e. ``F_m = F_d`` whatever k, g and c, and its roots
   ``(-c +- sqrt(c^2 - 4 g k)) / 2`` have negative real parts for every ``g, k, c > 0`` (critically
   damped at ``g k = c^2 / 4``). The damping is its own, not the approach's ``2 omega``: with the
-  iiwa's omega = 1.4 1/s the force would settle in seconds. With ``F_d > 0`` ``f_measured`` is
+  iiwa's omega = 1.97 1/s the force would settle in seconds. With ``F_d > 0`` ``f_measured`` is
   required in contact.
   That is an ideal acceleration source. A servoed arm closed on its measured state every tick
   yields to the contact force instead: roughly ``m xn'' = m* h + F_m`` (m the arm's mass at the

@@ -181,12 +181,13 @@ def test_leave_paper_scenario_derives_and_records_its_gains():
 
 @pytest.mark.parametrize(("push", "holds"), [(None, True), ([0.0, 30.0, -30.0], False)])
 def test_run_records_arm_and_objective1_metrics(push, holds):
-    # Short spans: the entry is at 0.39-0.5 s. A 42 N push enters too fast for Eq 26.
+    # Short spans: the entry is at 1.70 s on leave, earlier under a push. A 42 N push enters too fast
+    # for Eq 26.
     from drake_contact.run import RunScenario
     from drake_contact.scenario import load_scenario
 
     s = load_scenario("push" if push else "leave")
-    changes = {"duration": 0.6}
+    changes = {"duration": 1.8}
     if push:
         changes["push"] = dataclasses.replace(s.push, force=push)
     m = RunScenario(dataclasses.replace(s, **changes)).metrics

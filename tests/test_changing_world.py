@@ -32,7 +32,8 @@ def test_moving_surface_is_touched_once_and_left_near_xl_in_its_frame(moving):
 
 
 def test_moving_surface_bounces_without_the_law():
-    m = RunScenario(without_modulation(load_scenario("moving", overrides=["duration=3"]))).metrics
+    # The unmodulated impact at ~1.9 s rebounds and the DS brings the tool back down at ~5.7 s.
+    m = RunScenario(without_modulation(load_scenario("moving", overrides=["duration=6.5"]))).metrics
     assert m["impacts"] >= 2 and not m["stable"]
 
 
@@ -44,13 +45,19 @@ def test_a_late_tracker_still_meets_the_objectives():
 
 
 def test_a_noisy_tracker_still_touches_at_xc():
-    m = RunScenario(load_scenario("moving", overrides=["sensing.position_noise=0.0005"])).metrics
+    # A tracked surface's height is noisy, so CONTACT latches on the sensed force (the position
+    # latch of "either" fires on the noise up to 3 sigma / |vn| ~ 0.2 s before the touch, and the
+    # slide toward 2 x^l - x^c then starts in the air: measured contact error 8.9 mm).
+    m = RunScenario(
+        load_scenario(
+            "moving",
+            overrides=["sensing.position_noise=0.0005", "modulation.contact_detection=force"],
+        )
+    ).metrics
     # Objective 1 holds for the touch: it is slow.
     assert m["impacts"] >= 1
     assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
-    # And Objective 2: with approach_depth the tool arrives at ~0.75 |delta| = 7.5 mm/s, so 0.5 mm
-    # of noise on xn can latch the contact phase only ~0.07 s before the true touch (measured
-    # contact error 1.2 mm; under the paper's law, creeping in at ~1 mm/s, it was 4.7 cm).
+    # And Objective 2: the force latch fires 20-30 ms after the touch, at 0.8 |delta|.
     assert m["contact_error"] <= POSITION_ERROR
 
 

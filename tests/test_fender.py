@@ -194,13 +194,14 @@ def test_short_run_touches_the_panel_not_the_plane():
     from drake_contact.run import RunScenario
     from drake_contact.scenario import make_law
 
-    # 12 mm above the panel near x^c, moving at delta: the touch comes after ~2.2 s.
+    # 12 mm above the panel near x^c, moving at delta: the touch comes at 1.49 s (the departure
+    # switch at 2.31 s).
     scenario = load_scenario(
         "fender",
         overrides=[
             "initial_position=[0.45,-0.01,0.31]",
             "initial_velocity=[0.0,0.0,-0.01]",
-            "duration=2.5",
+            "duration=2.0",
         ],
     )
     logs = RunScenario(scenario).logs

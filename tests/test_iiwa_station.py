@@ -65,8 +65,9 @@ def stop():
 
 @pytest.fixture(scope="module")
 def leave_identity():
-    # The unmodulated impact happens at ~1.35 s and the bounce is over by ~1.6 s.
-    return RunScenario(without_modulation(load_scenario("leave", overrides=["duration=3.0"])))
+    # The unmodulated impact happens at 1.85 s; the tool rebounds 75 mm and the underdamped nominal
+    # DS brings it down again at 5.68 s.
+    return RunScenario(without_modulation(load_scenario("leave", overrides=["duration=6.5"])))
 
 
 def test_station_builds_with_named_ports_and_loggers(smoke):
@@ -121,22 +122,25 @@ def test_leave_touches_once_slowly_at_xc(leave):
     m = leave.metrics
     assert m["impacts"] == 1 and m["hops"] == 0
     assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
-    # Table I: the tool enters the transition region at a few tenths of m/s (measured -0.26).
-    assert m["pre_transition_velocity"] < -0.2
+    # The nominal DS enters the transition region fast but below Proposition 1's vn_max = 0.214
+    # m/s (rho omega), so Eq 26 holds (measured -0.190 m/s; Table I: 0.24 +- 0.04).
+    assert -0.2144 < m["pre_transition_velocity"] < -0.15
+    assert m["objective1_condition"]
     assert m["contact_error"] <= POSITION_ERROR
 
 
 def test_leave_keeps_contact_and_lifts_off_at_xl(leave):
     """The held contact (leave's defaults: approach_depth, contact_force, departure_lead): one
-    contact interval from the touch to a physical lift-off at x^l (measured 3.0 mm off, across
+    contact interval from the touch to a physical lift-off at x^l (measured 3.7 mm off, along
     the line: the arm gives way under the preload), carrying the preload all along."""
     m = leave.metrics
     assert m["stable"] and m["slide_contact_fraction"] == 1.0
     assert m["leave_error"] <= POSITION_ERROR
     F_d = leave.scenario.modulation.contact_force
-    # The force row's droop: F_d m* g / (1 + m* g) < F_d (measured mean 0.469 N for 0.5 N).
+    # The force row's droop: F_d m* g / (1 + m* g) < F_d (measured mean 0.438 N for 0.5 N, the
+    # unloading after the switch included; 0.47 N held before it).
     assert 0.8 * F_d <= m["slide_force_mean"] < F_d
-    # Touch speed in [0.5 |delta|, |delta|] (measured 0.75 |delta|: ideal |delta| D / (D + v/omega)).
+    # Touch speed in [0.5 |delta|, |delta|] (measured 0.80 |delta|: ideal |delta| D / (D + v/omega)).
     delta = leave.scenario.modulation.delta
     assert -abs(delta) * (1 + 0.1) <= m["pre_contact_velocity"] <= 0.5 * delta
 
@@ -164,10 +168,10 @@ def test_after_leaving_the_nominal_ds_lifts_the_tool_away(leave):
     logs = leave.logs
     t, xn, phase = logs["t"], logs["xn"], logs["phase"].astype(int)
     departed = np.flatnonzero(phase == Phase.DEPARTED)[0]
-    # x^t is 0.1 m above the table and the coupling pulls up at x^l: measured 8 cm 0.5 s after the
-    # departure and 15 cm at the end (0.9 s after).
+    # x^t is 10 mm above the table and the coupling pulls up at x^l (0.08 m/s^2): regression
+    # guards, measured 9.4 mm 0.5 s after the departure and 73 mm at the end (2.7 s after).
     half_second = departed + round(0.5 / (t[1] - t[0]))
-    assert xn[half_second] > 0.04 and xn[-1] > 0.1
+    assert xn[half_second] > 0.005 and xn[-1] > 0.05
     # No new contact after the departure: the last contact interval is the slide itself.
     intervals = contact_intervals(logs["f_normal_plant"], 1e-12)
     assert all(logs["t_plant"][start] < t[departed] for start, _ in intervals)
@@ -178,11 +182,11 @@ def test_stop_touches_once_slowly_at_xc_and_stops_at_xs(stop):
     assert m["impacts"] >= 1
     assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
     assert m["contact_error"] <= POSITION_ERROR
-    assert m["stop_error"] <= POSITION_ERROR  # measured 4.9 mm (13 s), across the line
+    assert m["stop_error"] <= POSITION_ERROR  # measured 2.5 mm, across the line
 
 
 @pytest.mark.xfail(
-    reason="the arm gives way under the 0.5 N preload: the tool rests 4.9 mm across the line from "
+    reason="the arm gives way under the 0.5 N preload: the tool rests 2.5 mm across the line from "
     "x^s (measured), outside stop_tolerance = 2 mm, so STOPPED does not latch (the feed-forward "
     "ignores the contact force; see README, 'A contact that is held')",
     strict=True,
@@ -199,9 +203,9 @@ def test_stop_keeps_one_contact_to_the_end(stop):
 
 def test_without_modulation_the_tool_bounces_with_a_large_force(leave, leave_identity):
     m, modulated = leave_identity.metrics, leave.metrics
-    # Contact is lost after the first touch (measured: 0.1 s off the table, 1.4 mm up).
+    # Contact is lost after the first touch (measured: 3.8 s off the table, 75 mm up).
     assert m["impacts"] >= 2 and not m["stable"]
-    # The unmodulated tool hits at -0.18 m/s (the modulated at -0.0014): 320 N against 0.27 N.
+    # The unmodulated tool hits at -0.17 m/s (the modulated at -0.008): 311 N against 0.70 N.
     assert m["pre_contact_velocity"] < -0.1
     assert m["peak_normal_force"] > 100.0
     assert m["peak_normal_force"] > 100 * modulated["peak_normal_force"]

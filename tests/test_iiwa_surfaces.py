@@ -73,15 +73,14 @@ def tool_axis_errors(scenario, logs) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def tilted():
-    # Departure at ~8.3 s on every tilt: 0.5 s more shows the latch without the nominal DS's
-    # climb toward the arm's reach limit afterwards.
-    return {a: RunScenario(tilted_leave(a, ["duration=8.8"])) for a in TILTS}
+    # Departure at ~5.8 s on every tilt: 0.7 s more shows the latch and the lift-off.
+    return {a: RunScenario(tilted_leave(a, ["duration=6.5"])) for a in TILTS}
 
 
 @pytest.fixture(scope="module")
 def tilted_identity():
-    # The unmodulated impact happens at ~1.35 s; the bounce is over by ~1.6 s.
-    return RunScenario(without_modulation(tilted_leave(45.0, ["duration=2.0"])))
+    # The unmodulated impact happens at ~1.9 s; the rebound lands again at ~5.7 s.
+    return RunScenario(without_modulation(tilted_leave(45.0, ["duration=6.5"])))
 
 
 @pytest.fixture(scope="module")
@@ -137,8 +136,8 @@ def test_tilted_table_is_welded_along_the_tilted_normal(angle):
 def test_tilted_leave_touches_once_slowly_at_xc_and_leaves_at_xl(tilted, angle):
     m = tilted[angle].metrics
     assert m["impacts"] == 1 and m["stable"]
-    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0  # measured -0.0015 m/s
-    assert m["pre_transition_velocity"] < -0.2  # the approach is leave's (measured -0.26 m/s)
+    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0  # measured -0.008 m/s
+    assert m["pre_transition_velocity"] < -0.15  # the approach is leave's (measured -0.190 m/s)
     assert m["contact_error"] <= POSITION_ERROR  # measured 0.2 mm
     assert m["leave_error"] <= POSITION_ERROR  # measured 0.9-1.0 mm
     assert tilted[angle].logs["phase"][-1] == Phase.DEPARTED
@@ -155,7 +154,7 @@ def test_tool_stays_normal_to_the_tilted_table(tilted, angle):
 
 def test_tilted_leave_without_modulation_bounces(tilted, tilted_identity):
     m, modulated = tilted_identity.metrics, tilted[45.0].metrics
-    # Measured: 2 impacts, -0.18 m/s and ~290 N against the law's -0.0015 m/s and 0.28 N.
+    # Measured (20 deg): 2 impacts, -0.17 m/s and 297 N against the law's -0.008 m/s and 0.70 N.
     assert m["impacts"] >= 2 and not m["stable"]
     assert m["pre_contact_velocity"] < -0.1
     assert m["peak_normal_force"] > 100 * modulated["peak_normal_force"]

@@ -10,9 +10,9 @@ from drake_contact.scenario import load_scenario
 
 def test_uncertain_derives_v_and_omega_from_eq16():
     s = load_scenario("uncertain")
-    v, omega = proposition4(s.modulation.rho, -0.263, s.modulation.delta, 0.15)
+    v, omega = proposition4(s.modulation.rho, -0.162, s.modulation.delta, 0.15)
     assert (s.modulation.v, s.modulation.omega) == pytest.approx((v, omega))
-    assert omega == pytest.approx((-0.01 + 0.263) / (0.2 - 0.15))
+    assert omega == pytest.approx((-0.01 + 0.162) / (0.2 - 0.15))
 
 
 @pytest.fixture(scope="module")

@@ -17,8 +17,7 @@ description: >-
   x^c, the tool slides toward 2 x^l - x^c and departs at x^l; the nominal DS then lifts it away.
 modulation:
   enabled: true
-  # delta and rho as in the paper (Table I); v = -delta (Eq. 16, ERRATA item 2).
-  rho: 0.2
+  # delta as in the paper (Table I); v = -delta (Eq. 16, ERRATA item 2).
   sigma: 0.01
   # rho and omega from Proposition 1 (ERRATA item 1) with this arm's own limits along the normal
   # over the task's paths from the campaign's box, the tool held normal (`drake-contact reach

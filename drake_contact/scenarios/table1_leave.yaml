@@ -1,28 +1,32 @@
 # Table I, Scenario 1 at the paper's scale on the iiwa 14: starts drawn from a box of the paper's size
 # (+-0.2 x +-0.4 x +-0.1 m) above a table top at z = 0.1 m, the task along +y at x = 0.5 m
 # (`drake-contact reach table1_leave`: the share of the box that can do the whole task, and the
-# arm's normal limits there). Everything else is `leave`'s law (Proposition 1's rho and omega,
-# the approach depth, the held preload, the departure lead); the nominal DS is leave's design
-# with its normal axis slower (0.5 1/s) so that the highest start (0.4 m above the table) still
-# enters the transition region at <= rho omega: Eq 26 keeps a margin of >= 13 mm over the box
-# (ideal), and the lowest start (0.2 m above) enters at ~0.05 m/s and creeps longer.
+# arm's normal limits over those tasks' paths). rho and omega are Proposition 1's from those limits
+# (rho = 0.141 m, omega = 1.89 1/s); the box is centred 0.3 m above the table, its lowest starts
+# 6 cm above the transition region. The rest of the law is `leave`'s (approach depth, held
+# preload, departure lead); the nominal DS is leave's design with the normal axis at 1.0 1/s
+# (damping ratio 0.4): the highest start (0.4 m above the table) enters at <= 0.25 m/s < rho omega
+# = vn_max, so Eq 26 keeps a margin of >= 17 mm over the box (ideal); the lowest enters at
+# ~0.08 m/s, reaches delta high and creeps: the touch comes 8-13 s after the entry.
 # Measured numbers: README, section "Campaigns".
 base: leave
 name: table1_leave
 description: >-
   Table I, Scenario 1 at the paper's scale: starts in a +-0.2 x +-0.4 x +-0.1 m box (its feasible
   part) above a table top at z = 0.1 m; touch x^c, slide, leave at x^l.
+modulation:
+  normal_limits: [0.2675, 1.52]   # m/s, m/s^2: `drake-contact reach table1_leave`, "held"
 surface:
   normal: [0.0, 0.0, 1.0]
   point: [0.8, 0.0, 0.1]   # the centre of the table top (the plane z = 0.1 m)
 nominal:
-  # leave's nominal DS (see leave.yaml) with the normal axis at 0.5 1/s (damping ratio 0.3).
-  D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.3]]
-  K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 0.25]]
+  # leave's nominal DS (see leave.yaml) with the normal axis at 1.0 1/s (damping ratio 0.4).
+  D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.8]]
+  K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 1.0]]
   target: [0.5, 0.0, 0.11]   # x^t: 10 mm above x^c
 initial_position: [0.5, 0.0, 0.4]
 initial_position_range: [0.2, 0.4, 0.1]   # m: Table I's spread
 initial_position_draw: feasible           # campaigns redraw a start whose whole task is infeasible
 contact_point: [0.5, 0.0, 0.1]
 leave_point: [0.5, 0.25, 0.1]
-duration: 17.0   # s: entry by ~5 s, the touch by ~14 s from the lowest starts, then slide and lift
+duration: 17.0   # s: entry by 1.7 s, the touch by ~14.5 s from the lowest starts, then slide and lift
