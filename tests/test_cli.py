@@ -115,6 +115,9 @@ def _file(tmp_path, name, text):
 BAD_INPUTS = [
     (["run", "nosuch"], "scenario = 'nosuch'"),
     (["run", "planar", "--set", "modulation.rho=-1"], "modulation.rho = -1"),
+    (["run", "leave", "--set", "modulation.normal_limits=[0.2,0]"], "modulation.normal_limits"),
+    (["run", "leave", "--set", "modulation.normal_limits=[0.2]"], "modulation.normal_limits"),
+    (["assess", "leave", "--set", "initial_position_draw=grid"], "initial_position_draw"),
     (["run", "planar", "--set", "modulation.bogus=1"], "key = 'modulation.bogus'"),
     (["run", "planar", "--set", "modulation.omega=fast"], "--set modulation.omega"),
     (["run", "planar", "--set", "duration"], "--set 'duration'"),

@@ -143,3 +143,34 @@ def test_cli_writes_the_map_and_the_derived_limits(tmp_path, capsys):
     assert (tmp_path / "reach.png").stat().st_size > 0
     assert main(["reach", "leave", "--set", "initial_position_range=[0, 0, 0.2]"]) == 2
     assert "initial_position_range" in capsys.readouterr().err
+
+
+def test_a_feasible_draw_campaign_uses_draw_start(strip, checker):
+    # initial_position_draw: feasible makes campaign.draw_trial return draw_start's start (the
+    # same generator, redrawn until the whole task is feasible), other draws unchanged.
+    feasible = dataclasses.replace(strip, initial_position_draw="feasible")
+    for index in range(2):
+        start, offset, overrides = draw_trial(feasible, 5, index, checker)
+        assert start == draw_start(feasible, 5, index, checker=checker)[0]
+        assert checker.check(start).feasible
+        assert (offset, overrides) == draw_trial(strip, 5, index)[1:]
+
+
+def test_proposition1_limits_give_rho_and_omega_and_are_recorded():
+    # leave.yaml states the arm's normal limits (`drake-contact reach leave`); rho and omega are
+    # Proposition 1's closed form of them, and the dumped scenario re-derives the same values.
+    from drake_contact.modulation import proposition1
+    from drake_contact.scenario import apply_overrides
+
+    s = load_scenario("leave")
+    vn_max, an_max = s.modulation.normal_limits
+    assert (s.modulation.rho, s.modulation.omega) == pytest.approx(
+        (3 * vn_max**2 / an_max, an_max / (3 * vn_max))
+    )
+    assert (s.modulation.rho, s.modulation.omega) == proposition1(vn_max, an_max)
+    again = apply_overrides(s, ["duration=1.0"])
+    assert (again.modulation.rho, again.modulation.omega) == (s.modulation.rho, s.modulation.omega)
+    # Proposition 1's rho omega is vn_max: the fastest entry Eq 26 can bring to delta.
+    assert s.modulation.rho * s.modulation.omega == pytest.approx(vn_max)
+    with pytest.raises(ValueError, match="modulation.normal_limits"):
+        load_scenario("leave", overrides=["modulation.normal_limits=[-0.2, 1.0]"])
