@@ -160,6 +160,18 @@ def test_contact_to_the_end_of_a_run_without_departure_has_no_liftoff():
     assert m["liftoff_point"] is None and m["departure_switch_point"] is None
 
 
+def test_a_contact_held_to_the_end_after_the_switch_is_not_stable():
+    # The controller switched to DEPARTED at 2 s but the tool stays pressed (a nominal DS whose
+    # target lies below the true surface): one interval, no lift-off, so no departure.
+    def pressed(t, x, y, f):
+        f[t >= 1.0] = F
+        y[t >= 1.0] = 0.0
+
+    m = impact_metrics(synthetic(edit=pressed), SPEC)
+    assert m["impacts"] == 1 and m["liftoff_point"] is None
+    assert m["departure_switch_point"] is not None and not m["stable"]
+
+
 def test_intervals_are_maximal_runs_with_force():
     f = np.zeros(100)
     f[10:20] = 1.0

@@ -38,8 +38,8 @@ PRE_CONTACT_SPEED = 0.011
 #: departure latches on the first 5 ms tick past x^l; sliding at ~0.2 m/s that is up to 1 mm).
 POSITION_ERROR = 0.005
 #: m: the curved-surface contact error, a regression guard (the brief's objective is 10 mm):
-#: measured 1.55 mm on the sphere, 1.30 mm on the cylinder (`drake-contact run sphere`, `cylinder`;
-#: 0.07 / 0.25 mm under the paper's law, whose creep gives the tangential attractor seconds more).
+#: measured 0.73 mm on the sphere, 1.14 mm on the cylinder (`drake-contact run sphere`, `cylinder`;
+#: 1.55 / 1.30 mm with rho = 0.2 and Proposition 4's omega before).
 CURVED_CONTACT_ERROR = 2e-3
 
 
@@ -90,7 +90,7 @@ def curved():
 
 @pytest.fixture(scope="module")
 def curved_identity():
-    # The unmodulated impacts happen at ~1.7-1.8 s, the first bounce is over by ~2.1 s.
+    # The unmodulated impacts happen at ~1.47 s, the first bounce is over by ~1.62 s.
     return {
         name: RunScenario(without_modulation(load_scenario(name, overrides=["duration=2.5"])))
         for name in CURVED
@@ -245,10 +245,13 @@ def test_curved_leave_touches_once_slowly_at_xc_and_leaves_at_xl(curved, name):
     result = curved[name]
     m, p = result.metrics, result.scenario.modulation
     assert m["impacts"] == 1 and m["stable"]
-    assert p.delta - 1e-3 <= m["pre_contact_velocity"] <= 0.0  # measured -0.0071 m/s
-    assert m["pre_transition_velocity"] < -0.2  # Proposition 4's entry (measured -0.205, -0.21)
-    assert m["contact_error"] <= CURVED_CONTACT_ERROR  # measured 1.55 mm / 1.30 mm
-    assert m["leave_error"] <= POSITION_ERROR  # at the physical lift-off: measured 3.9 / 4.0 mm
+    assert p.delta - 1e-3 <= m["pre_contact_velocity"] <= 0.0  # measured -0.0079 / -0.0080 m/s
+    # The entry is fast but below Proposition 1's rho omega = vn_max (measured -0.192 / -0.194),
+    # so Eq 26 holds.
+    assert -p.rho * p.omega < m["pre_transition_velocity"] < -0.15
+    assert m["objective1_condition"]
+    assert m["contact_error"] <= CURVED_CONTACT_ERROR  # measured 0.73 mm / 1.14 mm
+    assert m["leave_error"] <= POSITION_ERROR  # at the physical lift-off: measured 1.4 / 1.1 mm
     # The touch is a tap and the slide holds 0.5 N: measured 0.68 N at most (M = I: ~300-700 N).
     assert m["peak_normal_force"] < 1.0
     assert result.logs["phase"][-1] == Phase.DEPARTED

@@ -18,18 +18,18 @@ description: >-
   2 x^l - x^c and departs at x^l; the nominal DS then lifts it away.
 modulation:
   enabled: true
-  rho: 0.2        # m, as in leave (Table I)
-  sigma: 0.01
-  # v and omega from Proposition 4 with the measured entry (see sphere.yaml): omega = 1.11 1/s.
-  eta_bar: 0.02
-  entry_velocity: -0.21
+  # rho and omega from Proposition 1 with leave's normal limits (`drake-contact reach leave`: the same
+  # arm over nearly the same workspace; `reach` checks planes only): rho = 0.109 m, omega = 1.97 1/s.
+  # The nominal DS's time scale below makes the entry ~0.194 m/s, just below rho omega = 0.214 m/s.
+  normal_limits: [0.2144, 1.265]
+  v: 0.01         # m/s, = -delta (Eq. 16, ERRATA item 2)
   delta: -0.01    # m/s, as in leave (Table I)
   elastic: false
   tangential: attractor
   departure: latch
   # Beyond the paper (README "A contact that is held"). approach_depth: the band acts on the height
   # above a plane 20 mm below the table, about 2-3 v/omega: the ideal touch is at
-  # |delta| D / (D + v/omega) = 0.74 |delta| (0.69 for omega = 1.11) for every entry that reaches
+  # |delta| D / (D + v/omega) = 0.80 |delta| (omega = 1.97) for every entry that reaches
   # delta (ideal_touch); more depth gains < 0.3 s and brings the touch toward |delta|, which the
   # servo's lag could then exceed. contact_force: 0.5 N, the preload the arm holds within the 5 mm
   # lift-off target (it gives way ~5 mm/N across the slide). force_gain 0.6 m/s^2/N: a 6 % droop of
@@ -55,6 +55,8 @@ surface:
   radius: 0.25
 nominal:
   # leave's coupled DS (see leave.yaml); x^t is 0.1 m above the cylinder's top line.
+  # time_scale 1.22: the entry at Gamma = rho at ~0.194 m/s, as leave's (Eq 26 margin ~15 mm).
+  time_scale: 1.22
   D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
   K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
   target: [0.45, 0.0, 0.4]
@@ -62,7 +64,7 @@ initial_position: [0.45, -0.3, 0.5]
 # On the cylinder, 25 deg either side of its top line: axis point + 0.25 (0, -+sin 25, cos 25).
 contact_point: [0.45, -0.10565456543517486, 0.2765769467591625]
 leave_point: [0.45, 0.10565456543517486, 0.2765769467591625]
-duration: 11.0   # s: departure at ~10.0 s, then ~1 s of the nominal DS lifting the tool
+duration: 7.0   # s: departure at ~5.2 s, then the nominal DS lifting the tool
 seed: 0
 plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001

@@ -24,22 +24,18 @@ description: >-
   x^l; the nominal DS then lifts it away.
 modulation:
   enabled: true
-  rho: 0.2        # m, as in leave (Table I)
-  sigma: 0.01
-  # v and omega from Proposition 4 (Eq 16, ERRATA items 2 and 3): v = -delta and
-  # omega = (delta - vn0) / (rho - eta_bar) = 1.11 1/s for the measured entry vn0 = -0.21 m/s, so vn
-  # reaches delta 2 cm above the sphere. Leave's omega = 1.4 (Proposition 1 for an entry at
-  # -0.26 m/s) would bring vn to delta 6 cm above it and the creep at delta would take ~6 s longer.
-  # Condition (5) holds: |vn0| / rho = 1.05 <= omega.
-  eta_bar: 0.02
-  entry_velocity: -0.21
+  # rho and omega from Proposition 1 with leave's normal limits (`drake-contact reach leave`: the same
+  # arm over nearly the same workspace; `reach` checks planes only): rho = 0.109 m, omega = 1.97 1/s.
+  # The nominal DS's time scale below makes the entry ~0.192 m/s, just below rho omega = 0.214 m/s.
+  normal_limits: [0.2144, 1.265]
+  v: 0.01         # m/s, = -delta (Eq. 16, ERRATA item 2)
   delta: -0.01    # m/s, as in leave (Table I)
   elastic: false
   tangential: attractor
   departure: latch
   # Beyond the paper (README "A contact that is held"). approach_depth: the band acts on the height
   # above a plane 20 mm below the table, about 2-3 v/omega: the ideal touch is at
-  # |delta| D / (D + v/omega) = 0.74 |delta| (0.69 for omega = 1.11) for every entry that reaches
+  # |delta| D / (D + v/omega) = 0.80 |delta| (omega = 1.97) for every entry that reaches
   # delta (ideal_touch); more depth gains < 0.3 s and brings the touch toward |delta|, which the
   # servo's lag could then exceed. contact_force: 0.5 N, the preload the arm holds within the 5 mm
   # lift-off target (it gives way ~5 mm/N across the slide). force_gain 0.6 m/s^2/N: a 6 % droop of
@@ -65,6 +61,8 @@ surface:
 nominal:
   # leave's coupled DS (see leave.yaml): -6 (y - y^t) pulls the tool down while y < y^t, so M = I
   # hits the sphere; x^t is 0.1 m above the sphere's top.
+  # time_scale 1.15: the entry at Gamma = rho at ~0.192 m/s, as leave's (Eq 26 margin ~15 mm).
+  time_scale: 1.15
   D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
   K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
   target: [0.45, 0.0, 0.4]
@@ -72,7 +70,7 @@ initial_position: [0.45, -0.3, 0.5]
 # On the sphere: centre + (-0.05, -+0.12, sqrt(0.3^2 - 0.05^2 - 0.12^2)).
 contact_point: [0.45, -0.12, 0.27037011669191546]
 leave_point: [0.45, 0.12, 0.27037011669191546]
-duration: 10.5   # s: departure at ~9.4 s, then ~1 s of the nominal DS lifting the tool
+duration: 7.0   # s: departure at ~5.4 s, then the nominal DS lifting the tool
 seed: 0
 plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001
