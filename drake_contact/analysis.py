@@ -15,8 +15,9 @@ decides anything:
 * ``impacts`` is the number of intervals in the slide (those starting before the switch); ``hops``
   the gaps between them (``impacts - 1``), ``hop_max_rise`` the highest the tool rose above the
   true surface in any of them; ``stable`` means exactly one interval that lasts at least until the
-  switch and then ends (the physical lift-off, within the run), or to the end of the run when there
-  is no switch (``stop``, a baseline, or a run too short to depart).
+  switch, or to the end of the run when there is no switch (``stop``, a baseline, or a run too short
+  to depart): a rebound that has not landed again by the end of the run is lost contact too. Whether
+  the tool then left at x^l is ``liftoff_point`` / ``liftoff_error`` (None: it never lifted off).
 * ``time_to_contact``: from the first controller tick with Gamma <= rho to the first touch;
   ``pre_contact_velocity``: vn at the plant step before the first touch (the state the first
   contact step started from); ``pre_transition_velocity``: vn at the first tick with Gamma <= rho.
@@ -172,8 +173,9 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> dict:
             out["slide_force_max"] = float(settled.max())
         if last_end < len(tp) - 1:
             out["liftoff_point"] = _point(pp[last_end + 1])
-        # After the switch the tool must leave: a contact held to the end is not a departure.
-        kept = switch is None or (tp[last_end] >= t_switch and last_end < len(tp) - 1)
+        # Without a switch the contact must last to the end of the run: a rebound that does not
+        # land again within the run is lost contact too.
+        kept = last_end == len(tp) - 1 if switch is None else tp[last_end] >= t_switch
         out["stable"] = bool(len(slide) == 1 and kept)
         i_peak = np.searchsorted(tp, t_switch, side="right")
         out["peak_normal_force"] = float(f[:i_peak].max())

@@ -160,16 +160,32 @@ def test_contact_to_the_end_of_a_run_without_departure_has_no_liftoff():
     assert m["liftoff_point"] is None and m["departure_switch_point"] is None
 
 
-def test_a_contact_held_to_the_end_after_the_switch_is_not_stable():
+def test_a_contact_held_past_the_switch_is_stable_and_has_no_liftoff():
     # The controller switched to DEPARTED at 2 s but the tool stays pressed (a nominal DS whose
-    # target lies below the true surface): one interval, no lift-off, so no departure.
+    # target lies below the true surface): the contact was held (stable), the departure failed,
+    # which the missing lift-off says.
     def pressed(t, x, y, f):
         f[t >= 1.0] = F
         y[t >= 1.0] = 0.0
 
     m = impact_metrics(synthetic(edit=pressed), SPEC)
-    assert m["impacts"] == 1 and m["liftoff_point"] is None
-    assert m["departure_switch_point"] is not None and not m["stable"]
+    assert m["impacts"] == 1 and m["stable"]
+    assert m["liftoff_point"] is None and m["liftoff_error"] is None
+    assert m["departure_switch_point"] is not None
+
+
+def test_a_rebound_that_does_not_land_again_is_not_stable():
+    # M = I, say: one touch at 1 s, the tool bounces off at 1.1 s and is still in the air at the
+    # end of the run (no departure switch): one impact, but the contact was lost.
+    def rebound(t, x, y, f):
+        f[t >= 1.1] = 0.0
+        y[t >= 1.1] = 0.03 * np.sin(np.pi * np.minimum(t[t >= 1.1] - 1.1, 1.0))
+
+    logs = synthetic(edit=rebound)
+    logs["phase"][:] = Phase.TRANSITION  # a baseline never switches
+    m = impact_metrics(logs, SPEC)
+    assert m["impacts"] == 1 and m["hops"] == 0 and not m["stable"]
+    assert m["liftoff_point"] is not None and m["departure_switch_point"] is None
 
 
 def test_intervals_are_maximal_runs_with_force():
