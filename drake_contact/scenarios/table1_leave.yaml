@@ -4,10 +4,12 @@
 # arm's normal limits over those tasks' paths). rho and omega are Proposition 1's from those limits
 # (rho = 0.141 m, omega = 1.89 1/s); the box is centred 0.3 m above the table, its lowest starts
 # 6 cm above the transition region. The rest of the law is `leave`'s (approach depth, held
-# preload, departure lead); the nominal DS is leave's design with the normal axis at 1.0 1/s
-# (damping ratio 0.4): the highest start (0.4 m above the table) enters at <= 0.25 m/s < rho omega
-# = vn_max, so Eq 26 keeps a margin of >= 17 mm over the box (ideal); the lowest enters at
-# ~0.08 m/s, reaches delta high and creeps: the touch comes 8-13 s after the entry.
+# preload, departure lead); the nominal DS is leave's design with the normal axis at 0.9 1/s
+# (damping ratio 0.3): the highest start (0.4 m above the table) enters at <= 0.25 m/s < rho omega
+# = vn_max, so Eq 26 keeps a margin of >= 14 mm over the box (ideal); the lowest enters at
+# ~0.07 m/s, reaches delta high and creeps: the touch comes 4.4-12.9 s after the entry. The damping
+# ratio 0.3 (not leave's 0.4) makes the unmodulated DS from the box's low starts hit hard enough
+# (>= 0.066 m/s) to land again after its rebound (0.4: 8 of 30 rebounded and settled above).
 # Measured numbers: README, section "Campaigns".
 base: leave
 name: table1_leave
@@ -20,13 +22,13 @@ surface:
   normal: [0.0, 0.0, 1.0]
   point: [0.8, 0.0, 0.1]   # the centre of the table top (the plane z = 0.1 m)
 nominal:
-  # leave's nominal DS (see leave.yaml) with the normal axis at 1.0 1/s (damping ratio 0.4).
-  D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.8]]
-  K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 1.0]]
+  # leave's nominal DS (see leave.yaml) with the normal axis at 0.9 1/s (damping ratio 0.3).
+  D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.54]]
+  K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 0.81]]
   target: [0.5, 0.0, 0.11]   # x^t: 10 mm above x^c
 initial_position: [0.5, 0.0, 0.4]
 initial_position_range: [0.2, 0.4, 0.1]   # m: Table I's spread
 initial_position_draw: feasible           # campaigns redraw a start whose whole task is infeasible
 contact_point: [0.5, 0.0, 0.1]
 leave_point: [0.5, 0.25, 0.1]
-duration: 17.0   # s: entry by 1.7 s, the touch by ~14.5 s from the lowest starts, then slide and lift
+duration: 17.0   # s: the slowest trial touches ~13 s after its entry, then slides and lifts off within the run

@@ -8,4 +8,4 @@ description: >-
 initial_position_range: [0.1, 0.3, 0.1]   # m: Table I's spread for Scenario 2
 leave_point: null
 stop_point: [0.5, 0.25, 0.1]
-duration: 19.0   # s: the touch by ~14.5 s from the lowest starts, then the slide to x^s
+duration: 19.0   # s: the slowest trial touches ~13 s after its entry, then slides to x^s
