@@ -251,6 +251,9 @@ STATION_REST_DEPTH = 1e-4
 #: The leave error is reported, not checked: it is now the physical lift-off, which under the
 #: paper's law is ~110 mm before x^l (issue 10; an xfail in the tests).
 STATION_CHECKS = {"pre_contact_velocity": 0.011, "contact_error": 0.005}
+#: s: the M = I run of the physics check: leave's unmodulated tool hits at ~1.9 s, rebounds 75 mm and
+#: lands again at ~5.7 s (``tests/test_iiwa_station.py``'s ``leave_identity``).
+IDENTITY_CHECK_DURATION = 6.5
 
 
 def _rest_posture(plant, scenario, in_contact: bool = True) -> np.ndarray:
@@ -513,7 +516,8 @@ def bench_station(
     (``_plant_replay``), interleaved, all from the same state: at rest, the tool tip ``STATION_REST_DEPTH`` into the table at the
     contact point, for ``sim_time`` s; in (b) the law slides the tool to x^l and lifts it off. With
     ``full_run`` also the scenario as ``RunScenario`` runs it (its own start and duration), whose
-    metrics, with those of a 3 s M = I run, check that the configuration keeps the physics.
+    metrics, with those of an ``IDENTITY_CHECK_DURATION`` M = I run, check that the configuration
+    keeps the physics.
     Wall times are of ``Simulator.AdvanceTo`` alone (not building nor initializing).
     """
     import dataclasses
@@ -631,7 +635,9 @@ def bench_station(
         r = _timing(samples["run"], scenario.duration)
         r.pop("cpu_s")
         m = run.metrics
-        identity = RunScenario(without_modulation(dataclasses.replace(scenario, duration=3.0)))
+        identity = RunScenario(
+            without_modulation(dataclasses.replace(scenario, duration=IDENTITY_CHECK_DURATION))
+        )
         checks = {
             "modulated_impacts": m["impacts"],
             "pre_contact_velocity": m["pre_contact_velocity"],
