@@ -125,9 +125,11 @@ AT_JS = """
 
 def test_replay_in_chromium(browser, tmp_path):
     out = tmp_path / "replay"
-    # M = I from 3 cm above the table: it hits within the first 0.3 s (a short span to simulate).
+    # M = I from 3 cm above the table moving down at 0.2 m/s: it hits within the first 0.2 s (a
+    # short span to simulate; leave's own nominal DS would take ~1 s to fall those 3 cm).
     argv = ["run", "leave", "--no-modulation", "--html", "--output-dir", str(out)]
     argv += ["--set", "duration=0.6", "--set", "initial_position=[0.45,-0.3,0.33]"]
+    argv += ["--set", "initial_velocity=[0.0,0.0,-0.2]"]
     assert main(argv) == 0
     logs = np.load(out / "logs.npz")
     page, problems = _open(browser, out / "replay.html")
