@@ -320,13 +320,12 @@ def _plant_alone(scenario, in_contact: bool = True):
 
 def _cxx_yardstick(scenario):
     """(c): the closed loop a user would have written without Python, from the station's own
-    plant (``AddIiwaPlant``) and parameters: the station's velocity servo gains
+    plant (``AddServoedIiwaPlant``) and parameters: the station's velocity servo gains
     (``Kp = 0``, ``Kd = 2 M_jj omega_s``), its ``JointServoCommand`` (C++), ``InverseDynamics``
     feed-forward on the same control plant, a ``DifferentialInverseKinematicsIntegrator`` with the
     station's parameters holding the tool tip's rest pose, and six ``VectorLogSink`` at the
     controller period. Returns the Diagram; start it like (b) with the tool resting at x^c."""
     from pydrake.common.value import AbstractValue
-    from pydrake.multibody.tree import PdControllerGains
     from pydrake.systems.controllers import InverseDynamics
     from pydrake.systems.framework import DiagramBuilder
     from pydrake.systems.primitives import ConstantValueSource, LogVectorOutput
@@ -334,23 +333,15 @@ def _cxx_yardstick(scenario):
     from drake_contact.stations.iiwa import (
         JOINTS,
         TIP_FRAME,
-        AddIiwaPlant,
+        AddServoedIiwaPlant,
         MakeControlPlant,
         MakeDiffIK,
-        PlantBlocks,
-        nominal_mass_matrix_diagonal,
     )
     from drake_contact.systems.joint_servo_command import JointServoCommand
 
     h, w = scenario.controller.period, scenario.controller.servo_bandwidth
     builder = DiagramBuilder()
-    plant, _, arm, tool_body = AddIiwaPlant(builder, **PlantBlocks(scenario))
-    for name, m in zip(JOINTS, nominal_mass_matrix_diagonal(), strict=True):
-        plant.GetJointActuatorByName(name, arm).set_controller_gains(
-            PdControllerGains(p=0.0, d=2.0 * m * w)
-        )
-    plant.Finalize()
-    plant.set_name("plant")
+    plant, _, arm, tool_body = AddServoedIiwaPlant(builder, scenario)
     control = MakeControlPlant(gravity=scenario.gravity)
     q0 = _rest_posture(control, scenario)
     control_context = control.CreateDefaultContext()
@@ -402,13 +393,7 @@ def _plant_replay(scenario, station, set_state, sim_time: float):
     from pydrake.systems.primitives import TrajectorySource
     from pydrake.trajectories import PiecewisePolynomial
 
-    from drake_contact.stations import arm_controller
-    from drake_contact.stations.iiwa import (
-        JOINTS,
-        AddIiwaPlant,
-        PlantBlocks,
-        nominal_mass_matrix_diagonal,
-    )
+    from drake_contact.stations.iiwa import AddServoedIiwaPlant
 
     plant = station.GetSubsystemByName("plant")
     arm = plant.GetModelInstanceByName("iiwa14")
@@ -427,16 +412,7 @@ def _plant_replay(scenario, station, set_state, sim_time: float):
         simulator.AdvanceTo((j + 1) * h)
     x_final = plant.GetPositionsAndVelocities(plant_context).copy()
     builder = DiagramBuilder()
-    replay, _, replay_arm, _ = AddIiwaPlant(builder, **PlantBlocks(scenario))
-    arm_controller.SetVelocityServoGains(
-        replay,
-        arm=replay_arm,
-        joint_actuators=JOINTS,
-        M_jj=nominal_mass_matrix_diagonal(),
-        servo_bandwidth=scenario.controller.servo_bandwidth,
-    )
-    replay.Finalize()
-    replay.set_name("plant")
+    replay, _, replay_arm, _ = AddServoedIiwaPlant(builder, scenario)
     breaks = np.append(times, times[-1] + h)
     for values, port in (
         (desired, replay.get_desired_state_input_port(replay_arm)),

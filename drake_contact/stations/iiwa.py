@@ -187,6 +187,25 @@ def AddIiwaPlant(
     return plant, scene_graph, arm, tool_body
 
 
+def AddServoedIiwaPlant(builder, setup: Setup | Scenario):
+    """The station's plant (``AddIiwaPlant`` of ``PlantBlocks(setup)``) with its joints' velocity
+    servo (``arm_controller.SetVelocityServoGains``, Kd = 2 M_jj ``controller.servo_bandwidth``),
+    finalized and named ``"plant"``: what the station simulates and what ``bench station`` times
+    apart. Returns ``(plant, scene_graph, arm, tool_body)``."""
+    setup = resolve(setup)
+    plant, scene_graph, arm, tool_body = AddIiwaPlant(builder, **PlantBlocks(setup))
+    arm_controller.SetVelocityServoGains(
+        plant,
+        arm=arm,
+        joint_actuators=JOINTS,
+        M_jj=nominal_mass_matrix_diagonal(),
+        servo_bandwidth=setup.scenario.controller.servo_bandwidth,
+    )
+    plant.Finalize()
+    plant.set_name("plant")
+    return plant, scene_graph, arm, tool_body
+
+
 def PlantBlocks(setup: Setup | Scenario) -> dict:
     """The blocks ``AddIiwaPlant`` takes, from ``setup`` (a Scenario is resolved first)."""
     setup = resolve(setup)
@@ -300,19 +319,10 @@ def MakeContactStation(setup: Setup | Scenario, meshcat=None):
     if scenario.station != STATION.name:
         raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'iiwa' here")
     builder = DiagramBuilder()
-    plant, scene_graph, arm, tool_body = AddIiwaPlant(builder, **PlantBlocks(setup))
+    plant, scene_graph, arm, tool_body = AddServoedIiwaPlant(builder, setup)
     # DiffIK and the feed-forward see the arm and its tool alone (a control plant): a driven
     # surface's joints are not the robot's.
     control = MakeControlPlant(gravity=scenario.gravity)
-    arm_controller.SetVelocityServoGains(
-        plant,
-        arm=arm,
-        joint_actuators=JOINTS,
-        M_jj=nominal_mass_matrix_diagonal(),
-        servo_bandwidth=scenario.controller.servo_bandwidth,
-    )
-    plant.Finalize()
-    plant.set_name("plant")
     diagram = AddArmContactLoop(
         builder, setup, plant=plant, scene_graph=scene_graph, arm=arm, tool_body=tool_body,
         control_plant=control, nominal_posture=NOMINAL_POSTURE, meshcat=meshcat, kind="iiwa",
