@@ -81,18 +81,17 @@ def FrameState(plant, frame, components=(0, 1, 2), offset_W=None, state_context=
     when given, is the plant context the kinematics are computed in, shared with other systems.
 
     A Diagram: ``FrameKinematics`` computes both in one Python call per state (its output is
-    cached), a ``Demultiplexer`` splits them without one.
+    cached), a ``SplitFrameState`` splits them without one.
     """
-    k = len(components)
     builder = DiagramBuilder()
     kinematics = builder.AddNamedSystem(
         "kinematics", FrameKinematics(plant, frame, components, offset_W, state_context)
     )
-    split = builder.AddNamedSystem("split", Demultiplexer([k, k]))
+    split = builder.AddNamedSystem("split", SplitFrameState(len(components)))
     builder.Connect(kinematics.get_output_port(), split.get_input_port())
     builder.ExportInput(kinematics.get_input_port(), "state")
-    builder.ExportOutput(split.get_output_port(0), "p_WF")
-    builder.ExportOutput(split.get_output_port(1), "v_WF")
+    builder.ExportOutput(split.GetOutputPort("p_WF"), "p_WF")
+    builder.ExportOutput(split.GetOutputPort("v_WF"), "v_WF")
     diagram = builder.Build()
     diagram.set_name("FrameState")
     return diagram
