@@ -43,7 +43,7 @@ Whether the arm could follow and whether the entry kept Objective 1 (``arm_metri
   ``2 e / h``, so above it tracking alone can carry vn across the band ``[delta, 0]`` that Objective
   1 allows at the touch. ``arm_followed``: ``max_tracking_error <= tracking_error_bound``.
 * ``entry_state``: ``[xn, vn]`` at the first tick with Gamma <= rho (heights above the believed
-  plane); ``objective1_condition``: ``modulation.objective1_condition`` of that entry against the
+  plane); ``objective1_condition``: ``law.objective1_condition`` of that entry against the
   true surface (Eq 26 for an entry faster than delta); ``objective1_margin`` (m): Eq 26's height
   above the true surface (None for an entry already slower than delta).
 
@@ -58,7 +58,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from drake_contact import records
-from drake_contact.modulation import ModulationParams, Phase, objective1_condition
+from drake_contact.law import ModulationParams, Phase, objective1_condition
 from drake_contact.records import RunMetrics
 
 #: Keys of ``metrics.json``, in order (derived from ``records.RunMetrics``).

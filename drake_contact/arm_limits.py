@@ -12,7 +12,7 @@ The acceleration bounds are the same LPs over ``|qddot_i| <= qddot_max_i``, less
 ``Jdot qdot`` at the joint velocity that moves the tool toward the surface at ``vn_max`` (braking
 from the largest speed is the worst case; ``include_bias=False`` neglects it). The worst case over
 a set of workspace postures gives ``vn_max`` and ``an_max``, then
-``rho = 3 vn_max^2 / an_max`` and ``omega = an_max / (3 vn_max)`` (``modulation.proposition1``).
+``rho = 3 vn_max^2 / an_max`` and ``omega = an_max / (3 vn_max)`` (``law.proposition1``).
 """
 
 from __future__ import annotations
@@ -23,8 +23,8 @@ import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.solvers import MathematicalProgram, Solve
 
-from drake_contact import validation as _v
-from drake_contact.modulation import proposition1
+from drake_contact import checks as _v
+from drake_contact.law import proposition1
 
 
 def box_normal_bound(a, bound) -> float:

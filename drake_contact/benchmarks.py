@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 
-from drake_contact.modulation import (
+from drake_contact.law import (
     ContactTransitionLaw,
     CurvedSurface,
     ModulationParams,

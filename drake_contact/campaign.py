@@ -35,7 +35,7 @@ import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from drake_contact import __version__, registry
-from drake_contact import validation as _v
+from drake_contact import checks as _v
 from drake_contact.records import RunMetrics, TrialDraw, TrialRecord
 from drake_contact.scenario import (
     Scenario,

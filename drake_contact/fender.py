@@ -20,8 +20,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_contact import validation as _v
-from drake_contact.modulation import orthonormal_bases
+from drake_contact import checks as _v
+from drake_contact.law import orthonormal_bases
 
 
 @dataclass(frozen=True)

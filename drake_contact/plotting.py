@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from drake_contact import registry  # noqa: E402
-from drake_contact.modulation import Phase  # noqa: E402
+from drake_contact.law import Phase  # noqa: E402
 
 #: The task's points as the plots mark them: scenario field, marker, label.
 TASK_POINTS = (

@@ -28,8 +28,8 @@ from dataclasses import dataclass
 import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
-from drake_contact import validation as _v
-from drake_contact.modulation import Phase
+from drake_contact import checks as _v
+from drake_contact.law import Phase
 from drake_contact.scenario import Scenario, make_law, make_nominal, surface_is_flat
 from drake_contact.stations.iiwa import (
     NOMINAL_POSTURE,

@@ -23,7 +23,7 @@ LAW_COLOR = "tab:blue"
 #: The modules that register the built-in entries of each kind, imported on its first look-up
 #: (baselines and surface shapes need numpy only; stations import Drake).
 BUILTIN_MODULES = {
-    "baseline": ("drake_contact.baselines",),
+    "baseline": ("drake_contact.law.baselines",),
     "surface shape": ("drake_contact.surfaces",),
     "station": (
         "drake_contact.stations.planar",

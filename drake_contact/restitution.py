@@ -18,7 +18,7 @@ from pydrake.systems.analysis import ApplySimulatorConfig, Simulator, SimulatorC
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from drake_contact import validation as _v
+from drake_contact import checks as _v
 from drake_contact.resources import MakeParser, model_url
 from drake_contact.scenario import ContactConfig, default_plant_config, validate_plant
 from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties

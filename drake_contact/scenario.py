@@ -23,21 +23,21 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
+from drake_contact import checks as _v
 from drake_contact import registry
-from drake_contact import validation as _v
-from drake_contact.modulation import (
+from drake_contact.law import (
     ContactTransitionLaw,
     ModulationParams,
     Task,
     proposition1,
     proposition4,
 )
-from drake_contact.nominal import LinearSecondOrderDS
+from drake_contact.law.nominal import LinearSecondOrderDS
 
 
 @dataclass
 class ModulationConfig:
-    """The law's parameters (``drake_contact.modulation.ModulationParams``) and the M = I switch."""
+    """The law's parameters (``drake_contact.law.ModulationParams``) and the M = I switch."""
 
     enabled: bool = True  # False: run the baseline instead of the law
     baseline: str = "identity"  # when enabled is false: a registered baseline (registry.py)
@@ -62,7 +62,7 @@ class ModulationConfig:
     normal_limits: list[float] | None = None
     stop_tolerance: float = 2e-3  # m
     stop_speed: float = 5e-3  # m/s
-    #: Beyond the paper (modulation.py's docstring): m, >= 0, the approach's band acts on the height
+    #: Beyond the paper (``drake_contact.law``'s docstring): m, >= 0, the approach's band acts on the height
     #: above a plane this far below the surface, so the touch is near delta in bounded time.
     approach_depth: float = 0.0
     #: N, >= 0: the normal force held in contact from the measured force (0: the paper's law).
@@ -626,7 +626,7 @@ def true_surface(scenario: Scenario, law_surface=None):
 
 def derive_paper_nominal(scenario: Scenario) -> Scenario:
     """``nominal.form: paper``: D and K of Section IV's DS scaled to this arm (``NominalConfig``)."""
-    from drake_contact import nominal as _nominal
+    from drake_contact.law import nominal as _nominal
 
     n = scenario.nominal
     _v.choice("nominal.form", n.form, ("matrices", "paper"))

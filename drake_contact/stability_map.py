@@ -18,8 +18,8 @@ from pathlib import Path
 import numpy as np
 from pydrake.common.yaml import yaml_dump_typed
 
+from drake_contact import checks as _v
 from drake_contact import registry
-from drake_contact import validation as _v
 from drake_contact.campaign import RunTrials, TrialSpec, draw_trial
 from drake_contact.records import map_metrics
 from drake_contact.scenario import ContactConfig, Scenario, validate_scenario

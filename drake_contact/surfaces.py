@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from drake_contact import validation as _v
-from drake_contact.modulation import CurvedSurface, PlaneSurface
+from drake_contact import checks as _v
+from drake_contact.law import CurvedSurface, PlaneSurface
 from drake_contact.registry import SurfaceShapeEntry, register_surface_shape
 
 

@@ -2,7 +2,7 @@
 scenario file or a station builder.
 
 A UR5e (``models/ur5e.sdf``) holds the contact tool above a table top; the law of
-``drake_contact.modulation`` (its numpy parameters, task and surface) and a nominal DS are closed
+``drake_contact.law`` (its numpy parameters, task and surface) and a nominal DS are closed
 around it by ``arm_controller.AddContactController``: measured tool point -> ModulatedDS -> tool
 pose -> differential IK -> joint velocity servo + inverse-dynamics feed-forward. Swap the arm's
 model, its tool frame and its posture to run the same law on another robot.
@@ -19,8 +19,8 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
-from drake_contact.modulation import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
-from drake_contact.nominal import LinearSecondOrderDS
+from drake_contact.law import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
+from drake_contact.law.nominal import LinearSecondOrderDS
 from drake_contact.resources import MakeParser, model_url
 from drake_contact.stations import arm_controller
 from drake_contact.systems.tool_pose_command import turned_to_normal

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from drake_contact.analysis import ImpactSpec, contact_intervals, impact_metrics
-from drake_contact.modulation import Phase
+from drake_contact.law import Phase
 
 H = 0.005  # s, one controller tick
 DT = 0.001  # s, one plant step

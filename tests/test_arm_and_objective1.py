@@ -6,13 +6,13 @@ import math
 import numpy as np
 import pytest
 
-from drake_contact import nominal
 from drake_contact.analysis import arm_metrics, objective1_metrics
 from drake_contact.assessment import summarize, table_markdown
-from drake_contact.modulation import (
+from drake_contact.law import (
     ModulationParams,
     eq26_height,
     ideal_touch,
+    nominal,
     normal_gain_region1,
     objective1_condition,
 )

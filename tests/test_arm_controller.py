@@ -5,8 +5,8 @@ import pytest
 from pydrake.multibody.plant import AddMultibodyPlant, MultibodyPlantConfig
 from pydrake.systems.framework import DiagramBuilder
 
-from drake_contact.modulation import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
-from drake_contact.nominal import LinearSecondOrderDS
+from drake_contact.law import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
+from drake_contact.law.nominal import LinearSecondOrderDS
 from drake_contact.stations import arm_controller
 from drake_contact.stations.iiwa import JOINTS, NOMINAL_POSTURE, TIP_FRAME
 

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from test_modulation import integrate
 
-from drake_contact.modulation import (
+from drake_contact.law import (
     ContactTransitionLaw,
     CurvedSurface,
     ModulationParams,
@@ -116,7 +116,7 @@ def test_distance_to_a_sphere_follows_eq18_in_the_local_frame():
 @pytest.mark.parametrize("name", ["sphere", "cylinder"])
 def test_a_moved_law_is_the_law_in_the_moved_frame(name):
     """Moving the surface and its task rigidly moves the law with them (a moving surface)."""
-    from drake_contact.modulation import PlaneSurface
+    from drake_contact.law import PlaneSurface
 
     rng = np.random.default_rng(8)
     R, _ = np.linalg.qr(rng.normal(size=(3, 3)))

@@ -190,7 +190,7 @@ def test_campaign_trials_measure_the_markers_again():
 
 def test_short_run_touches_the_panel_not_the_plane():
     from drake_contact.analysis import contact_intervals
-    from drake_contact.modulation import Phase
+    from drake_contact.law import Phase
     from drake_contact.run import RunScenario
     from drake_contact.scenario import make_law
 

@@ -9,7 +9,7 @@ import pytest
 
 import drake_contact.run as run_module
 from drake_contact.analysis import contact_intervals
-from drake_contact.modulation import Phase
+from drake_contact.law import Phase
 from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_scenario
 from drake_contact.stations.common import LOGGED

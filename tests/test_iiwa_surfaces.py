@@ -17,7 +17,7 @@ from pydrake.geometry import Cylinder, Role, Sphere
 from pydrake.math import RotationMatrix
 from pydrake.systems.analysis import Simulator
 
-from drake_contact.modulation import CurvedSurface, Phase
+from drake_contact.law import CurvedSurface, Phase
 from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_scenario, make_surface
 from drake_contact.stations.iiwa import (

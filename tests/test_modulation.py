@@ -1,9 +1,9 @@
-"""The law of drake_contact.modulation against the identities and closed forms of the paper."""
+"""The law of drake_contact.law against the identities and closed forms of the paper."""
 
 import numpy as np
 import pytest
 
-from drake_contact.modulation import (
+from drake_contact.law import (
     F_ZERO,
     ContactTransitionLaw,
     CurvedSurface,
@@ -258,7 +258,7 @@ def test_proposition4_reaches_delta_by_eta_bar():
 
 
 def test_condition5_is_the_elastic_laws_no_overshoot_bound():
-    from drake_contact.modulation import theorem1_omega_ok
+    from drake_contact.law import theorem1_omega_ok
 
     assert theorem1_omega_ok(0.2, -0.9, 6.0) and not theorem1_omega_ok(0.2, -0.9, 4.0)
 
@@ -432,7 +432,7 @@ def test_departure_by_bump_alone_follows_eq10():
 
 
 def test_speed_cap_baseline_brakes_only_the_excess_speed():
-    from drake_contact.modulation import speed_cap_acceleration
+    from drake_contact.law.baselines import speed_cap_acceleration
 
     f = np.array([[0.3, -0.2], [0.3, -0.2], [0.3, -0.2]])
     v = np.array([[0.0, -0.5], [0.0, -0.01], [0.3, -0.4]])

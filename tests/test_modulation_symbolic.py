@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from pydrake.symbolic import Expression, Variable, exp, log
 
-from drake_contact import modulation as law
+from drake_contact import law
 
 xn, vn = Variable("xn"), Variable("vn")
 w, v, delta, t = Variable("omega"), Variable("v"), Variable("delta"), Variable("t")
@@ -109,7 +109,7 @@ def test_theorem2_rows_give_the_normal_laws_the_code_uses(eq_lambda, code_gain):
     numerator, ff = normal_row_times_f(eq_lambda)
     # q1^T (M f) equals the paper's lambda factor ...
     assert same(numerator, eq_lambda * ff)
-    # ... which equals the normal gain in drake_contact.modulation, multiplied out by delta.
+    # ... which equals the normal gain in drake_contact.law, multiplied out by delta.
     assert same(eq_lambda * delta, code_gain * delta)
 
 

@@ -8,7 +8,7 @@ import pytest
 from pydrake.math import RotationMatrix
 
 from drake_contact.campaign import draw_trial
-from drake_contact.modulation import Phase
+from drake_contact.law import Phase
 from drake_contact.reachability import (
     ReachabilityMap,
     TaskChecker,
@@ -159,7 +159,7 @@ def test_a_feasible_draw_campaign_uses_draw_start(strip, checker):
 def test_proposition1_limits_give_rho_and_omega_and_are_recorded():
     # leave.yaml states the arm's normal limits (`drake-contact reach leave`); rho and omega are
     # Proposition 1's closed form of them, and the dumped scenario re-derives the same values.
-    from drake_contact.modulation import proposition1
+    from drake_contact.law import proposition1
     from drake_contact.scenario import apply_overrides
 
     s = load_scenario("leave")

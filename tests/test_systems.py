@@ -6,7 +6,7 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder, LeafSystem
 from pydrake.systems.primitives import ConstantVectorSource, LogVectorOutput, ZeroOrderHold
 
-from drake_contact.modulation import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
+from drake_contact.law import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
 from drake_contact.systems import JointServoCommand, ModulatedDS, VelocityServoCommand
 from drake_contact.systems.joint_servo_command import SetJointServoSample, servo_target_fraction
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from drake_contact.modulation import proposition4
+from drake_contact.law import proposition4
 from drake_contact.run import RunScenario
 from drake_contact.scenario import load_scenario
 

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from drake_contact.modulation import (
+from drake_contact.law import (
     ContactTransitionLaw,
     ModulationParams,
     PlaneSurface,

@@ -10,7 +10,7 @@
 # [0.45, -0.3, 0.5], 0.285 m from the sphere (0.085 m outside the transition region).
 #
 # Gamma is the distance to the sphere and q1 the local outward normal, rebuilt every tick; the
-# normal law compensates the turning of the normal (modulation.CurvedSurface.normal_rate). The
+# normal law compensates the turning of the normal (law.CurvedSurface.normal_rate). The
 # tangential attractor pulls toward 2 x^l - x^c, which lies in the plane of the sphere's centre,
 # x^c and x^l: the slide follows the great circle through x^c and x^l.
 #

@@ -15,8 +15,8 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import DiagramBuilder
 
+from drake_contact import checks as _v
 from drake_contact import registry
-from drake_contact import validation as _v
 from drake_contact.registry import StationEntry, register_station
 from drake_contact.resources import model_url
 from drake_contact.scenario import (

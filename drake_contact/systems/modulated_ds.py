@@ -1,4 +1,4 @@
-"""The modulated DS as a Drake system: a thin wrapper of ``drake_contact.modulation``."""
+"""The modulated DS as a Drake system: a thin wrapper of ``drake_contact.law``."""
 
 from __future__ import annotations
 
@@ -8,12 +8,12 @@ from pydrake.math import RigidTransform
 from pydrake.systems.framework import BasicVector, EventStatus, LeafSystem, ValueProducer
 
 from drake_contact import registry
-from drake_contact.modulation import (
+from drake_contact.law import (
     ContactTransitionLaw,
     Phase,
     PlaneSurface,
 )
-from drake_contact.nominal import NominalDS
+from drake_contact.law.nominal import NominalDS
 
 
 class ModulatedDS(LeafSystem):
@@ -56,7 +56,7 @@ class ModulatedDS(LeafSystem):
     - ``x_cmd`` (2d): the state the tool should have one period ``h`` later,
       ``[p + h v + h^2 a / 2, v + h a]``: the command a position/velocity servo tracks; computed
       from the current inputs.
-    - ``phase`` (1): the ``drake_contact.modulation.Phase`` the last tick chose, as a number.
+    - ``phase`` (1): the ``drake_contact.law.Phase`` the last tick chose, as a number.
     - ``gamma`` (1): ``Gamma(x)`` of the law at the last tick, m.
     - ``last_a_cmd`` (d), ``last_x_cmd`` (2d): ``a_cmd`` and ``x_cmd`` as the last tick computed
       them: the command in force.
@@ -71,9 +71,9 @@ class ModulatedDS(LeafSystem):
     loggers read, at any instant, without evaluating the law again.
 
     ``modulated=False`` runs a baseline with every other part the
-    same: ``baseline`` names a registered ``registry.BaselineEntry`` (``drake_contact.baselines``):
+    same: ``baseline`` names a registered ``registry.BaselineEntry`` (``drake_contact.law.baselines``):
     ``"identity"`` is ``M = I`` (``a = f``); ``"slowdown"`` caps the speed at ``|delta|`` near the
-    surface with no modulation of direction (``modulation.speed_cap_acceleration``).
+    surface with no modulation of direction (``law.baselines.speed_cap_acceleration``).
     """
 
     def __init__(

@@ -60,7 +60,7 @@ class ToolPoseCommand(FrameKinematics):
       acceleration of E when the joint velocities are held); rotation ``R_WE``, fixed, or, when a
       ``surface`` is given, ``turned_to_normal(R_WE, n(p_cmd))``: the tool's +z along the surface's
       local outward normal ``n`` at the commanded point (``surface.normal_at``, e.g. a
-      ``drake_contact.modulation.CurvedSurface``), recomputed every evaluation. ``R_WE`` is then
+      ``drake_contact.law.CurvedSurface``), recomputed every evaluation. ``R_WE`` is then
       the reference whose spin about the tool axis the minimal turn carries along (a function of
       ``n`` alone: no state, the same command for the same point).
 

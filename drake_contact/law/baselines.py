@@ -2,8 +2,24 @@
 
 from __future__ import annotations
 
-from drake_contact.modulation import speed_cap_acceleration
+import numpy as np
+
 from drake_contact.registry import BaselineEntry, register_baseline
+
+
+def speed_cap_acceleration(f, xdot, fade, v_cap: float, rate: float) -> np.ndarray:
+    """The ``slowdown`` baseline: the nominal f, plus a brake on the speed above ``v_cap`` (m/s).
+
+    ``a = f - fade * rate * max(0, |xdot| - v_cap) * xdot / |xdot|``: a uniform speed cap that
+    fades in with Eq 3's factor near the surface, with no modulation of direction (it slows the
+    tangential motion as much as the normal one). ``rate`` (1/s) is the braking gain.
+    """
+    f = np.asarray(f, float)
+    xdot = np.asarray(xdot, float)
+    speed = np.linalg.norm(xdot, axis=-1, keepdims=True)
+    excess = np.maximum(0.0, speed - v_cap)
+    direction = np.divide(xdot, speed, out=np.zeros_like(xdot), where=speed > 0.0)
+    return f - np.asarray(fade, float)[..., None] * rate * excess * direction
 
 
 def identity_acceleration(f, xdot, fade, params):
@@ -13,7 +29,7 @@ def identity_acceleration(f, xdot, fade, params):
 
 def slowdown_acceleration(f, xdot, fade, params):
     """A uniform speed cap at ``|delta|`` near the surface, braking gain ``omega``, no modulation
-    of direction (``modulation.speed_cap_acceleration``)."""
+    of direction (``speed_cap_acceleration``)."""
     return speed_cap_acceleration(f, xdot, fade, abs(params.delta), params.omega)
 
 

@@ -4,8 +4,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from drake_contact import validation as _v
-from drake_contact.integration import rk4_step
+from drake_contact import checks as _v
+from drake_contact.law.integration import rk4_step
 
 #: A nominal DS: (x, xdot) -> f, arrays of shape (d,) (m, m/s -> m/s^2).
 NominalDS = Callable[[np.ndarray, np.ndarray], np.ndarray]
@@ -57,9 +57,9 @@ def paper_frame(normal, start, target) -> np.ndarray:
     ``-4000 (e_t1 + e_t2)`` pulls the tool toward the surface for a positive tangential error, so
     orienting t2 this way keeps that property on any layout (with the paper's literal world axes,
     our start at y < y^t would be pushed away from the table). A start with no tangential error
-    takes the tangents of ``modulation.orthonormal_basis``.
+    takes the tangents of ``law.orthonormal_basis``.
     """
-    from drake_contact.modulation import orthonormal_basis
+    from drake_contact.law import orthonormal_basis
 
     n = np.asarray(normal, float)
     n = n / np.linalg.norm(n)

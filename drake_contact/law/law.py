@@ -1,0 +1,384 @@
+"""``ContactTransitionLaw``: the modulated DS ``xddot = M(x, xdot) f`` for one surface, parameter
+set and task (the equations of ``drake_contact.law``'s docstring), its phase machine and its
+one-tick form."""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+from operator import mul, sub
+from typing import NamedTuple
+
+import numpy as np
+
+from drake_contact import checks as _v
+from drake_contact.law.equations import (
+    fade_factor,
+    leave_bump,
+    normal_gain,
+    normal_gain_force,
+    normal_gain_one,
+)
+from drake_contact.law.params import ModulationParams, Phase, Task
+from drake_contact.law.surfaces import PlaneSurface
+
+#: Below this norm of f (m/s^2) the nominal acceleration is treated as zero (see ``drake_contact.law``'s docstring).
+F_ZERO = 1e-12
+
+
+@dataclass
+class LawEvaluation:
+    """The law at one state (arrays of shape (d,), (d, d), ()) or N states ((N, d), (N, d, d), (N,))."""
+
+    acceleration: np.ndarray  # M f (m/s^2), the commanded acceleration
+    M: np.ndarray  # Q Lambda Q^T
+    Lambda: np.ndarray  # in the Q basis, after the fade of Eq 3
+    gamma: np.ndarray  # Gamma(x) of Eq 10 (or xn), m
+    xn: np.ndarray  # q1^T (x - p), m
+    vn: np.ndarray  # q1^T xdot, m/s
+    fade: np.ndarray  # s in [0, 1]: 1 inside the transition region, 0 = unmodulated
+    x_star: np.ndarray  # the tangential attractor in use
+
+
+class Tick(NamedTuple):
+    """What a controller needs once per tick (``ContactTransitionLaw.tick``)."""
+
+    phase: int  # the new Phase, as an int
+    acceleration: np.ndarray  # (d,) the commanded acceleration M f, m/s^2
+    gamma: float  # Gamma(x), m
+    fade: float  # s of Eq 3 (0 once DEPARTED)
+    xn: float  # distance to the surface, m
+    vn: float  # normal velocity, m/s
+
+
+_F64 = np.dtype(np.float64)
+
+
+def _floats(name: str, value, d: int) -> list:
+    if type(value) is np.ndarray and value.shape == (d,) and value.dtype == _F64:
+        return value.tolist()  # the usual case, checked fast
+    if isinstance(value, np.ndarray):
+        out = value.astype(float).tolist()
+    else:
+        try:
+            out = [float(a) for a in value]
+        except (TypeError, ValueError):
+            _v.fail(name, value, f"a vector of {d} numbers")
+    if len(out) != d or (out and isinstance(out[0], list)):
+        _v.fail(name, value, f"a vector of {d} numbers")
+    return out
+
+
+class ContactTransitionLaw:
+    """The modulated DS ``xddot = M(x, xdot) f`` for one surface, parameter set and task.
+
+    ``evaluate`` is a pure function of the state, f and the phase; ``next_phase`` is the latching
+    phase machine; ``step`` does both, as a controller tick does. All of them accept one state
+    (arrays of shape (d,)) or N states (shape (N, d), phases of shape (N,)). ``tick`` is the fast
+    single-state form of ``step`` (plain floats, no ``M``): the same equations, the same result.
+
+    The acceleration is written without a basis: with ``P = I - q1 q1^T``,
+    ``M f = f + s (h q1 + P w - f)``, ``w = -2 omega xdot - omega^2 (x - x*)`` (Eq 6) or ``w = f``
+    (Eq 7), since ``Lambda``'s rank-one rows give ``h`` and ``g_i = q_i^T w`` whatever ``|f|``.
+    ``M = Q Lambda Q^T`` itself is built from the basis and returned by ``evaluate`` only.
+    """
+
+    def __init__(self, surface, params: ModulationParams, task: Task = Task()):  # noqa: B008 - frozen
+        """``surface`` is a ``PlaneSurface`` or a ``CurvedSurface``."""
+        self.surface = surface
+        self.params = params
+        d = surface.dim
+        points = {}
+        for name in ("contact_point", "leave_point", "stop_point"):
+            value = getattr(task, name)
+            points[name] = None if value is None else _v.vector(name, value, d)
+        self.task = Task(**points)
+        if params.Sigma is not None and params.Sigma.shape != (d, d):
+            _v.fail("modulation.Sigma", params.Sigma, f"a {d}x{d} matrix (the surface's dimension)")
+        if params.tangential == "attractor" and self.task.contact_point is None:
+            _v.fail("contact_point", None, "a point when modulation.tangential = 'attractor'")
+        xc, xl = self.task.contact_point, self.task.leave_point
+        if xl is not None and not np.linalg.norm(xl - xc) > 0.0:
+            _v.fail("leave_point", xl, "a point different from contact_point")
+        self._use_bump = xl is not None and params.departure == "bump"
+        if self._use_bump and not isinstance(surface, PlaneSurface):
+            _v.fail("modulation.departure", "bump", "'latch' on a curved surface (Eq 10 is planar)")
+        if self._use_bump:
+            # Eq 10 puts the origin on the surface: its points are taken relative to the plane's.
+            self._bump_task = Task(xc - surface.point, xl - surface.point)
+        # Attractors per phase (Eqs 8 and 9); DEPARTED uses none (Lambda = I).
+        before = xc if xc is not None else np.zeros(d)
+        if self.task.stop_point is not None:
+            after = self.task.stop_point
+        elif xl is not None:
+            after = 2.0 * xl - xc
+        else:
+            after = before
+        self._x_star = np.stack([before, before, after, after, after])
+        self._init_floats()
+
+    def _init_floats(self):
+        """The task and parameters as plain floats, for ``tick``."""
+        t, p = self.task, self.params
+        self._x_star_floats = [tuple(row) for row in self._x_star.tolist()]
+        self._eye = np.eye(self.dim).tolist()  # a translated, unrotated surface skips R
+        self._xc = None if t.contact_point is None else t.contact_point.tolist()
+        self._xl = None if t.leave_point is None else t.leave_point.tolist()
+        self._xs = None if t.stop_point is None else t.stop_point.tolist()
+        self._latch = self._xl is not None and p.departure == "latch"
+        self._detect_position = p.contact_detection != "force"
+        self._detect_force = p.contact_detection != "position"
+        if self._xl is not None:
+            line = [a - b for a, b in zip(self._xl, self._xc, strict=True)]
+            self._line = line
+            self._line2 = sum(a * a for a in line)
+        if self._use_bump:
+            Sigma = np.eye(self.dim) if p.Sigma is None else p.Sigma
+            self._Sigma_inv = np.linalg.inv(Sigma).tolist()
+
+    @property
+    def dim(self) -> int:
+        return self.surface.dim
+
+    def moved(self, R, t) -> ContactTransitionLaw:
+        """The law of a surface moved rigidly by ``x -> R x + t``, its task points moving with it.
+
+        For a surface carried by a moving body: ``R, t`` is the body's motion since the law's
+        surface and points were given (``X_WS(now) X_WS(0)^-1``). It builds a new law (tens of
+        microseconds); per tick, ``tick(..., R=R, t=t)`` gives the same result for far less.
+        """
+        R = np.asarray(R, dtype=float)
+        t = np.asarray(t, dtype=float)
+
+        def point(x):
+            return None if x is None else R @ x + t
+
+        surface = self.surface.moved(R, t)
+        task = Task(
+            *(point(getattr(self.task, k)) for k in ("contact_point", "leave_point", "stop_point"))
+        )
+        params = self.params
+        if params.Sigma is not None:
+            params = dataclasses.replace(params, Sigma=R @ params.Sigma @ R.T)
+        return ContactTransitionLaw(surface, params, task)
+
+    # -- Gamma and the phase machine -------------------------------------------------------------
+
+    def gamma(self, x) -> np.ndarray:
+        """``Gamma(x)``: ``q1^T (x - p)``, plus Eq 10's bump when departure = "bump"."""
+        xn = self.surface.distance(x)
+        if self._use_bump:
+            xr = np.asarray(x, dtype=float) - self.surface.point
+            xn = xn + leave_bump(xr, self.surface, self._bump_task, self.params)
+        return xn
+
+    def _gamma_one(self, x, xn: float) -> float:
+        if not self._use_bump:
+            return xn
+        # Eq 10 (as leave_bump): points relative to the surface's cancel in x^l - x.
+        r = list(map(sub, self._xl, x))
+        quad = sum(map(mul, r, [sum(map(mul, row, r)) for row in self._Sigma_inv]))
+        along = sum(map(mul, r, self._line))
+        return xn + (self.params.rho - along) * math.exp(-quad)
+
+    def next_phase(self, phase, x, xdot, f_measured=None) -> np.ndarray:
+        """The phase after observing ``(x, xdot)`` (and, with ``contact_detection`` "force" or
+        "either", the measured normal force ``f_measured``, N, scalar or (N,)); CONTACT, DEPARTED
+        and STOPPED latch."""
+        x = np.asarray(x, dtype=float)
+        xdot = np.asarray(xdot, dtype=float)
+        phase = np.asarray(phase, dtype=np.int64)
+        p = self.params
+        xn = self.surface.distance(x)
+        approaching = np.where(self.gamma(x) <= p.rho, Phase.TRANSITION, Phase.FREE)
+        new = np.where(phase <= Phase.TRANSITION, approaching, phase)
+        touched = np.zeros(np.shape(xn), dtype=bool)
+        if p.contact_detection != "force":
+            touched |= xn <= p.contact_tolerance
+        if p.contact_detection != "position" and np.any(new <= Phase.TRANSITION):
+            fm = self._measured(f_measured, "contact_detection", p.contact_detection)
+            touched |= np.broadcast_to(fm, np.shape(xn)) >= p.contact_detection_force
+        new = np.where((new <= Phase.TRANSITION) & touched, Phase.CONTACT, new)
+        in_contact = new == Phase.CONTACT
+        xl, xc, xs = self.task.leave_point, self.task.contact_point, self.task.stop_point
+        if xl is not None and p.departure == "latch":
+            line = xl - xc
+            ahead = x + p.departure_lead * xdot  # where the tool will be when it has lifted off
+            progress = ((ahead - xc) @ line) / (line @ line)
+            new = np.where(in_contact & (progress >= 1.0), Phase.DEPARTED, new)
+        if xs is not None:
+            near = np.linalg.norm(x - xs, axis=-1) <= p.stop_tolerance
+            slow = np.linalg.norm(xdot, axis=-1) <= p.stop_speed
+            new = np.where(in_contact & near & slow, Phase.STOPPED, new)
+        return new.astype(np.int64)
+
+    def _next_phase_one(self, phase: int, x, xdot, xn: float, gamma: float, f_measured) -> int:
+        """``next_phase`` of one state (floats), the same rules."""
+        p = self.params
+        new = phase
+        if phase <= 1:  # FREE, TRANSITION
+            new = 1 if gamma <= p.rho else 0
+            if self._detect_position and xn <= p.contact_tolerance:
+                new = 2
+            if self._detect_force:
+                fm = float(self._measured(f_measured, "contact_detection", p.contact_detection))
+                if fm >= p.contact_detection_force:
+                    new = 2
+        if new == 2:  # CONTACT
+            if self._latch:
+                lead = p.departure_lead
+                ahead = [a + lead * da for a, da in zip(x, xdot, strict=True)] if lead else x
+                along = sum(map(mul, map(sub, ahead, self._xc), self._line))
+                if along / self._line2 >= 1.0:
+                    return 3  # DEPARTED
+            if self._xs is not None:
+                r = list(map(sub, x, self._xs))
+                near = math.sqrt(sum(map(mul, r, r)))
+                speed = math.sqrt(sum(map(mul, xdot, xdot)))
+                if near <= p.stop_tolerance and speed <= p.stop_speed:
+                    return 4  # STOPPED
+        return new
+
+    # -- the law ---------------------------------------------------------------------------------
+
+    def _normal_row(self, xn, vn, phases, f_measured) -> np.ndarray:
+        """The normal gain h of N states: the approach (with approach_depth), the contact's
+        position law (with contact_depth) or, with contact_force > 0, its force row."""
+        p = self.params
+        in_contact = (phases == Phase.CONTACT) | (phases == Phase.STOPPED)
+        h = normal_gain(xn + np.where(in_contact, p.contact_depth, p.approach_depth), vn, p)
+        if p.contact_force > 0.0 and np.any(in_contact):
+            fm = self._measured(f_measured, "contact_force", p.contact_force)
+            fm = np.broadcast_to(np.asarray(fm, dtype=float), np.shape(xn))
+            h = np.where(in_contact, normal_gain_force(vn, fm, p), h)
+        return h
+
+    def _normal_row_one(self, xn: float, vn: float, phase: int, f_measured) -> float:
+        """``_normal_row`` of one state (floats)."""
+        p = self.params
+        if phase == 2 or phase == 4:  # CONTACT, STOPPED
+            if p.contact_force > 0.0:
+                fm = float(self._measured(f_measured, "contact_force", p.contact_force))
+                return normal_gain_force(vn, fm, p)
+            return normal_gain_one(xn + p.contact_depth, vn, p)
+        return normal_gain_one(xn + p.approach_depth, vn, p)
+
+    def _measured(self, f_measured, option: str, value):
+        if f_measured is None:
+            why = "tracks it in contact" if option == "contact_force" else "latches contact on it"
+            _v.fail(
+                "f_measured",
+                None,
+                f"a measured normal force (N): modulation.{option} = {value!r} {why}",
+            )
+        fm = np.asarray(f_measured, dtype=float)
+        if not np.all(np.isfinite(fm)):
+            _v.fail("f_measured", f_measured, "finite forces (N)")
+        return fm
+
+    def evaluate(self, x, xdot, f, phase=Phase.FREE, *, f_measured=None) -> LawEvaluation:
+        """``M`` and ``M f`` at one state or N states, for the given phase(s).
+
+        Args:
+            x: tool position(s) in the surface's frame of reference, (d,) or (N, d), m.
+            xdot: tool velocity(ies), same shape, m/s.
+            f: nominal DS acceleration(s) f(x, xdot), same shape, m/s^2.
+            phase: a ``Phase`` (or N of them); it selects x* and DEPARTED switches the law off.
+            f_measured: the measured normal contact force (N, positive pushing the tool out), a
+                scalar or (N,); required in CONTACT and STOPPED when ``contact_force > 0``.
+        """
+        single = np.ndim(x) == 1
+        X, V, F = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (x, xdot, f))
+        d = self.dim
+        if X.shape[1] != d or V.shape != X.shape or F.shape != X.shape:
+            _v.fail("x/xdot/f shapes", [X.shape, V.shape, F.shape], f"equal shapes (N, {d})")
+        phases = np.broadcast_to(np.asarray(phase, dtype=np.int64), X.shape[:1])
+        p = self.params
+        # The surface's local frame at every state: Q[n] = [q1 ... qd] with q1 the normal there
+        # (constant for a plane, rebuilt per state for a curved surface).
+        xn, Q = self.surface.local_frame(X)
+        q1 = Q[:, :, 0]
+        vn = np.einsum("ni,ni->n", V, q1)
+        gamma = self.gamma(X)
+        x_star = self._x_star[phases]
+        # On a curved surface the normal turns under a moving tool: d vn/dt = q1^T xddot + rate.
+        # Commanding q1^T xddot = h - rate makes the distance itself obey Eqs 17 / 22-24.
+        h = self._normal_row(xn, vn, phases, f_measured) - self.surface.normal_rate(X, V)
+        s = fade_factor(gamma, p)
+        s = np.where(phases == Phase.DEPARTED, 0.0, s)
+        if p.tangential == "attractor":
+            W = -2.0 * p.omega * V - p.omega**2 * (X - x_star)  # Eq 6: g_i = q_i^T W
+        else:
+            W = F  # Eq 7: the nominal DS's own tangential components
+        Wn = np.einsum("ni,ni->n", W, q1)
+        a = F + s[:, None] * (h[:, None] * q1 + W - Wn[:, None] * q1 - F)
+
+        # M = Q Lambda Q^T, with f_j = f^T q_j / f^T f (Eq 4) and f_j = 0 where f vanishes.
+        c = np.einsum("ni,nij->nj", F, Q)
+        ff = np.einsum("ni,ni->n", F, F)
+        f_zero = ff < F_ZERO * F_ZERO
+        fj = c / np.where(f_zero, 1.0, ff)[:, None]
+        fj[f_zero] = 0.0
+        Lam = np.zeros((X.shape[0], d, d))
+        Lam[:, 0, :] = h[:, None] * fj
+        if p.tangential == "attractor":
+            g = np.einsum("ni,nij->nj", W, Q[:, :, 1:])
+            Lam[:, 1:, :] = g[:, :, None] * fj[:, None, :]
+        else:
+            Lam[:, 1:, 1:] = np.eye(d - 1)
+        eye = np.eye(d)
+        Lam = eye + s[:, None, None] * (Lam - eye)
+        M = Q @ Lam @ np.swapaxes(Q, 1, 2)
+
+        out = LawEvaluation(a, M, Lam, gamma, xn, vn, s, x_star)
+        if single:
+            out = LawEvaluation(*(np.asarray(getattr(out, k))[0] for k in out.__dataclass_fields__))
+        return out
+
+    def step(self, phase, x, xdot, f, *, f_measured=None) -> tuple[np.ndarray, LawEvaluation]:
+        """One controller tick: update the phase from the state, then evaluate the law in it."""
+        new = self.next_phase(phase, x, xdot, f_measured)
+        return new, self.evaluate(x, xdot, f, new, f_measured=f_measured)
+
+    def tick(self, phase, x, xdot, f, f_measured=None, R=None, t=None) -> Tick:
+        """``step`` for one state, fast (plain floats): the new phase, then the law in it.
+
+        ``x, xdot, f`` (d,) as in ``evaluate``. For a surface moved rigidly by ``x -> R x + t``
+        since the law was built (as ``moved(R, t)``), pass ``R`` (d, d) and ``t`` (d,): the
+        state is taken into the law's frame, and the acceleration back, which gives ``moved(R,
+        t).step(...)`` without building a new law (the law is equivariant under rigid motions).
+        """
+        d = self.dim
+        x = _floats("x", x, d)
+        xdot = _floats("xdot", xdot, d)
+        f = _floats("f", f, d)
+        rotated = False
+        if R is not None:
+            R = np.asarray(R, dtype=float)
+            if R.shape != (d, d):
+                _v.fail("R", R, f"a {d}x{d} rotation matrix")
+            x = list(map(sub, x, _floats("t", t, d)))
+            rotated = R.tolist() != self._eye
+            if rotated:
+                # x_law = R^T (x - t), and R^T of the velocity and of f (row vectors times R).
+                x, xdot, f = np.array([x, xdot, f]).dot(R).tolist()  # .dot: less overhead than @
+        xn, q, vn, rate = self.surface.frame_one(x, xdot)
+        gamma = self._gamma_one(x, xn)
+        new = self._next_phase_one(int(phase), x, xdot, xn, gamma, f_measured)
+        if new == 3:  # DEPARTED: Lambda = I
+            a, s = f, 0.0
+        else:
+            p = self.params
+            s = math.exp(min(0.0, (p.rho - gamma) / p.sigma))
+            h = self._normal_row_one(xn, vn, new, f_measured) - rate
+            if p.tangential == "attractor":
+                w2, ww = 2.0 * p.omega, p.omega * p.omega
+                xs = self._x_star_floats[new]
+                w = [-w2 * vi - ww * (xi - si) for vi, xi, si in zip(xdot, x, xs, strict=True)]
+            else:
+                w = f
+            wn = sum(map(mul, w, q))
+            a = [fi + s * ((h - wn) * qi + wi - fi) for fi, qi, wi in zip(f, q, w, strict=True)]
+        acc = np.array(a)
+        return Tick(new, R.dot(acc) if rotated else acc, gamma, s, xn, vn)
