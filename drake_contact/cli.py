@@ -14,26 +14,33 @@ class CliError(Exception):
 
 
 def _bench(args) -> int:
-    from drake_contact import benchmarks
-
     out = Path(args.output_dir) if args.output_dir else None
     if args.what == "law":
-        benchmarks.print_law(benchmarks.bench_law(dim=args.dim, output_dir=out))
-    elif args.what == "campaign" and args.speedup:
-        trials = 8 if args.trials is None else args.trials
-        result = benchmarks.bench_campaign(args.scenario or "leave", trials, output_dir=out)
-        benchmarks.print_campaign(result)
+        from drake_contact.bench.law import bench_law, print_law
+
+        print_law(bench_law(dim=args.dim, output_dir=out))
     elif args.what == "campaign":
-        trials = 30 if args.trials is None else args.trials
-        result = benchmarks.bench_assess(
-            args.scenario or "leave", trials, args.workers, output_dir=out
+        from drake_contact.bench.campaign import (
+            bench_assess,
+            bench_campaign,
+            print_assess,
+            print_campaign,
         )
-        benchmarks.print_assess(result)
+
+        if args.speedup:
+            trials = 8 if args.trials is None else args.trials
+            print_campaign(bench_campaign(args.scenario or "leave", trials, output_dir=out))
+        else:
+            trials = 30 if args.trials is None else args.trials
+            result = bench_assess(args.scenario or "leave", trials, args.workers, output_dir=out)
+            print_assess(result)
     elif args.what == "station":
-        result = benchmarks.bench_station(
+        from drake_contact.bench.station import bench_station, print_station
+
+        result = bench_station(
             args.scenario or "leave", args.set or [], repeats=args.repeats, output_dir=out
         )
-        benchmarks.print_station(result)
+        print_station(result)
     return 0
 
 
@@ -66,7 +73,7 @@ def _summary_line(metrics: dict) -> str:
 def _run(args) -> int:
     import json
 
-    from drake_contact.plotting import save_comparison_plots, save_run_plots
+    from drake_contact.outputs.run_plots import save_comparison_plots, save_run_plots
     from drake_contact.run import RunScenario, without_modulation, write_result
     from drake_contact.scenario import law_name, load_setup
 
@@ -76,7 +83,7 @@ def _run(args) -> int:
     if args.no_modulation and args.compare:
         raise CliError("--no-modulation and --compare exclude each other: --compare runs both")
     out = Path(args.output_dir or Path("out") / scenario.name)
-    baseline = without_modulation(scenario, args.baseline)
+    baseline = without_modulation(setup, args.baseline)
     cases = [setup, baseline] if args.compare else [baseline if args.no_modulation else setup]
     meshcat = _meshcat() if args.html else None
     results = []
@@ -86,18 +93,17 @@ def _run(args) -> int:
         write_result(result, where)
         save_run_plots(result, where)
         if meshcat is not None:
-            from drake_contact.replay import WriteReplay
+            from drake_contact.outputs.replay import WriteReplay
 
             WriteReplay(meshcat, result, where / "replay.html")
         results.append(result)
         print(_summary_line(result.metrics))
     if args.check_convergence:
-        from drake_contact.run import RunScenario as _Run
         from drake_contact.run import convergence_report, refined
 
         for result in results:
             where = out / law_name(result.scenario) if args.compare else out
-            fine = _Run(refined(result.scenario))
+            fine = RunScenario(refined(result.setup))
             report = convergence_report(result.metrics, fine.metrics)
             (where / "convergence.json").write_text(json.dumps(report, indent=2) + "\n")
             print(f"convergence ({law_name(result.scenario)}): time step / 2, resolution / 2")
@@ -114,16 +120,17 @@ def _run(args) -> int:
 
 
 def _assess(args) -> int:
-    from drake_contact.assessment import write_assessment
-    from drake_contact.campaign import RunCampaign
-    from drake_contact.plotting import save_campaign_plots
-    from drake_contact.scenario import load_scenario
+    from drake_contact.outputs.campaign_plots import save_campaign_plots
+    from drake_contact.outputs.tables import write_assessment
+    from drake_contact.scenario import load_setup
+    from drake_contact.studies.campaign import RunCampaign
 
-    scenario = load_scenario(args.scenario, args.scenario_file, args.set or [])
+    setup = load_setup(args.scenario, args.scenario_file, args.set or [])
+    scenario = setup.scenario
     _check_replays(args.replays)
     out = Path(args.output_dir or Path("out") / f"assess_{scenario.name}")
     records = RunCampaign(
-        scenario,
+        setup,
         trials=args.trials,
         output_dir=out,
         seed=args.seed,
@@ -153,7 +160,7 @@ def _write_report(args, out: Path, records: list[dict]) -> None:
     """``command.txt``, the replays of the ``--replays`` worst trials and ``report.html``."""
     import shlex
 
-    from drake_contact.report import WriteTrialReplays, write_report
+    from drake_contact.outputs.report import WriteTrialReplays, write_report
 
     argv = getattr(args, "argv", None)
     if argv is not None:
@@ -170,11 +177,12 @@ def _floats(name, text):
 
 
 def _map(args) -> int:
-    from drake_contact.plotting import save_map_plots
-    from drake_contact.scenario import load_scenario
-    from drake_contact.stability_map import MapGrid, RunStabilityMap
+    from drake_contact.outputs.campaign_plots import save_map_plots
+    from drake_contact.scenario import load_setup
+    from drake_contact.studies.maps import MapGrid, RunStabilityMap
 
-    scenario = load_scenario(args.scenario, args.scenario_file, args.set or [])
+    setup = load_setup(args.scenario, args.scenario_file, args.set or [])
+    scenario = setup.scenario
     grid = MapGrid(
         dissipation=_floats("dissipation", args.dissipation),
         delta=_floats("delta", args.delta),
@@ -183,7 +191,7 @@ def _map(args) -> int:
     _check_replays(args.replays)
     out = Path(args.output_dir or Path("out") / f"map_{scenario.name}")
     result = RunStabilityMap(
-        scenario, grid, out, baseline=args.baseline, trials_per_cell=args.trials_per_cell,
+        setup, grid, out, baseline=args.baseline, trials_per_cell=args.trials_per_cell,
         seed=args.seed, workers=args.workers, resume=args.resume, dask_address=args.dask,
     )  # fmt: skip
     save_map_plots(result, out)
@@ -196,7 +204,7 @@ def _map(args) -> int:
             f"stable: law {m['stable_fraction']} (touched {m['touched_fraction']}) / "
             f"{result['baseline']} {b['stable_fraction']}"
         )
-    from drake_contact.campaign import read_records
+    from drake_contact.studies.campaign import read_records
 
     _write_report(args, out, read_records(out / "trials.jsonl"))
     print(f"wrote {out}/")
@@ -206,18 +214,15 @@ def _map(args) -> int:
 def _reach(args) -> int:
     import json
 
-    from drake_contact.reachability import (
-        DeriveLimits,
-        ReachabilityMap,
-        TaskChecker,
-        save_reach_plot,
-    )
-    from drake_contact.scenario import load_scenario
+    from drake_contact.outputs.reach_plot import save_reach_plot
+    from drake_contact.scenario import load_setup
+    from drake_contact.studies.reach import DeriveLimits, ReachabilityMap, TaskChecker
 
-    scenario = load_scenario(args.scenario, args.scenario_file, args.set or [])
+    setup = load_setup(args.scenario, args.scenario_file, args.set or [])
+    scenario = setup.scenario
     grid = [int(g) for g in _floats("grid", args.grid)]
-    checker = TaskChecker(scenario, joint_margin=args.joint_margin)
-    result = ReachabilityMap(scenario, grid, checker=checker, keep_postures=True)
+    checker = TaskChecker(setup, joint_margin=args.joint_margin)
+    result = ReachabilityMap(setup, grid, checker=checker, keep_postures=True)
     postures = result.pop("postures")
     if postures:
         result["limits"] = DeriveLimits(checker, postures)
@@ -240,20 +245,21 @@ def _reach(args) -> int:
 
 
 def _restitution(args) -> int:
-    from drake_contact.restitution import MeasureRestitution
     from drake_contact.scenario import (
         CONTACT_PRESETS,
         ContactConfig,
         default_plant_config,
+        resolve_contact,
         validate_plant,
     )
+    from drake_contact.studies.restitution import MeasureRestitution
 
     presets = [args.preset] if args.preset else list(CONTACT_PRESETS)
     plant = default_plant_config()
     plant.time_step = args.time_step
     plant.discrete_contact_approximation = args.approximation
     for preset in presets:
-        validate_plant(plant, contact=ContactConfig(preset=preset))
+        validate_plant(plant, contact=resolve_contact(ContactConfig(preset=preset)))
     print(
         f"free drop of contact_tool at {args.speed} m/s, time step {args.time_step} s, "
         f"{args.approximation}"

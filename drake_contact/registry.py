@@ -24,7 +24,7 @@ LAW_COLOR = "tab:blue"
 #: (baselines and surface shapes need numpy only; stations import Drake).
 BUILTIN_MODULES = {
     "baseline": ("drake_contact.law.baselines",),
-    "surface shape": ("drake_contact.surfaces",),
+    "surface shape": ("drake_contact.scenario.shapes",),
     "station": (
         "drake_contact.stations.planar",
         "drake_contact.stations.iiwa",
@@ -50,17 +50,26 @@ class BaselineEntry:
 
 @dataclass(frozen=True)
 class StationEntry:
-    """A station: ``make_station(setup, meshcat=None) -> Diagram`` and
-    ``set_initial_state(diagram, context, setup)`` of a resolved ``scenario.Setup`` (each also
-    takes a Scenario, which it resolves first), the dimension ``dim`` of its task space (2 or 3),
-    the name of its tool body, and whether it can hold the fender of set-up 2."""
+    """A station and what it can do, read by the scenario's validation, the run and the studies.
+
+    ``make_station(setup, meshcat=None) -> stations.Station`` builds it from a ``scenario.Setup``
+    and ``set_initial_state(station, context, setup)`` starts it; ``dim`` is the dimension of its
+    task space (2 or 3), ``tool_body`` the model instance of its tool, and
+    ``make_control_plant(gravity=...)`` its robot alone (an arm and its tool, or the planar tool:
+    what its controller's DiffIK and feed-forward see). ``arm`` is the ``stations.arm.ArmModel``
+    of an arm station (None for the planar tool): its IK and joints, for ``bench station``.
+    ``supports_fender``: it can hold the fender of set-up 2; ``supports_reach``: ``drake-contact
+    reach`` and feasible start draws can check its tasks."""
 
     name: str
     dim: int
     make_station: Callable[..., Any]
     set_initial_state: Callable[..., None]
     tool_body: str
+    make_control_plant: Callable[..., Any]
+    arm: Any = None
     supports_fender: bool = False
+    supports_reach: bool = False
     description: str = ""
 
 

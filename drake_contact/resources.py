@@ -5,6 +5,7 @@ Every model drake_contact loads ships in its ``models/`` folder (a ROS-style pac
 """
 
 import contextlib
+import functools
 import os
 from pathlib import Path
 
@@ -70,3 +71,16 @@ def MakeParser(plant, scene_graph=None):
         parser.package_map().Remove("drake_models")
     AddDrakeContactPackage(parser)
     return parser
+
+
+def AddPackageModel(parser, filename: str):
+    """``parser.AddModels(url=model_url(filename))`` for a model of ``drake_contact``'s package
+    that refers to no other file (no mesh): parsed from its text, which SDFormat does in ~0.3 ms
+    where the file costs ~40 ms (a campaign worker builds two plants a run). Returns the model
+    instances."""
+    return parser.AddModelsFromString(_model_text(filename), Path(filename).suffix[1:])
+
+
+@functools.cache
+def _model_text(filename: str) -> str:
+    return (models_dir() / filename).read_text()

@@ -6,7 +6,7 @@ import math
 import numpy as np
 import pytest
 
-from drake_contact.fender import (
+from drake_contact.scenario.fender import (
     FENDER,
     FENDER_MESH,
     FenderSurface,
@@ -43,7 +43,7 @@ def mesh():
 
 
 def test_committed_mesh_is_the_generators_output():
-    # Regenerating gives the committed file byte for byte (python -m drake_contact.fender).
+    # Regenerating gives the committed file byte for byte (python -m drake_contact.scenario.fender).
     assert (models_dir() / FENDER_MESH).read_text() == fender_obj_text()
 
 

@@ -26,6 +26,9 @@ class LinearSecondOrderDS:
         self.K = c * c * _matrix("nominal.K", K, d)
 
     def __call__(self, x, xdot):
+        """``f`` at one state ``(d,)``, or at N states ``(N, d)`` at once."""
+        if np.ndim(xdot) == 2:
+            return -xdot @ self.D.T - (x - self.target) @ self.K.T
         return -self.D @ xdot - self.K @ (np.asarray(x) - self.target)
 
 

@@ -3,7 +3,7 @@
 # paper names first for its errors (contact error 0.0 +- 0.02 m, leaving error 0.0 +- 6e-3 m,
 # pre-contact 0.006 m/s, pre-transition 0.29 +- 0.02 m/s).
 #
-# The true surface (drake_contact.fender.FENDER, models/fender.obj, rigid hydroelastic): a panel of
+# The true surface (drake_contact.scenario.fender.FENDER, models/fender.obj, rigid hydroelastic): a panel of
 # a cylinder of radius 2.5 m (a fender's crown, its axis along x: the crown line at
 # y = 0.125 m, midway between x^c and x^l, z = 0.3 m where leave's table top is) with smooth bumps of
 # 3 mm (wavelengths 0.2 m along x, 0.16 m along y; slopes up to 5.4 deg), 0.3 x 1.0 m. Over the
@@ -28,7 +28,7 @@ description: >-
   measures the touch, the slide and the lift-off against the real panel.
 fender:
   point: [0.45, 0.125, 0.3]   # m: the panel's frame (its crown line's middle) in the world
-  markers:                     # m, on the panel: (x, y, drake_contact.fender height there)
+  markers:                     # m, on the panel: (x, y, drake_contact.scenario.fender height there)
     - [0.35, -0.05, 0.2934339437895155]
     - [0.55, -0.05, 0.2934339437895155]
     - [0.45, 0.30, 0.2947478476188096]

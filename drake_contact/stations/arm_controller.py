@@ -41,8 +41,7 @@ IK_ANGLE_TOLERANCE = 1e-3
 def AddArmAndTool(plant, *, arm_model: str, base_frame: str, flange_frame: str):
     """Adds the arm model ``arm_model`` (a file of ``models/``) with its base frame welded to the world
     and drake_contact's contact tool welded to its flange. Returns ``(parser, arm, tool)``."""
-    from drake_contact.resources import MakeParser
-    from drake_contact.stations.common import AddPackageModel
+    from drake_contact.resources import AddPackageModel, MakeParser
 
     parser = MakeParser(plant)
     (arm,) = AddPackageModel(parser, arm_model)

@@ -3,23 +3,22 @@
 from __future__ import annotations
 
 import numpy as np
-from pydrake.geometry import Cylinder, ProximityProperties
 from pydrake.math import RigidTransform, RotationMatrix
-from pydrake.multibody.tree import PdControllerGains, SpatialInertia
+from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import ZeroOrderHold
 
 from drake_contact.registry import StationEntry, register_station
-from drake_contact.resources import MakeParser
-from drake_contact.scenario import Scenario, Setup, SurfaceConfig, resolve, surface_is_flat
-from drake_contact.stations.common import AddModulatedDS, AddPackageModel, DsBlocks, FinishStation
-from drake_contact.stations.contact import AddStationPlant, ApplyContactProperties
+from drake_contact.resources import AddPackageModel, MakeParser
+from drake_contact.scenario import surface_is_flat
 from drake_contact.stations.moving_surface import AddDrivenSurface
-from drake_contact.systems import (
-    FrameState,
-    VelocityServoCommand,
-)
+from drake_contact.stations.plant import AddStationPlant, ApplyContactProperties
+from drake_contact.stations.station import FinishStation, Station
+from drake_contact.stations.surfaces import SURFACE, AddCurvedSurfaceBody
+from drake_contact.stations.wiring import AddModulatedDS, DsBlocks
+from drake_contact.systems import VelocityServoCommand
+from drake_contact.systems.frame_state import FrameKinematics, FrameStateOf
 
 
 def X_WSurface_planar(normal, point) -> RigidTransform:
@@ -29,16 +28,16 @@ def X_WSurface_planar(normal, point) -> RigidTransform:
     return RigidTransform(RotationMatrix.MakeZRotation(angle), [point[0], point[1], 0.0])
 
 
-def MakePlanarStation(setup: Setup | Scenario, meshcat=None):
-    """Builds the planar closed loop of ``setup`` (a Scenario is resolved first); returns the
-    Diagram. The one place that hands the scenario's blocks to the builders.
+def MakePlanarStation(setup, meshcat=None) -> Station:
+    """Builds the planar closed loop of ``setup``; returns the ``Station``. The one place that
+    hands the scenario's blocks to the builders.
 
     Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
     point, x-y), ``tool.F_T_W`` (net contact force on the tool, N, 3-D), ``ds.a_cmd``, ``ds.x_cmd``,
     ``ds.phase``, ``ds.gamma`` (the command in force: the DS's state latched at the last tick),
     ``plant.state``, ``plant.contact_results``. Each logged signal also has a VectorLogSink named
-    ``"logger.<name>"`` (see ``common.LOGGED``), sampled every controller period; ``p_WT`` and ``v_WT``
-    are derived after the run from the logged state (``common.DERIVED``).
+    ``"logger.<name>"`` (``metrics.signals.logged``), sampled every controller period; ``p_WT`` and
+    ``v_WT`` are derived after the run from the logged state.
 
     The servo is velocity-resolved: the plant's joint PD with ``Kp = 0`` and
     ``Kd = 2 m omega_s`` (m the moved mass, ``omega_s = controller.servo_bandwidth``) drives the joints
@@ -46,10 +45,7 @@ def MakePlanarStation(setup: Setup | Scenario, meshcat=None):
     held for the period, plus inverse-dynamics feed-forward of the commanded acceleration (gravity
     included): a stand-in for a dynamics-compensated position-controlled robot.
     """
-    setup = resolve(setup)
     scenario = setup.scenario
-    if scenario.station != STATION.name:
-        raise ValueError(f"station = {scenario.station!r} is invalid: allowed 'planar' here")
     h = scenario.controller.period
     builder = DiagramBuilder()
     plant, scene_graph = AddStationPlant(
@@ -61,7 +57,7 @@ def MakePlanarStation(setup: Setup | Scenario, meshcat=None):
     flat = surface_is_flat(scenario.surface)
     if flat:
         (surface_instance,) = AddPackageModel(parser, "planar_surface.sdf")
-        surface_body = plant.GetBodyByName("surface", surface_instance)
+        surface_body = plant.GetBodyByName(SURFACE, surface_instance)
         X_WS0 = X_WSurface_planar(scenario.surface.normal, setup.true_surface.point)
         if motion is None:
             plant.WeldFrames(plant.world_frame(), surface_body.body_frame(), X_WS0)
@@ -69,8 +65,9 @@ def MakePlanarStation(setup: Setup | Scenario, meshcat=None):
             AddDrivenSurface(plant, surface_body, X_WS0, motion, dim=2)
     else:
         surface_body = AddCurvedSurfaceBody(
-            plant, surface=scenario.surface, radius=setup.true_surface.radius
-        )
+            plant, surface=scenario.surface, radius=setup.true_surface.radius,
+            instance_name="planar_curved_surface", color=(0.6, 0.6, 0.6, 1.0),
+        )  # fmt: skip
     tool_body = plant.GetBodyByName("tool", tool_instance)
     ApplyContactProperties(
         plant, scene_graph, tool_body, surface_body, contact=scenario.contact,
@@ -93,12 +90,11 @@ def MakePlanarStation(setup: Setup | Scenario, meshcat=None):
     # surface that is not the model's tool_tip (its lowest point along -y).
     center = tool_body.body_frame()
     offset_W = _tip_offset(plant, tool_instance, setup.surface, flat=flat)
-    tool_state = builder.AddNamedSystem(
-        "tool_state", FrameState(plant, center, components=(0, 1), offset_W=offset_W)
-    )
+    kinematics = FrameKinematics(plant, center, components=(0, 1), offset_W=offset_W)
+    tool_state = builder.AddNamedSystem("tool_state", FrameStateOf(kinematics))
     builder.Connect(plant.get_state_output_port(), tool_state.get_input_port())
 
-    ds, ports = AddModulatedDS(
+    ds, wiring = AddModulatedDS(
         builder, plant=plant, law=setup.law, nominal=setup.nominal,
         modulation=scenario.modulation, tool_state=tool_state, tool_body=tool_body,
         surface_body=surface_body, dim=2, **DsBlocks(setup),
@@ -118,7 +114,7 @@ def MakePlanarStation(setup: Setup | Scenario, meshcat=None):
     # The feed-forward sees the tool alone (a control plant), as the iiwa's does: a driven
     # surface's joints are not the tool's.
     hold_accel = builder.AddNamedSystem("feedforward_hold", ZeroOrderHold(h, 2))
-    tool_plant = MakeToolPlant(gravity=scenario.gravity)
+    tool_plant = setup.station.make_control_plant(gravity=scenario.gravity)
     feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(tool_plant))
     feedforward.control_plant = tool_plant  # the binding keeps no reference to its plant
     builder.Connect(ds.GetOutputPort("a_cmd"), hold_accel.get_input_port())
@@ -129,8 +125,8 @@ def MakePlanarStation(setup: Setup | Scenario, meshcat=None):
     builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(tool_instance))
 
     return FinishStation(
-        builder, plant=plant, scene_graph=scene_graph, ports=ports, period=h,
-        name=scenario.name, meshcat=meshcat, kind="planar",
+        builder, plant=plant, scene_graph=scene_graph, wiring=wiring, tool_body=tool_body,
+        tool_kinematics=kinematics, period=h, setup=setup, meshcat=meshcat,
     )  # fmt: skip
 
 
@@ -160,35 +156,12 @@ def _tip_offset(plant, tool_instance, surface, *, flat: bool):
     return offset if not flat else offset(np.zeros(3))
 
 
-def AddCurvedSurfaceBody(plant, *, surface: SurfaceConfig, radius: float):
-    """A welded rigid cylinder along z (a circle in the x-y plane) about ``surface.point`` of
-    ``radius`` (the physical one: ``surface.radius + surface_offset``).
-
-    Its proximity properties are set by ``ApplyContactProperties`` like the plane's.
-    """
-    c = surface
-    body = plant.AddRigidBody(
-        "surface", plant.AddModelInstance("planar_curved_surface"),
-        SpatialInertia.SolidCylinderWithMass(10.0, radius, 0.2, [0.0, 0.0, 1.0]),
-    )  # fmt: skip
-    plant.WeldFrames(plant.world_frame(), body.body_frame(), RigidTransform([*c.point, 0.0]))
-    shape = Cylinder(radius, 0.2)
-    plant.RegisterCollisionGeometry(
-        body, RigidTransform(), shape, "surface_collision", ProximityProperties()
-    )
-    plant.RegisterVisualGeometry(
-        body, RigidTransform(), shape, "surface_visual", [0.6, 0.6, 0.6, 1.0]
-    )
-    return body
-
-
-def SetPlanarInitialState(diagram, context, setup: Setup | Scenario) -> None:
+def SetPlanarInitialState(station: Station, context, setup) -> None:
     """Puts the tool tip at ``initial_position`` (x-y) with ``initial_velocity`` (default rest)."""
-    setup = resolve(setup)
     scenario = setup.scenario
-    plant = diagram.GetSubsystemByName("plant")
+    plant = station.plant
     plant_context = plant.GetMyMutableContextFromRoot(context)
-    tool = plant.GetModelInstanceByName("planar_tool")
+    tool = station.tool_body.model_instance()
     center = plant.GetBodyByName("tool", tool).body_frame()
     p_center0 = center.CalcPoseInWorld(plant.CreateDefaultContext()).translation()[:2]
     # Solve p_WT = centre - r n(centre) for the centre: the nearest point's normal is the centre's.
@@ -210,6 +183,7 @@ STATION = register_station(
         make_station=MakePlanarStation,
         set_initial_state=SetPlanarInitialState,
         tool_body="planar_tool",
+        make_control_plant=MakeToolPlant,
         description="a spherical tool on two prismatic joints above a plane (Fig. 2)",
     )
 )

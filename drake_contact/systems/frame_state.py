@@ -26,6 +26,7 @@ class FrameKinematics(LeafSystem):
         self._plant = plant
         self._frame = frame
         self._rows = np.asarray(components, dtype=int)
+        self.components = tuple(components)
         # The frame's own point, all three axes: no offset nor selection to apply (each numpy
         # operation costs a few us in the loop, where the plant's work keeps the caches cold).
         self._whole = offset_W is None and tuple(components) == (0, 1, 2)
@@ -81,13 +82,17 @@ def FrameState(plant, frame, components=(0, 1, 2), offset_W=None, state_context=
     when given, is the plant context the kinematics are computed in, shared with other systems.
 
     A Diagram: ``FrameKinematics`` computes both in one Python call per state (its output is
-    cached), a ``SplitFrameState`` splits them without one.
+    cached), a ``SplitFrameState`` splits them without one (``FrameStateOf``).
     """
+    return FrameStateOf(FrameKinematics(plant, frame, components, offset_W, state_context))
+
+
+def FrameStateOf(kinematics: FrameKinematics) -> Diagram:
+    """``FrameState``'s Diagram around a ``FrameKinematics`` made by the caller, who keeps it (a
+    station's handle on what measures its tool)."""
     builder = DiagramBuilder()
-    kinematics = builder.AddNamedSystem(
-        "kinematics", FrameKinematics(plant, frame, components, offset_W, state_context)
-    )
-    split = builder.AddNamedSystem("split", SplitFrameState(len(components)))
+    builder.AddNamedSystem("kinematics", kinematics)
+    split = builder.AddNamedSystem("split", SplitFrameState(len(kinematics.components)))
     builder.Connect(kinematics.get_output_port(), split.get_input_port())
     builder.ExportInput(kinematics.get_input_port(), "state")
     builder.ExportOutput(split.GetOutputPort("p_WF"), "p_WF")

@@ -18,7 +18,7 @@ from pydrake.geometry import (
 from pydrake.multibody.plant import AddMultibodyPlant, CoulombFriction, MultibodyPlantConfig
 from pydrake.multibody.tree import BodyIndex
 
-from drake_contact.scenario import ContactConfig, resolve_contact
+from drake_contact.scenario import ContactConfig
 
 #: What Drake 1.51 logs (once a process) when a context is made for a SceneGraph holding any
 #: proximity HalfSpace, whatever its properties: every proximity geometry is offered to deformable
@@ -35,12 +35,6 @@ class _DropHalfSpaceDeformableWarning(logging.Filter):
 
 
 logging.getLogger("drake").addFilter(_DropHalfSpaceDeformableWarning())
-
-
-def contact_properties(contact: ContactConfig) -> ContactConfig:
-    """The contact block with its preset's values in the fields it leaves ``None``; a field that
-    contradicts its preset raises (``scenario.resolve_contact``), it is never replaced silently."""
-    return resolve_contact(contact)
 
 
 def AddStationPlant(builder, *, plant_config: MultibodyPlantConfig, gravity):
@@ -69,6 +63,8 @@ def ApplyContactProperties(
 ):
     """Replaces the model files' proximity properties with the scenario's, on both bodies.
 
+    ``contact`` has its preset applied (``scenario.resolve_contact``: a ``Setup``'s has).
+
     The tool tip is compliant (modulus E, resolution hint), the surface rigid. Dissipation and
     friction are set on both, so the combined values are the scenario's: for a compliant-rigid
     hydroelastic pair Drake takes the compliant body's Hunt-Crossley d, sums the relaxation times
@@ -79,7 +75,9 @@ def ApplyContactProperties(
     properties takes its place, bounded by the plane through the body origin normal to
     ``surface_normal_B`` (the body frame's outward normal of the top face).
     """
-    c = contact_properties(contact)
+    c = contact
+    if c.hunt_crossley_dissipation is None or c.relaxation_time is None:
+        raise ValueError(f"contact = {c!r} is invalid: allowed a block with its preset applied")
     friction = CoulombFriction(c.friction, c.friction)
 
     tip = ProximityProperties()

@@ -17,8 +17,6 @@ import numpy as np
 from pydrake.geometry import Box, Cylinder, MeshcatCone, Rgba, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 
-from drake_contact.scenario import resolve
-
 #: Meshcat path of everything added here (under /drake, so ``Meshcat.Delete()`` clears it).
 PREFIX = "/drake/replay"
 #: N: below this the arrow is hidden (the analysis's contact threshold).
@@ -78,9 +76,8 @@ def camera_pose(setup) -> tuple[np.ndarray, np.ndarray]:
     """``(p_WCamera, p_WTarget)``: a side view of the start, the foot of the normal through it on
     the law's surface and the task points, across the task's path from the side away from the
     world origin (the arm's base), 30 deg above the surface, close enough that the tool is more
-    than a dot and far enough for Meshcat's 75 deg field of view to hold them all. ``setup``: a
-    ``Setup`` (or a Scenario, resolved)."""
-    setup = resolve(setup)
+    than a dot and far enough for Meshcat's 75 deg field of view to hold them all (``setup``: a
+    ``Setup``)."""
     scenario, surface = setup.scenario, setup.surface
     start = np.asarray(scenario.initial_position, float)
     foot = surface.project(start)
@@ -115,9 +112,8 @@ def camera_pose(setup) -> tuple[np.ndarray, np.ndarray]:
 def AddTaskMarkers(meshcat, setup) -> list[str]:
     """x^c, x^l / x^s as spheres, and the transition region's boundary (the law's surface moved
     out by rho) as a translucent sheet. Returns the paths it set. They are fixed in the world: on
-    a moving surface they mark where the task starts, not where it is later. ``setup``: a
-    ``Setup`` (or a Scenario, resolved)."""
-    setup = resolve(setup)
+    a moving surface they mark where the task starts, not where it is later (``setup``: a
+    ``Setup``)."""
     scenario = setup.scenario
     paths = []
     for name, p in task_points(scenario).items():
@@ -200,7 +196,7 @@ def WriteReplay(meshcat, result, path: Path) -> Path:
     """Finishes the recording of ``result`` (run with ``recording=True`` on ``meshcat``): markers,
     force arrow, camera; publishes it and writes Meshcat's standalone page to ``path``. Clears
     ``meshcat`` (scene and recording) for the next run."""
-    setup = result.setup or resolve(result.scenario)
+    setup = result.setup
     AddTaskMarkers(meshcat, setup)
     AddForceArrow(meshcat, result.logs)
     meshcat.PublishRecording()

@@ -57,11 +57,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_contact import records
 from drake_contact.law import ModulationParams, Phase, objective1_condition
-from drake_contact.records import RunMetrics
+from drake_contact.metrics import records
+from drake_contact.metrics.records import RunMetrics
 
-#: Keys of ``metrics.json``, in order (derived from ``records.RunMetrics``).
+#: Keys of ``metrics.json``, in order (derived from ``metrics.records.RunMetrics``).
 METRIC_KEYS = records.keys(RunMetrics)
 #: The keys ``impact_metrics`` measures.
 IMPACT_KEYS = records.keys(RunMetrics, "impact")

@@ -142,7 +142,7 @@ def fender_obj_text(shape: FenderShape = FENDER) -> str:
     for k in range(n):
         faces.append((centre, first_bottom + (k + 1) % n, first_bottom + k))  # facing -z
     lines = [
-        "# drake_contact fender: written by drake_contact.fender.fender_obj_text (do not edit)",
+        "# drake_contact fender: written by drake_contact.scenario.fender.fender_obj_text (do not edit)",
         f"# {shape}",
     ]
     lines += [f"v {x:.9f} {y:.9f} {z:.9f}" for x, y, z in vertices]
@@ -230,7 +230,7 @@ class FenderSurface:
 
 def write_fender_mesh(path=None, shape: FenderShape = FENDER):
     """Writes ``fender_obj_text(shape)`` to ``path`` (default: the package's ``models/fender.obj``,
-    the committed file; ``python -m drake_contact.fender`` regenerates it). Returns the path."""
+    the committed file; ``python -m drake_contact.scenario.fender`` regenerates it). Returns the path."""
     from pathlib import Path
 
     from drake_contact.resources import models_dir

@@ -20,168 +20,22 @@ request; a larger ``trials`` extends it (trial i's draws depend on the seed and 
 from __future__ import annotations
 
 import concurrent.futures as cf
-import dataclasses
-import functools
 import json
 import multiprocessing
 import os
 import signal
 import sys
-import traceback
-from dataclasses import dataclass
 from pathlib import Path
 
-import numpy as np
-from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+from pydrake.common.yaml import yaml_load_typed
 
 from drake_contact import __version__, registry
 from drake_contact import checks as _v
-from drake_contact.records import RunMetrics, TrialDraw, TrialRecord
-from drake_contact.scenario import (
-    Scenario,
-    apply_fender_plane,
-    apply_overrides,
-    dump_scenario,
-    scenario_to_dict,
-    validate_scenario,
-)
+from drake_contact.scenario import Scenario, Setup, dump_scenario, scenario_to_dict
+from drake_contact.studies.trials import TrialSpec, run_trial, trial_specs
 
 #: s: how long a Dask scheduler has to answer before the campaign is refused (it starts nothing)
 DASK_CONNECT_TIMEOUT = 5.0
-
-
-@dataclass(frozen=True)
-class TrialSpec:
-    index: int
-    case: str  # registry.LAW or a registered baseline (registry.case_names())
-    seed: list[int]
-    initial_position: list[float]
-    surface_offset: float
-    scenario_yaml: str  # the campaign's scenario; the trial applies its draws to it
-    #: dotted ``KEY=VALUE`` overrides of this trial (a stability map's cell), applied first
-    overrides: tuple[str, ...] = ()
-
-    @property
-    def key(self) -> tuple[int, str]:
-        return (self.index, self.case)
-
-
-def draw_trial(
-    scenario: Scenario, seed: int, index: int, checker=None
-) -> tuple[list[float], float, tuple]:
-    """Trial ``index``'s draws, a function of (seed, index) alone: its initial position, surface
-    offset, and overrides for a push or a surface motion whose direction is random.
-
-    With ``initial_position_draw: feasible`` the start is ``reachability.draw_start``'s (redrawn
-    until the whole task is feasible; ``checker`` is its ``TaskChecker``, built once per campaign);
-    the other draws come from the same generator after the box's first draw, as before."""
-    rng = np.random.default_rng([seed, index])
-    center = np.asarray(scenario.initial_position, float)
-    spread = np.zeros_like(center)
-    if scenario.initial_position_range is not None:
-        spread = np.asarray(scenario.initial_position_range, float)
-    position = center + rng.uniform(-1.0, 1.0, center.shape) * spread
-    if scenario.initial_position_draw == "feasible":
-        from drake_contact.reachability import draw_start
-
-        position, _ = draw_start(scenario, seed, index, checker=checker)
-    offset = scenario.surface_offset
-    if scenario.surface_offset_range is not None:
-        offset = float(rng.uniform(*scenario.surface_offset_range))
-    overrides = []
-    d = center.shape[0]
-    push, motion = scenario.push, scenario.surface_motion
-    if push is not None and push.random_direction:
-        overrides.append(f"push.force={_random_like(rng, push.force, d)}")
-    if motion is not None and motion.random_direction:
-        overrides.append(f"surface_motion.translation={_random_like(rng, motion.translation, d)}")
-    return [float(x) for x in position], float(offset), tuple(overrides)
-
-
-def _random_like(rng, vector, d: int) -> list[float]:
-    """A vector of the same magnitude in a uniformly random direction (in the plane when d = 2)."""
-    direction = np.zeros(3)
-    direction[:d] = rng.normal(size=d)
-    direction /= np.linalg.norm(direction)
-    return [float(x) for x in np.linalg.norm(vector) * direction]
-
-
-def trial_seed(seed: int, index: int) -> int:
-    """The seed of trial ``index``'s sensor noise: from (campaign seed, index), like its draws,
-    but a stream of its own (``spawn_key``), so it is independent of the draws."""
-    sequence = np.random.SeedSequence(entropy=[int(seed), int(index)], spawn_key=(1,))
-    return int(sequence.generate_state(1)[0])
-
-
-def trial_specs(
-    scenario: Scenario, trials: int, seed: int, baseline: str | None
-) -> list[TrialSpec]:
-    text = yaml_dump_typed(scenario)
-    cases = [registry.LAW] + ([baseline] if baseline else [])
-    specs = []
-    checker = None
-    if scenario.initial_position_draw == "feasible":
-        from drake_contact.reachability import TaskChecker
-
-        checker = TaskChecker(scenario)
-    for index in range(trials):
-        position, offset, overrides = draw_trial(scenario, seed, index, checker)
-        for case in cases:
-            specs.append(TrialSpec(index, case, [seed, index], position, offset, text, overrides))
-    return specs
-
-
-def trial_scenario(spec: TrialSpec) -> Scenario:
-    scenario = yaml_load_typed(schema=Scenario, data=spec.scenario_yaml)
-    if spec.overrides:
-        scenario = apply_overrides(scenario, spec.overrides)
-    if spec.case == registry.LAW:
-        modulation = dataclasses.replace(scenario.modulation, enabled=True)
-    else:
-        modulation = dataclasses.replace(scenario.modulation, enabled=False, baseline=spec.case)
-    scenario = dataclasses.replace(
-        scenario,
-        modulation=modulation,
-        # The nominal DS as the campaign derived it (``nominal.form: paper`` is fitted from the
-        # scenario's own start): kept, so that resolving the trial does not fit it to its start.
-        nominal=dataclasses.replace(scenario.nominal, form="matrices"),
-        initial_position=list(spec.initial_position),
-        surface_offset=spec.surface_offset,
-        seed=trial_seed(*spec.seed),
-    )
-    # A fender's markers are measured again with the trial's seed: the law's plane is per trial.
-    return apply_fender_plane(scenario)
-
-
-def run_trial(spec: TrialSpec) -> dict:
-    """One trial, in a worker. Returns its record (``records.TrialRecord.as_json``); never raises
-    (a failure is a record too)."""
-    from drake_contact.run import RunScenario
-
-    record = functools.partial(
-        TrialRecord,
-        trial=spec.index,
-        case=spec.case,
-        overrides=list(spec.overrides),
-        seed=spec.seed,
-        draw=TrialDraw(initial_position=spec.initial_position, surface_offset=spec.surface_offset),
-    )
-    try:
-        result = RunScenario(trial_scenario(spec))
-    except Exception as error:  # noqa: BLE001 - a failed trial is data, not a crash
-        return record(
-            status="failed",
-            error=f"{type(error).__name__}: {error}",
-            traceback=traceback.format_exc(limit=5),
-        ).as_json()
-    logs = result.logs
-    trace = {
-        "t": logs["t"].tolist(),
-        "height": logs["xn"].tolist(),
-        "vn": logs["vn"].tolist(),
-        "f_normal": logs["f_normal"].tolist(),
-    }
-    return record(status="ok", metrics=RunMetrics(**result.metrics), trace=trace).as_json()
 
 
 def read_records(path: Path) -> list[dict]:
@@ -279,7 +133,7 @@ def _on_sigterm(signum, frame):
 
 
 def RunCampaign(
-    scenario: Scenario,
+    setup: Setup,
     trials: int,
     output_dir: Path,
     seed: int = 0,
@@ -294,7 +148,6 @@ def RunCampaign(
 
     ``overrides`` (the ``--set`` texts the scenario was loaded with) are recorded in
     ``campaign.json`` so that a resume with others is refused by name."""
-    validate_scenario(scenario)
     if not isinstance(seed, int) or seed < 0:
         _v.fail("seed", seed, "a whole number >= 0")
     if not isinstance(trials, int) or trials < 1:
@@ -303,13 +156,13 @@ def RunCampaign(
         _v.fail("workers", workers, "a whole number >= 1")
     if baseline is not None:
         _v.choice("baseline", baseline, registry.baseline_names())
-    specs = trial_specs(scenario, trials, seed, baseline)
+    specs = trial_specs(setup, trials, seed, baseline)
     about = {"seed": seed, "baseline": baseline, "overrides": list(overrides), "trials": trials}
-    return RunTrials(scenario, specs, output_dir, about, workers, resume, dask_address, progress)
+    return RunTrials(setup, specs, output_dir, about, workers, resume, dask_address, progress)
 
 
 def RunTrials(
-    scenario: Scenario,
+    setup: Setup,
     specs: list[TrialSpec],
     output_dir: Path,
     about: dict,
@@ -324,6 +177,7 @@ def RunTrials(
     file, the failure records, ``resume``. ``about`` (with the scenario's name and the package
     version added) is written to ``campaign.json``; every check runs before anything is written.
     """
+    scenario = setup.scenario
     if not isinstance(workers, int) or workers < 1:
         _v.fail("workers", workers, "a whole number >= 1")
     about = {"scenario": scenario.name, **about, "version": __version__}

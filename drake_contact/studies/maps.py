@@ -20,11 +20,12 @@ from pydrake.common.yaml import yaml_dump_typed
 
 from drake_contact import checks as _v
 from drake_contact import registry
-from drake_contact.campaign import RunTrials, TrialSpec, draw_trial
-from drake_contact.records import map_metrics
-from drake_contact.scenario import ContactConfig, Scenario, validate_scenario
+from drake_contact.metrics.records import map_metrics
+from drake_contact.scenario import ContactConfig, Scenario, Setup
+from drake_contact.studies.campaign import RunTrials
+from drake_contact.studies.trials import TrialSpec, draw_trial
 
-#: The metrics averaged per cell and case (derived from ``records.RunMetrics``).
+#: The metrics averaged per cell and case (derived from ``metrics.records.RunMetrics``).
 MAP_METRICS = map_metrics()
 
 
@@ -70,14 +71,16 @@ def cell_overrides(scenario: Scenario, dissipation: float, delta: float, scale: 
     )
 
 
-def map_specs(scenario, grid: MapGrid, baseline: str, trials_per_cell: int, seed: int):
+def map_specs(setup: Setup, grid: MapGrid, baseline: str, trials_per_cell: int, seed: int):
+    """The specs of every cell's trials, each paired with ``baseline``, on the same draws."""
+    scenario = setup.scenario
     text = yaml_dump_typed(scenario)
     specs = []
     for cell, (d, delta, c) in enumerate(grid.cells()):
         overrides = cell_overrides(scenario, d, delta, c)
         for k in range(trials_per_cell):
             index = cell * trials_per_cell + k
-            position, offset, drawn = draw_trial(scenario, seed, index)
+            position, offset, drawn = draw_trial(setup, seed, index)
             for case in (registry.LAW, baseline):
                 specs.append(
                     TrialSpec(index, case, [seed, index], position, offset, text, overrides + drawn)
@@ -86,7 +89,7 @@ def map_specs(scenario, grid: MapGrid, baseline: str, trials_per_cell: int, seed
 
 
 def RunStabilityMap(
-    scenario: Scenario,
+    setup: Setup,
     grid: MapGrid,
     output_dir: Path,
     baseline: str = "identity",
@@ -98,23 +101,23 @@ def RunStabilityMap(
     progress: bool = True,
 ) -> dict:
     """Runs the map's trials and writes ``map.json``; returns its content."""
-    validate_scenario(scenario)
     _v.choice("baseline", baseline, registry.baseline_names())
     if not isinstance(trials_per_cell, int) or trials_per_cell < 1:
         _v.fail("trials_per_cell", trials_per_cell, "a whole number >= 1")
-    specs = map_specs(scenario, grid, baseline, trials_per_cell, seed)
+    specs = map_specs(setup, grid, baseline, trials_per_cell, seed)
     about = {"map": vars(grid), "baseline": baseline, "trials_per_cell": trials_per_cell}
-    records = RunTrials(scenario, specs, output_dir, about, workers, resume, dask_address, progress)
-    result = summarize_map(scenario, grid, records, baseline, trials_per_cell)
+    records = RunTrials(setup, specs, output_dir, about, workers, resume, dask_address, progress)
+    result = summarize_map(setup, grid, records, baseline, trials_per_cell)
     (output_dir / "map.json").write_text(json.dumps(result, indent=2) + "\n")
     return result
 
 
-def summarize_map(scenario, grid, records, baseline, trials_per_cell) -> dict:
-    from drake_contact.restitution import MeasureRestitution
+def summarize_map(setup: Setup, grid, records, baseline, trials_per_cell) -> dict:
+    from drake_contact.studies.restitution import MeasureRestitution
 
+    scenario = setup.scenario
     by_key = {(r["trial"], r["case"]): r for r in records}
-    tool = registry.station(scenario.station).tool_body
+    tool = setup.station.tool_body
     cells = []
     for cell, (d, delta, c) in enumerate(grid.cells()):
         entry = {"dissipation": d, "delta": delta, "time_scale": c}

@@ -19,7 +19,8 @@ import re
 from pathlib import Path
 
 from drake_contact import registry
-from drake_contact.campaign import TrialSpec, read_records, trial_scenario
+from drake_contact.studies.campaign import read_records
+from drake_contact.studies.trials import TrialSpec, trial_setup
 
 #: Columns of the trial tables: record key -> (title, format).
 TRIAL_COLUMNS = {
@@ -77,7 +78,7 @@ def WriteTrialReplays(folder: Path, records: list[dict], n: int) -> list[Path]:
     """Reruns the ``n`` worst trials of the law with Meshcat; writes ``replays/trial_*.html``."""
     from pydrake.geometry import StartMeshcat
 
-    from drake_contact.replay import WriteReplay
+    from drake_contact.outputs.replay import WriteReplay
     from drake_contact.run import RunScenario
 
     chosen = worst_trials(records, n)
@@ -87,7 +88,7 @@ def WriteTrialReplays(folder: Path, records: list[dict], n: int) -> list[Path]:
     meshcat = StartMeshcat()
     paths = []
     for record in chosen:
-        result = RunScenario(trial_scenario(record_spec(record, text)), meshcat, recording=True)
+        result = RunScenario(trial_setup(record_spec(record, text)), meshcat, recording=True)
         rerun = json.loads(json.dumps({k: result.metrics.get(k) for k in REPLAY_CHECKED}))
         changed = [k for k in REPLAY_CHECKED if rerun[k] != record.get(k)]
         if changed:  # a replay of another trial would mislead: stop rather than write it

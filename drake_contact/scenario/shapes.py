@@ -1,4 +1,6 @@
-"""The built-in surface shapes of ``surface.shape``: the law's surface each one builds."""
+"""The built-in surface shapes of ``surface.shape``: the law's surface each one builds, and the
+rigid body that the stations weld where the physical surface is (Drake types, imported by each
+function itself: the law's side needs numpy only)."""
 
 from __future__ import annotations
 
@@ -35,8 +37,28 @@ def make_cylinder(config, offset: float = 0.0) -> CurvedSurface:
 CYLINDER_LENGTH = 0.6
 
 
+#: m: the thickness of the planar station's disc (a circle of the x-y plane is a cylinder along z).
+PLANAR_DISC_LENGTH = 0.2
+
+
+def planar_disc_body(config, radius: float, mass: float):
+    """A 2-D sphere or cylinder, a circle of the x-y plane: a cylinder along z of ``radius`` about
+    ``surface.point``, ``PLANAR_DISC_LENGTH`` thick."""
+    from pydrake.geometry import Cylinder
+    from pydrake.math import RigidTransform
+    from pydrake.multibody.tree import SpatialInertia
+
+    inertia = SpatialInertia.SolidCylinderWithMass(
+        mass, radius, PLANAR_DISC_LENGTH, [0.0, 0.0, 1.0]
+    )
+    X_WS = RigidTransform([*config.point, 0.0])
+    return Cylinder(radius, PLANAR_DISC_LENGTH), inertia, X_WS
+
+
 def sphere_body(config, radius: float, mass: float):
-    """A sphere of ``radius`` centred at ``surface.point``."""
+    """A sphere of ``radius`` centred at ``surface.point`` (a disc in 2-D, ``planar_disc_body``)."""
+    if len(config.point) == 2:
+        return planar_disc_body(config, radius, mass)
     from pydrake.geometry import Sphere
     from pydrake.math import RigidTransform
     from pydrake.multibody.tree import SpatialInertia
@@ -47,7 +69,9 @@ def sphere_body(config, radius: float, mass: float):
 
 def cylinder_body(config, radius: float, mass: float):
     """A cylinder of ``radius``, ``CYLINDER_LENGTH`` long, centred at ``surface.point`` along
-    ``surface.axis`` (the cylinder's own axis is its +z)."""
+    ``surface.axis`` (the cylinder's own axis is its +z; a disc in 2-D, ``planar_disc_body``)."""
+    if len(config.point) == 2:
+        return planar_disc_body(config, radius, mass)
     from pydrake.geometry import Cylinder
     from pydrake.math import RigidTransform, RotationMatrix
     from pydrake.multibody.tree import SpatialInertia

@@ -29,14 +29,10 @@ import numpy as np
 from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_contact import checks as _v
+from drake_contact import registry
 from drake_contact.law import Phase
-from drake_contact.scenario import Scenario, make_law, make_nominal, surface_is_flat
-from drake_contact.stations.iiwa import (
-    NOMINAL_POSTURE,
-    TIP_FRAME,
-    MakeControlPlant,
-    SolveToolIK,
-)
+from drake_contact.scenario import Scenario, Setup, surface_is_flat
+from drake_contact.stations.arm import TIP_FRAME, SolveToolIK
 
 #: m: path length between the checked points.
 PATH_STEP = 0.02
@@ -75,35 +71,37 @@ class TaskCheck:
     task_time: float | None = None
 
 
-def _unit_normal(scenario: Scenario) -> np.ndarray:
-    if scenario.station != "iiwa" or not surface_is_flat(scenario.surface):
+def _unit_normal(setup: Setup) -> np.ndarray:
+    scenario = setup.scenario
+    if not setup.station.supports_reach or not surface_is_flat(scenario.surface):
+        reach = [n for n in registry.station_names() if registry.station(n).supports_reach]
         _v.fail(
             "scenario",
             f"{scenario.name} (station {scenario.station}, {scenario.surface.shape})",
-            "an iiwa scenario on a plane",
+            "a scenario of station " + " or ".join(map(repr, reach)) + " on a plane",
         )
     n = np.asarray(scenario.surface.normal, float)
     return n / np.linalg.norm(n)
 
 
-def ideal_path(
-    scenario: Scenario, start, step: float = PATH_STEP, horizon: float = HORIZON
-) -> IdealPath:
+def ideal_path(setup: Setup, start, step: float = PATH_STEP, horizon: float = HORIZON) -> IdealPath:
     """The nominal DS modulated by the law, from rest at ``start``, Euler-integrated (velocity
     first) at ``controller.period`` for at most ``horizon``; the tool kept on the believed plane
     once it reaches it. Ends after departure once rho above the surface or settled (speed <=
     ``stop_speed``), or when STOPPED."""
-    return ideal_paths(scenario, [start], step, horizon)[0]
+    return ideal_paths(setup, [start], step, horizon)[0]
 
 
 def ideal_paths(
-    scenario: Scenario, starts, step: float = PATH_STEP, horizon: float = HORIZON
+    setup: Setup, starts, step: float = PATH_STEP, horizon: float = HORIZON
 ) -> list[IdealPath]:
-    """``ideal_path`` of each of ``starts`` (K x 3), integrated together (the law is vectorised)."""
-    n = _unit_normal(scenario)
+    """``ideal_path`` of each of ``starts`` (K x 3), integrated together (the law and the nominal
+    DS are vectorised)."""
+    n = _unit_normal(setup)
+    scenario = setup.scenario
     if scenario.contact_point is None:
         _v.fail("contact_point", None, "a point on the surface (x^c)")
-    law, nominal = make_law(scenario), make_nominal(scenario)
+    law, nominal = setup.law, setup.nominal
     rho, h = scenario.modulation.rho, scenario.controller.period
     stop_speed = scenario.modulation.stop_speed
     p0 = np.asarray(scenario.surface.point, float)
@@ -120,7 +118,7 @@ def ideal_paths(
         if idx.size == 0:
             break
         x, v = X[idx], V[idx]
-        F = -v @ nominal.D.T - (x - nominal.target) @ nominal.K.T
+        F = nominal(x, v)
         # On the ideal plane a held contact tracks its force exactly: F_m = F_d (contact_force);
         # before contact the ideal sensor reads 0 off the plane and, on it, at least the force
         # latch's level (contact_detection = force or either latches at the ideal touch).
@@ -162,14 +160,17 @@ def ideal_paths(
 
 
 class TaskChecker:
-    """Checks starts of ``scenario``'s task on the arm's own kinematics (``MakeControlPlant``)."""
+    """Checks starts of ``setup``'s task on its arm's own kinematics (its station's control
+    plant)."""
 
-    def __init__(self, scenario: Scenario, *, step: float = PATH_STEP, joint_margin: float = 0.0):
-        self.scenario = scenario
-        self.normal = _unit_normal(scenario)
+    def __init__(self, setup: Setup, *, step: float = PATH_STEP, joint_margin: float = 0.0):
+        self.setup = setup
+        self.scenario = setup.scenario
+        self.arm = setup.station.arm
+        self.normal = _unit_normal(setup)
         self.step = _v.positive("step", step)
         self.joint_margin = _v.nonnegative("joint_margin", joint_margin)
-        self.plant = MakeControlPlant(gravity=scenario.gravity)
+        self.plant = setup.station.make_control_plant(gravity=self.scenario.gravity)
         self.context = self.plant.CreateDefaultContext()
         self.tip = self.plant.GetFrameByName(TIP_FRAME)
         self.qdot_max = np.minimum(
@@ -195,9 +196,10 @@ class TaskChecker:
         """Checks the task from ``start`` along ``path`` (its ``ideal_path`` by default)."""
         points, postures = [], []
         if path is None:
-            if SolveToolIK(self.plant, start, self.normal) is None:  # before the costlier path
-                return TaskCheck(False, "start: no IK", np.zeros((0, 3)), np.zeros((0, 7)), 0.0)
-            path = ideal_path(self.scenario, start, self.step)
+            if SolveToolIK(self.plant, self.arm, start, self.normal) is None:  # before the path
+                n = self.plant.num_positions()
+                return TaskCheck(False, "start: no IK", np.zeros((0, 3)), np.zeros((0, n)), 0.0)
+            path = ideal_path(self.setup, start, self.step)
         q_prev, t_prev, worst = None, 0.0, 0.0
 
         times = (path.time_to_contact, float(path.t[-1]) if path.complete else None)
@@ -209,12 +211,10 @@ class TaskChecker:
             return fail(f"incomplete: the task does not end within {HORIZON} s")
         for t, p, v, phase in zip(path.t, path.x, path.v, path.phase, strict=True):
             where = "start" if q_prev is None else Phase(int(phase)).name
-            q = SolveToolIK(
-                self.plant, p, self.normal, NOMINAL_POSTURE if q_prev is None else q_prev
-            )
+            q = SolveToolIK(self.plant, self.arm, p, self.normal, q_prev)
             if q is None and q_prev is not None:
                 # The solver can miss from one seed; the timing check below still applies.
-                q = SolveToolIK(self.plant, p, self.normal, NOMINAL_POSTURE)
+                q = SolveToolIK(self.plant, self.arm, p, self.normal)
             if q is None:
                 return fail(f"{where}: no IK")
             if np.any(q < self.lower) or np.any(q > self.upper):
@@ -231,10 +231,11 @@ class TaskChecker:
         return TaskCheck(True, "", np.array(points), np.array(postures), worst, *times)
 
 
-def box_of(scenario: Scenario) -> tuple[np.ndarray, np.ndarray]:
+def box_of(setup: Setup) -> tuple[np.ndarray, np.ndarray]:
     """``(centre, half_widths)`` of the start box: ``initial_position +- initial_position_range``,
     checked to lie above the transition region (every start at least rho above the surface)."""
-    n = _unit_normal(scenario)
+    n = _unit_normal(setup)
+    scenario = setup.scenario
     centre = np.asarray(scenario.initial_position, float)
     half = np.zeros(3)
     if scenario.initial_position_range is not None:
@@ -265,7 +266,7 @@ def grid_points(centre, half, shape) -> tuple[list[np.ndarray], np.ndarray]:
 
 
 def ReachabilityMap(
-    scenario: Scenario,
+    setup: Setup,
     grid=(5, 9, 3),
     *,
     checker: TaskChecker | None = None,
@@ -278,11 +279,12 @@ def ReachabilityMap(
     the box's volume). With ``keep_postures`` also ``postures`` (``(points, postures)`` arrays per
     feasible start, not JSON-able), the workspace samples ``DeriveLimits`` needs.
     """
-    centre, half = box_of(scenario)
-    checker = checker or TaskChecker(scenario)
+    scenario = setup.scenario
+    centre, half = box_of(setup)
+    checker = checker or TaskChecker(setup)
     axes, points = grid_points(centre, half, grid)
     feasible, reasons, ratios, touch, end, postures = [], [], [], [], [], []
-    for p, path in zip(points, ideal_paths(scenario, points, checker.step), strict=True):
+    for p, path in zip(points, ideal_paths(setup, points, checker.step), strict=True):
         result = checker.check(p, path)
         feasible.append(bool(result.feasible))
         reasons.append(result.reason)
@@ -322,7 +324,7 @@ def ReachabilityMap(
 
 
 def draw_start(
-    scenario: Scenario,
+    setup: Setup,
     seed: int,
     index: int,
     *,
@@ -332,12 +334,12 @@ def draw_start(
     """Trial ``index``'s start: uniform in the start box, redrawn until the whole task is feasible
     from it (the exact check, not the map). A function of (seed, index) alone.
 
-    Returns ``(start, draws)``. The first draw is the one ``campaign.draw_trial`` makes from the
+    Returns ``(start, draws)``. The first draw is the one ``trials.draw_trial`` makes from the
     same generator, so a box the arm fully reaches gives today's starts. Raises ValueError naming
     ``initial_position_range`` after ``max_draws`` infeasible draws.
     """
-    centre, half = box_of(scenario)
-    checker = checker or TaskChecker(scenario)
+    centre, half = box_of(setup)
+    checker = checker or TaskChecker(setup)
     rng = np.random.default_rng([seed, index])
     for k in range(1, int(max_draws) + 1):
         start = centre + rng.uniform(-1.0, 1.0, 3) * half
@@ -345,7 +347,7 @@ def draw_start(
             return [float(x) for x in start], k
     _v.fail(
         "initial_position_range",
-        scenario.initial_position_range,
+        setup.scenario.initial_position_range,
         f"a box where the whole task is feasible somewhere ({max_draws} draws failed)",
     )
 
@@ -381,55 +383,6 @@ def with_placement(
     )
 
 
-def save_reach_plot(result: dict, path) -> None:
-    """One panel per height of the grid: the starts (x, y) feasible (filled) or not (crossed,
-    coloured by the phase that failed), with x^c, the slide's end and the arm's base axis."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    points = np.asarray(result["points"])
-    feasible = np.asarray(result["feasible"])
-    reasons = np.asarray(result["reasons"])
-    heights = result["axes"][2]
-    fig, axes = plt.subplots(1, len(heights), figsize=(3.6 * len(heights), 4.2), squeeze=False)
-    colours = {"no IK": "tab:red", "too fast": "tab:orange", "joint limit": "tab:purple"}
-    for ax, z in zip(axes[0], heights, strict=True):
-        here = np.isclose(points[:, 2], z)
-        ok = here & feasible
-        ax.plot(points[ok, 0], points[ok, 1], "o", color="tab:green", ms=5, label="whole task")
-        for why, colour in colours.items():
-            bad = here & ~feasible & np.char.endswith(reasons.astype(str), why)
-            if bad.any():
-                ax.plot(points[bad, 0], points[bad, 1], "x", color=colour, ms=6, label=why)
-        other = (
-            here
-            & ~feasible
-            & ~np.any([np.char.endswith(reasons.astype(str), w) for w in colours], axis=0)
-        )
-        if other.any():
-            ax.plot(points[other, 0], points[other, 1], "x", color="k", ms=6, label="other")
-        x_c, x_e = result["contact_point"], result["end_point"]
-        ax.plot([x_c[0], x_e[0]], [x_c[1], x_e[1]], "-", color="tab:blue", lw=2, label="slide")
-        ax.plot(*x_c[:2], "s", color="tab:blue", ms=6)
-        ax.plot(0.0, 0.0, "k+", ms=10, label="base axis")
-        share = ok.sum() / max(here.sum(), 1)
-        ax.set_title(f"z = {z:.3f} m: {100 * share:.0f} % feasible")
-        ax.set_xlabel("x (m)")
-        ax.set_aspect("equal")
-        ax.grid(alpha=0.3)
-    axes[0][0].set_ylabel("y (m)")
-    axes[0][-1].legend(fontsize=7, loc="best")
-    fig.suptitle(
-        f"{result['scenario']}: the whole task from {100 * result['share']:.1f} % of the start box "
-        f"{result['centre']} +- {result['half_widths']} m"
-    )
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
-
-
 #: the most workspace postures ``DeriveLimits`` evaluates (evenly thinned beyond that).
 MAX_LIMIT_SAMPLES = 1500
 
@@ -440,7 +393,7 @@ def DeriveLimits(checker: TaskChecker, paths: list[tuple[np.ndarray, np.ndarray]
     (``(points, postures)`` each): the tool held normal, with ``Jdot qdot`` (``held``) and without
     (``held_no_bias``), over every posture and over those inside the transition region only
     (``*_transition``: where the law brakes), and the box bound (normal row only, no bias)."""
-    from drake_contact.arm_limits import ArmNormalLimits
+    from drake_contact.studies.arm_limits import ArmNormalLimits
 
     if not paths:
         _v.fail("paths", 0, "at least one feasible start to derive the limits from")

@@ -7,7 +7,7 @@ assessment summarises it (``"scalar"`` as mean +- std, ``"vector"`` per axis) an
 floor: the scale below which a change is measured against that scale instead of the value (a
 0.6 mm error changing by 0.1 mm is not 17 %). ``analysis.METRIC_KEYS``,
 ``assessment.SCALAR_METRICS`` / ``VECTOR_METRICS`` / its rows and ``run.CONVERGENCE_METRICS`` are
-derived from here. The meaning of each metric is documented in ``analysis``.
+derived from here. The meaning of each metric is documented in ``metrics.analysis``.
 """
 
 from __future__ import annotations

@@ -1,0 +1,307 @@
+"""``drake-contact bench station``: the iiwa station's cost over its plant's, in one process.
+
+The diagrams it times are the stations' (``stations.bench``): the plant alone, an all-C++
+yardstick loop, and the station's plant replayed open loop."""
+
+import os
+from pathlib import Path
+
+import numpy as np
+
+from drake_contact import registry
+from drake_contact.bench.timing import timed_advance, timing, write_bench
+
+#: s: the simulated time of each timed run of the plant alone (a) and of the closed loop (b).
+STATION_SIM_TIME = 3.0
+#: The physics that a faster configuration must keep (``tests/test_iiwa_station.py``'s bounds).
+#: The leave error is reported, not checked: it is now the physical lift-off, which under the
+#: paper's law is ~110 mm before x^l (issue 10; an xfail in the tests).
+STATION_CHECKS = {"pre_contact_velocity": 0.011, "contact_error": 0.005}
+#: s: the M = I run of the physics check: leave's unmodulated tool hits at ~1.9 s, rebounds 75 mm and
+#: lands again at ~5.7 s (``tests/test_iiwa_station.py``'s ``leave_identity``).
+IDENTITY_CHECK_DURATION = 6.5
+
+
+def _tool_contact(rig, context, tool_body) -> dict:
+    """Where the tool tip ended and the contact force on it at the end of a plant-alone run."""
+    from drake_contact.stations.arm import TIP_FRAME
+
+    plant = rig.plant
+    plant_context = plant.GetMyContextFromRoot(context)
+    tip = plant.GetFrameByName(TIP_FRAME, tool_body.model_instance())
+    results = plant.get_contact_results_output_port().Eval(plant_context)
+    force = np.zeros(3)
+    for i in range(results.num_hydroelastic_contacts()):
+        force += np.abs(results.hydroelastic_contact_info(i).F_Ac_W().translational())
+    return {
+        "p_tip": tip.CalcPoseInWorld(plant_context).translation().tolist(),
+        "contact_force_N": float(np.linalg.norm(force)),
+        "hydroelastic_contacts": results.num_hydroelastic_contacts(),
+        "point_contacts": results.num_point_pair_contacts(),
+    }
+
+
+def _rest(rig, q):
+    """Sets ``rig`` at rest at the posture ``q`` (its DiffIK and servo from that state)."""
+    from drake_contact.systems.joint_servo_command import SetJointServoSample
+
+    def set_state(context):
+        plant_context = rig.plant.GetMyMutableContextFromRoot(context)
+        rig.plant.SetPositions(plant_context, q)
+        rig.plant.SetVelocities(plant_context, np.zeros_like(q))
+        if rig.diff_ik is not None:
+            rig.diff_ik.SetPositions(rig.diff_ik.GetMyMutableContextFromRoot(context), q)
+        if rig.servo is not None:
+            SetJointServoSample(rig.servo, context, np.concatenate([q, np.zeros_like(q)]))
+
+    return set_state
+
+
+def _plant_replay(setup, rig, set_state, sim_time: float, simulator_config):
+    """(b)'s plant alone: the station's plant driven open loop by the desired state and actuation
+    its plant received at every plant step of (b), recorded here in a run of (b) stepped one
+    plant step at a time (``stations.bench.MakePlantReplay``). The same motion, bit for bit
+    (checked: the final states are equal), so its time is what (b)'s plant costs alone: the
+    sliding, lifting tool of (b), not (a)'s resting one. Returns ``(rig, x_final_of_b)``."""
+    from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+
+    from drake_contact.stations.bench import MakePlantReplay
+
+    plant, arm = rig.plant, rig.arm
+    simulator = Simulator(rig.diagram)
+    ApplySimulatorConfig(simulator_config, simulator)
+    context = simulator.get_mutable_context()
+    set_state(context)
+    simulator.Initialize()
+    plant_context = plant.GetMyContextFromRoot(context)
+    h = plant.time_step()
+    times, desired, actuation = [], [], []
+    for j in range(int(round(sim_time / h))):
+        times.append(context.get_time())
+        desired.append(plant.get_desired_state_input_port(arm).Eval(plant_context).copy())
+        actuation.append(plant.get_actuation_input_port(arm).Eval(plant_context).copy())
+        simulator.AdvanceTo((j + 1) * h)
+    x_final = plant.GetPositionsAndVelocities(plant_context).copy()
+    return MakePlantReplay(setup, times, desired, actuation), x_final
+
+
+def bench_station(
+    scenario_name: str = "leave",
+    overrides=(),
+    sim_time: float = STATION_SIM_TIME,
+    repeats: int = 3,
+    full_run: bool = True,
+    output_dir: Path | None = None,
+) -> dict:
+    """An arm station's cost over its plant's, in one process, best of ``repeats``.
+
+    (a) the plant alone (``stations.bench.MakePlantAlone``), (c) the all-C++ yardstick loop
+    (``MakeCxxYardstick``), (b) the full closed loop (the station) and (b)'s plant replayed open
+    loop (``MakePlantReplay``), interleaved, all from the same state: at rest, the tool tip
+    ``stations.bench.REST_DEPTH`` into the table at the contact point, for ``sim_time`` s; in (b)
+    the law slides the tool to x^l and lifts it off. With ``full_run`` also the scenario as
+    ``RunScenario`` runs it (its own start and duration), whose metrics, with those of an
+    ``IDENTITY_CHECK_DURATION`` M = I run, check that the configuration keeps the physics.
+    Wall times are of ``Simulator.AdvanceTo`` alone (not building nor initializing).
+    """
+    import dataclasses
+
+    from drake_contact import checks as _v
+    from drake_contact.run import RunScenario, collect_logs, without_modulation
+    from drake_contact.scenario import load_setup, resolve, scenario_to_dict
+    from drake_contact.stations import bench
+    from drake_contact.stations.station import MakeStation
+
+    setup = load_setup(scenario_name, overrides=list(overrides))
+    scenario = setup.scenario
+    if setup.station.arm is None:
+        arms = [n for n in registry.station_names() if registry.station(n).arm is not None]
+        _v.fail(
+            "--scenario", scenario_name, "a scenario of station " + " or ".join(map(repr, arms))
+        )
+    plant_alone, q0, tool_body = bench.MakePlantAlone(setup)
+    plant_free, q_free, _ = bench.MakePlantAlone(setup, in_contact=False)
+    yardstick = bench.MakeCxxYardstick(setup)
+    station = MakeStation(setup)
+    closed_loop = bench.StationRig(station)
+
+    def rest(rig, q=q0):
+        return _rest(rig, q)
+
+    replay, x_final_b = _plant_replay(
+        setup, closed_loop, rest(closed_loop), sim_time, scenario.simulator
+    )
+    samples = {"a": [], "a_free": [], "c": [], "b": [], "b_plant": [], "run": []}
+    for _ in range(repeats):  # interleaved, so a change of load hits every case alike
+        wall, cpu, context_a = timed_advance(
+            plant_alone.diagram, rest(plant_alone), sim_time, scenario.simulator
+        )
+        samples["a"].append((wall, cpu))
+        wall, cpu, _ = timed_advance(
+            plant_free.diagram, rest(plant_free, q_free), sim_time, scenario.simulator
+        )
+        samples["a_free"].append((wall, cpu))
+        wall, cpu, _ = timed_advance(
+            yardstick.diagram, rest(yardstick), sim_time, scenario.simulator
+        )
+        samples["c"].append((wall, cpu))
+        wall, cpu, context_b = timed_advance(
+            closed_loop.diagram, rest(closed_loop), sim_time, scenario.simulator
+        )
+        samples["b"].append((wall, cpu))
+        wall, cpu, context_replay = timed_advance(
+            replay.diagram, rest(replay), sim_time, scenario.simulator
+        )
+        samples["b_plant"].append((wall, cpu))
+        if full_run:
+            run = RunScenario(setup)
+            samples["run"].append((run.metrics["wall_time"], run.metrics["wall_time"]))
+    a = timing(samples["a"], sim_time)
+    a.update(_tool_contact(plant_alone, context_a, tool_body))
+    a_free = timing(samples["a_free"], sim_time)
+    c = timing(samples["c"], sim_time)
+    b = timing(samples["b"], sim_time)
+    logs = collect_logs(station, context_b, setup)
+    b["contact_fraction"] = float(np.mean(logs["f_normal"] > 0.0))
+    b["max_normal_force_N"] = float(np.max(logs["f_normal"]))
+    # The plant's share of (b), estimated from (a) and the free plant in (b)'s contact mix; the
+    # rest is what the controller systems, the loggers and their events cost.
+    f = b["contact_fraction"]
+    plant_share = f * a["wall_s"] + (1.0 - f) * a_free["wall_s"]
+    ticks = round(sim_time / scenario.controller.period)
+    b["plant_estimate_s"] = plant_share
+    b["controller_s"] = b["wall_s"] - plant_share
+    b["controller_per_tick_us"] = 1e6 * (b["wall_s"] - plant_share) / ticks
+    # What (b) costs beyond the all-C++ loop: the Python systems, their crossings, the extra
+    # loggers (and the plant's extra work while the tool slides, which (c) does not do).
+    b["beyond_yardstick_per_tick_us"] = 1e6 * (b["wall_s"] - c["wall_s"]) / ticks
+    # (b)'s own plant, replayed open loop: what the controller and logging cost beyond it.
+    b_plant = timing(samples["b_plant"], sim_time)
+    replay_plant = replay.plant
+    b_plant["same_motion"] = bool(
+        np.array_equal(
+            replay_plant.GetPositionsAndVelocities(
+                replay_plant.GetMyContextFromRoot(context_replay)
+            ),
+            x_final_b,
+        )
+    )
+    b["plant_replay_s"] = b_plant["wall_s"]
+    b["controller_per_tick_us_replay"] = 1e6 * (b["wall_s"] - b_plant["wall_s"]) / ticks
+    result = {
+        "benchmark": "station",
+        "scenario": scenario.name,
+        "overrides": list(overrides),
+        "plant": scenario_to_dict(scenario)["plant"],
+        "contact": scenario_to_dict(scenario)["contact"],
+        "collision_geometry": scenario.surface.collision_geometry,
+        "start": "both at rest, tool tip at the contact point "
+        f"{bench.REST_DEPTH * 1e3:g} mm into the table",
+        "a_plant_alone": a,
+        "a_plant_alone_free": a_free,
+        "b_plant_replay": b_plant,
+        "c_cxx_yardstick": c,
+        "b_closed_loop": b,
+        "b_over_a": b["wall_s"] / a["wall_s"],
+        "b_over_c": b["wall_s"] / c["wall_s"],
+        "b_over_c_cpu": b["cpu_min_s"] / c["cpu_min_s"],
+        "b_realtime_factor_cpu": sim_time / b["cpu_min_s"],
+        "load_average": list(os.getloadavg()),
+        "target_b_over_c": 1.3,
+        "target_realtime_factor": 6.0,
+        "target_controller_per_tick_us": 150.0,
+    }
+    if full_run:
+        r = timing(samples["run"], scenario.duration)
+        r.pop("cpu_s")
+        m = run.metrics
+        identity = RunScenario(
+            without_modulation(
+                resolve(dataclasses.replace(scenario, duration=IDENTITY_CHECK_DURATION))
+            )
+        )
+        checks = {
+            "modulated_impacts": m["impacts"],
+            "pre_contact_velocity": m["pre_contact_velocity"],
+            "contact_error": m["contact_error"],
+            "leave_error": m["leave_error"],
+            "identity_impacts": identity.metrics["impacts"],
+        }
+        checks["hops"] = m.get("hops")
+        checks["ok"] = bool(
+            m["impacts"] == 1
+            and not m.get("hops")
+            and identity.metrics["impacts"] >= 2
+            and all(m[k] is not None and abs(m[k]) <= bound for k, bound in STATION_CHECKS.items())
+        )
+        r["physics"] = checks
+        result["scenario_run"] = r
+    write_bench(result, output_dir)
+    return result
+
+
+def print_station(result: dict) -> None:
+    a, b = result["a_plant_alone"], result["b_closed_loop"]
+    extra = f" ({', '.join(result['overrides'])})" if result["overrides"] else ""
+    print(f"station '{result['scenario']}'{extra}: {result['start']}, best of {len(a['walls_s'])}")
+
+    def line(label, t):
+        print(
+            f"  {label}: {t['wall_s']:.3f} s wall for {t['sim_time_s']:g} s "
+            f"(real-time factor {t['realtime_factor']:.2f}, spread {100 * t['spread']:.0f} %)"
+        )
+
+    line("(a) plant alone ", a)
+    print(
+        f"      tool resting: {a['contact_force_N']:.2f} N, tip at "
+        f"{', '.join(f'{x:.4f}' for x in a['p_tip'])} m"
+    )
+    line("    out of contact", result["a_plant_alone_free"])
+    line("(b) closed loop ", b)
+    print(
+        f"      in contact {100 * b['contact_fraction']:.0f} % of the ticks; plant ~"
+        f"{b['plant_estimate_s']:.3f} s, controller and logging ~{b['controller_s']:.3f} s "
+        f"({b['controller_per_tick_us']:.0f} us a tick)"
+    )
+    if "b_plant_replay" in result:
+        line("    (b)'s plant replayed", result["b_plant_replay"])
+        same = "the same motion" if result["b_plant_replay"]["same_motion"] else "MOTION DIFFERS"
+        print(
+            f"      ({same}); controller and logging beyond it: "
+            f"{b['controller_per_tick_us_replay']:.0f} us a tick"
+        )
+    line("(c) C++ yardstick", result["c_cxx_yardstick"])
+    tick = b["controller_per_tick_us"]
+    met = "met" if tick <= result["target_controller_per_tick_us"] else "NOT met"
+    print(f"  controller and logging: {tick:.0f} us a tick (target <= 150: {met})")
+    print(f"  (b) beyond (c): {b['beyond_yardstick_per_tick_us']:.0f} us a tick")
+    print(f"  b/a = {result['b_over_a']:.2f}")
+    ratio = result["b_over_c"]
+    met = "met" if ratio <= result["target_b_over_c"] else "NOT met"
+    print(f"  b/c = {ratio:.2f} (target <= {result['target_b_over_c']}: {met})")
+    rtf = b["realtime_factor"]
+    met = "met" if rtf >= result["target_realtime_factor"] else "NOT met"
+    print(
+        f"  real-time factor of (b): {rtf:.2f} (target >= {result['target_realtime_factor']}: {met})"
+    )
+    print(
+        f"  by CPU time (best of each): b/c = {result['b_over_c_cpu']:.2f}, real-time factor of (b) "
+        f"{result['b_realtime_factor_cpu']:.2f}"
+    )
+    print(f"  load average (1, 5, 15 min): {', '.join(f'{x:.2f}' for x in result['load_average'])}")
+    if "scenario_run" in result:
+        r = result["scenario_run"]
+        line("scenario run    ", r)
+        p = r["physics"]
+
+        def value(key, scale, unit):
+            return (
+                "n/a" if p[key] is None else f"{p[key] * scale:.{4 if scale == 1 else 2}f} {unit}"
+            )
+
+        print(
+            f"      physics {'kept' if p['ok'] else 'CHANGED'}: law {p['modulated_impacts']} "
+            f"impact(s), pre-contact {value('pre_contact_velocity', 1, 'm/s')}, contact error "
+            f"{value('contact_error', 1e3, 'mm')}, leave error {value('leave_error', 1e3, 'mm')}; "
+            f"M = I {p['identity_impacts']} impacts"
+        )

@@ -1,0 +1,187 @@
+"""A campaign's and a stability map's figures from their trial records (matplotlib, no Drake)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg", force=False)
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from drake_contact import registry  # noqa: E402
+from drake_contact.outputs.run_plots import save_figure  # noqa: E402
+
+
+def _style(case):
+    """A case's colour and label, from its registry entry."""
+    return registry.case_color(case), registry.case_label(case)
+
+
+def _ok(records, case):
+    return [r for r in records if r["case"] == case and r["status"] == "ok"]
+
+
+def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list[Path]:
+    """Histogram of pre-contact vn (delta marked), all vn traces (Fig. 4), impacts per trial, and,
+    when the surface offset varies, contact error and impact velocity against eta."""
+    cases = [c for c in registry.case_names() if _ok(records, c)]
+    delta = scenario.modulation.delta
+    paths = []
+    if not cases:  # every trial failed: the records say why, there is nothing to plot
+        return paths
+
+    fig, ax = plt.subplots(figsize=(7, 4))
+    values = [np.array([r["pre_contact_velocity"] for r in _ok(records, c)
+                        if r["pre_contact_velocity"] is not None]) for c in cases]  # fmt: skip
+    finite = np.concatenate([v for v in values if v.size] or [np.zeros(1)])
+    bins = np.linspace(min(finite.min(), delta) * 1.1, max(finite.max(), 0.0) + 1e-3, 40)
+    for case, v in zip(cases, values, strict=True):
+        color, label = _style(case)
+        ax.hist(v, bins=bins, color=color, alpha=0.6, label=f"{label} (N={v.size})")
+    ax.axvline(delta, color="k", ls="--", label="δ")
+    ax.set_xlabel("pre-contact normal velocity [m/s]")
+    ax.set_ylabel("trials")
+    ax.legend(fontsize=8)
+    paths.append(save_figure(fig, output_dir / "pre_contact_velocity.png"))
+
+    fig, axes = plt.subplots(1, len(cases), figsize=(6.5 * len(cases), 4.5), squeeze=False)
+    for ax, case in zip(axes[0], cases, strict=True):
+        color, label = _style(case)
+        for r in _ok(records, case):
+            trace = r.get("trace")
+            if trace:
+                ax.plot(trace["height"], trace["vn"], color=color, alpha=0.35, lw=0.8)
+        ax.axhline(delta, color="k", ls="--", lw=1, label="δ")
+        ax.axvline(scenario.modulation.rho, color="tab:orange", ls=":", lw=1, label="ρ")
+        ax.set_xlim(-0.005, scenario.modulation.rho * 1.5)
+        ax.set_xlabel("height above the believed surface [m]")
+        ax.set_ylabel("normal velocity [m/s]")
+        ax.set_title(f"{label}: every trial")
+        ax.legend(fontsize=8)
+    paths.append(save_figure(fig, output_dir / "normal_velocity_traces.png"))
+
+    fig, ax = plt.subplots(figsize=(7, 3.5))
+    width = 0.8 / max(len(cases), 1)
+    for k, case in enumerate(cases):
+        color, label = _style(case)
+        rs = _ok(records, case)
+        ax.bar([r["trial"] + k * width for r in rs], [r["impacts"] for r in rs], width=width,
+               color=color, label=label)  # fmt: skip
+    ax.set_xlabel("trial")
+    ax.set_ylabel("impacts")
+    ax.legend(fontsize=8)
+    paths.append(save_figure(fig, output_dir / "impacts_per_trial.png"))
+
+    if scenario.surface_offset_range is not None:
+        # Both signs of eta (issue 12 item 7): the touch (contact error, touch speed, time to
+        # contact) against eta, the trials that never touched marked at the run's end.
+        fig, axes = plt.subplots(1, 3, figsize=(17, 4))
+        for case in cases:
+            color, label = _style(case)
+            rs = [r for r in _ok(records, case) if r["contact_error"] is not None]
+            eta = [r["surface_offset"] for r in rs]
+            axes[0].plot(eta, [r["contact_error"] for r in rs], "o", color=color, label=label)
+            axes[1].plot(
+                eta, [r["pre_contact_velocity"] for r in rs], "o", color=color, label=label
+            )
+            timed = [r for r in rs if r.get("time_to_contact") is not None]
+            axes[2].plot(
+                [r["surface_offset"] for r in timed],
+                [r["time_to_contact"] for r in timed],
+                "o",
+                color=color,
+                label=label,
+            )
+            missed = [r["surface_offset"] for r in _ok(records, case) if r["contact_error"] is None]
+            if missed:
+                axes[2].plot(
+                    missed,
+                    [scenario.duration] * len(missed),
+                    "x",
+                    color=color,
+                    ms=9,
+                    label=f"{label}: not touched in {scenario.duration:g} s",
+                )
+        axes[0].set_ylabel("contact error [m]")
+        axes[1].axhline(delta, color="k", ls="--", label="δ")
+        axes[1].set_ylabel("pre-contact normal velocity [m/s]")
+        axes[2].set_ylabel("time to contact [s]")
+        depth = scenario.modulation.approach_depth
+        for ax in axes:
+            ax.set_xlabel("η: true surface above the believed one [m]")
+            if depth > 0.0:
+                ax.axvline(-depth, color="tab:gray", ls=":", lw=1, label="η = -approach_depth")
+            ax.legend(fontsize=8)
+        paths.append(save_figure(fig, output_dir / "versus_surface_offset.png"))
+    return paths
+
+
+# -- stability maps -----------------------------------------------------------------------------
+
+
+def save_map_plots(result: dict, output_dir: Path) -> list[Path]:
+    """Heat maps of stable fraction, peak force and impacts: one row per law, one panel per delta;
+    x the dissipation (labelled with its COR), y the nominal time scale (labelled with the
+    unmodulated entry speed)."""
+    grid = result["grid"]
+    laws = [registry.LAW, result["baseline"]]
+    cells = {(c["dissipation"], c["delta"], c["time_scale"]): c for c in result["cells"]}
+    paths = []
+    for metric, cmap, label in (
+        ("stable_fraction", "RdYlGn", "stable fraction"),
+        ("touched_fraction", "Blues", "touched within the run"),
+        ("peak_normal_force", "viridis", "peak normal force [N]"),
+        ("impacts", "magma_r", "impacts"),
+    ):
+        fig, axes = plt.subplots(
+            len(laws), len(grid["delta"]), figsize=(4.2 * len(grid["delta"]), 3.6 * len(laws)),
+            squeeze=False,
+        )  # fmt: skip
+        values = [
+            cells[(d, delta, c)][law][metric]
+            for law in laws for d in grid["dissipation"] for delta in grid["delta"]
+            for c in grid["time_scale"]
+        ]  # fmt: skip
+        finite = [v for v in values if v is not None]
+        fraction = metric.endswith("_fraction")
+        vmin, vmax = (0.0, 1.0) if fraction else (0.0, max(finite or [1.0]))
+        for row, law in enumerate(laws):
+            for col, delta in enumerate(grid["delta"]):
+                ax = axes[row, col]
+                image = np.array(
+                    [[_nan(cells[(d, delta, c)][law][metric]) for d in grid["dissipation"]]
+                     for c in grid["time_scale"]]
+                )  # fmt: skip
+                mesh = ax.imshow(
+                    image, origin="lower", cmap=cmap, vmin=vmin, vmax=vmax, aspect="auto"
+                )
+                for (i, j), value in np.ndenumerate(image):
+                    if np.isfinite(value):
+                        ax.text(j, i, f"{value:.2g}", ha="center", va="center", fontsize=8)
+                cors = [
+                    cells[(d, delta, grid["time_scale"][0])]["cor"] for d in grid["dissipation"]
+                ]
+                ax.set_xticks(range(len(grid["dissipation"])))
+                ax.set_xticklabels(
+                    [f"d={d:g}\nCOR={'?' if e is None else f'{e:.2f}'}"
+                     for d, e in zip(grid["dissipation"], cors, strict=True)], fontsize=7
+                )  # fmt: skip
+                speeds = [
+                    cells[(grid["dissipation"][0], delta, c)]["impact_speed"]
+                    for c in grid["time_scale"]
+                ]
+                ax.set_yticks(range(len(grid["time_scale"])))
+                ax.set_yticklabels(
+                    [f"c={c:g}\n{'?' if s is None else f'{s:.2f} m/s'}"
+                     for c, s in zip(grid["time_scale"], speeds, strict=True)], fontsize=7
+                )  # fmt: skip
+                ax.set_title(f"{registry.case_label(law)}, δ = {delta:g} m/s", fontsize=9)
+                fig.colorbar(mesh, ax=ax, label=label)
+        paths.append(save_figure(fig, output_dir / f"map_{metric}.png"))
+    return paths
+
+
+def _nan(value):
+    return np.nan if value is None else value

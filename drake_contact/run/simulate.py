@@ -1,0 +1,139 @@
+"""One run of a ``Setup``: build its station, simulate, collect the logs, measure the metrics."""
+
+from __future__ import annotations
+
+import dataclasses
+import json
+import time
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
+
+from drake_contact.metrics.analysis import (
+    ImpactSpec,
+    arm_metrics,
+    impact_metrics,
+    objective1_metrics,
+)
+from drake_contact.metrics.records import RunMetrics
+from drake_contact.run.logs import collect_logs
+from drake_contact.scenario import Scenario, Setup, dump_scenario, law_name, resolve
+from drake_contact.stations.station import MakeStation, SetInitialState
+
+
+@dataclass
+class RunResult:
+    """A run of ``setup``: its logs (``metrics.signals.RunLogs``) and metrics."""
+
+    setup: Setup
+    logs: dict
+    metrics: dict
+
+    @property
+    def scenario(self) -> Scenario:
+        """The scenario simulated (``setup.scenario``, what ``write_result`` dumps)."""
+        return self.setup.scenario
+
+
+def impact_spec(scenario: Scenario) -> ImpactSpec:
+    def arr(x):
+        return None if x is None else np.asarray(x, float)
+
+    return ImpactSpec(
+        rho=scenario.modulation.rho,
+        contact_point=arr(scenario.contact_point),
+        leave_point=arr(scenario.leave_point),
+        stop_point=arr(scenario.stop_point),
+    )
+
+
+def arm_limits(station) -> dict:
+    """``arm_metrics``' joint limits: the arm's joints (the position indices of its model
+    instance in the plant's state, with the limits its DiffIK uses) on an arm station (its
+    ``controller``); none on the planar station, which has no IK."""
+    if station.controller is None:
+        return {}
+    plant, arm = station.plant, station.controller.arm
+    joints = plant.GetPositionsFromArray(arm, np.arange(plant.num_positions(), dtype=float))
+    return {
+        "q_lower": plant.GetPositionsFromArray(arm, plant.GetPositionLowerLimits()),
+        "q_upper": plant.GetPositionsFromArray(arm, plant.GetPositionUpperLimits()),
+        "v_limit": plant.GetVelocitiesFromArray(arm, plant.GetVelocityUpperLimits()),
+        "joints": joints.astype(int),
+    }
+
+
+def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResult:
+    """Simulates ``setup`` (a ``Setup``: ``scenario.load_setup``) for its ``duration`` seconds
+    and measures its impacts."""
+    if not isinstance(setup, Setup):
+        raise TypeError(
+            f"setup = a {type(setup).__name__} is invalid: allowed a Setup (scenario.load_setup)"
+        )
+    scenario = setup.scenario
+    station = MakeStation(setup, meshcat=meshcat)
+    simulator = Simulator(station.diagram)
+    ApplySimulatorConfig(scenario.simulator, simulator)
+    context = simulator.get_mutable_context()
+    SetInitialState(station, context, setup)
+    if meshcat is not None and recording:
+        meshcat.StartRecording(set_visualizations_while_recording=False)
+    simulator.Initialize()
+    start = time.perf_counter()
+    simulator.AdvanceTo(scenario.duration)
+    wall = time.perf_counter() - start
+    if meshcat is not None and recording:
+        meshcat.StopRecording()  # published by ``replay.WriteReplay``, with the force arrow
+    logs = collect_logs(station, context, setup)
+    # Built as the schema: a key that is not a ``RunMetrics`` field is a TypeError here.
+    record = RunMetrics(
+        scenario=scenario.name,
+        modulated=scenario.modulation.enabled,
+        law=law_name(scenario),
+        **impact_metrics(logs, impact_spec(scenario)),
+        **arm_metrics(logs, scenario.modulation.delta, **arm_limits(station)),
+        **objective1_metrics(logs, setup.law.params, scenario.surface_offset),
+        sim_time=float(scenario.duration),
+        wall_time=wall,
+        realtime_factor=scenario.duration / wall if wall > 0 else None,
+    )
+    metrics = dataclasses.asdict(record)
+    return RunResult(setup, logs, metrics)
+
+
+def _varied(setup: Setup, **modulation) -> Setup:
+    """``setup``'s scenario with ``modulation`` fields changed, resolved: a variant is a Setup of
+    its own, derived and validated like any other."""
+    scenario = setup.scenario
+    return resolve(
+        dataclasses.replace(
+            scenario, modulation=dataclasses.replace(scenario.modulation, **modulation)
+        )
+    )
+
+
+def without_modulation(setup: Setup, baseline: str | None = None) -> Setup:
+    """The same setup with the law off: its baseline (M = I unless ``baseline`` says else)."""
+    return _varied(setup, enabled=False, baseline=baseline or setup.scenario.modulation.baseline)
+
+
+def paper_law(setup: Setup) -> Setup:
+    """The same setup under the paper's law exactly: the extensions beyond it off
+    (``modulation.approach_depth = 0``, ``contact_force = 0``, ``departure_lead = 0``)."""
+    return _varied(setup, approach_depth=0.0, contact_force=0.0, departure_lead=0.0)
+
+
+def RunModes(setup: Setup) -> dict:
+    """``{"held contact": ..., "paper's law": ...}``: ``setup`` as given (its extensions beyond
+    the paper at their values) and under ``paper_law``, two ``RunResult``s."""
+    return {"held contact": RunScenario(setup), "paper's law": RunScenario(paper_law(setup))}
+
+
+def write_result(result: RunResult, output_dir: Path) -> None:
+    """``metrics.json``, ``logs.npz`` and ``scenario.yaml`` in ``output_dir``."""
+    output_dir.mkdir(parents=True, exist_ok=True)
+    (output_dir / "metrics.json").write_text(json.dumps(result.metrics, indent=2) + "\n")
+    np.savez_compressed(output_dir / "logs.npz", **result.logs)
+    dump_scenario(result.scenario, output_dir / "scenario.yaml")

@@ -1,0 +1,75 @@
+"""The parts of a run made from a scenario's blocks: the law (its surface, parameters and task), the
+nominal DS and the true surface. ``resolve`` makes each once, into the ``Setup``."""
+
+import numpy as np
+
+from drake_contact import checks as _v
+from drake_contact import registry
+from drake_contact.law import ContactTransitionLaw, ModulationParams, Task
+from drake_contact.law.nominal import LinearSecondOrderDS
+from drake_contact.scenario.schema import Scenario, SurfaceConfig
+
+
+def law_name(scenario: Scenario) -> str:
+    """``registry.LAW`` ("modulated"), or the registered baseline that runs instead."""
+    m = scenario.modulation
+    return registry.LAW if m.enabled else m.baseline
+
+
+def surface_is_flat(config: SurfaceConfig) -> bool:
+    """Whether ``config.shape`` is a plane (``registry.SurfaceShapeEntry.flat``)."""
+    return registry.surface_shape(config.shape).flat
+
+
+def make_surface(config: SurfaceConfig, offset: float = 0.0):
+    """The law's surface; ``offset`` (m) moves it outward along its normal (a plane's point, a
+    curved surface's radius)."""
+    _v.choice("surface.shape", config.shape, registry.surface_shape_names())
+    return registry.surface_shape(config.shape).make_law_surface(config, offset)
+
+
+def make_law(scenario: Scenario) -> ContactTransitionLaw:
+    """The law the scenario describes (raises ValueError naming any bad field)."""
+    m = scenario.modulation
+    surface = make_surface(scenario.surface)
+    params = ModulationParams(
+        rho=m.rho,
+        sigma=m.sigma,
+        omega=m.omega,
+        v=m.v,
+        delta=m.delta,
+        elastic=m.elastic,
+        tangential=m.tangential,
+        departure=m.departure,
+        Sigma=None if m.Sigma is None else np.array(m.Sigma),
+        contact_tolerance=m.contact_tolerance,
+        contact_depth=m.contact_depth,
+        stop_tolerance=m.stop_tolerance,
+        stop_speed=m.stop_speed,
+        approach_depth=m.approach_depth,
+        contact_force=m.contact_force,
+        force_gain=m.force_gain,
+        force_damping=m.force_damping,
+        departure_lead=m.departure_lead,
+        contact_detection=m.contact_detection,
+        contact_detection_force=m.contact_detection_force,
+    )
+    task = Task(scenario.contact_point, scenario.leave_point, scenario.stop_point)
+    return ContactTransitionLaw(surface, params, task)
+
+
+def make_nominal(scenario: Scenario) -> LinearSecondOrderDS:
+    n = scenario.nominal
+    return LinearSecondOrderDS(n.D, n.K, n.target, n.time_scale)
+
+
+def true_surface(scenario: Scenario, law_surface=None):
+    """The physical surface: the fender's (``fender.FenderSurface``), or the law's moved by
+    ``surface_offset`` along its normal (``law_surface`` itself, when given, for no offset)."""
+    if scenario.fender is not None:
+        from drake_contact.scenario.fender import FenderSurface
+
+        return FenderSurface(tuple(_v.vector("fender.point", scenario.fender.point, 3)))
+    if law_surface is not None and scenario.surface_offset == 0.0:
+        return law_surface
+    return make_surface(scenario.surface, scenario.surface_offset)

@@ -1,0 +1,181 @@
+"""Derived fields, filled once before validation (``resolve``): the contact preset's values, the
+fender's plane through its measured markers, the tilt, Proposition 1's rho and omega from the arm's
+normal limits, the paper's nominal DS fitted to the arm, Proposition 4's v and omega."""
+
+import dataclasses
+
+import numpy as np
+
+from drake_contact import checks as _v
+from drake_contact.law import proposition1, proposition4
+from drake_contact.law.nominal import fitted_time_scale, paper_gains
+from drake_contact.scenario.build import make_surface, surface_is_flat
+from drake_contact.scenario.fender import plane_through_points
+from drake_contact.scenario.schema import CONTACT_PRESETS, ContactConfig, Scenario
+
+
+def resolve_contact(contact: ContactConfig, where: str = "contact") -> ContactConfig:
+    """The contact block with its preset's values in the fields it left ``None``.
+
+    Raises ValueError naming a field whose value differs from its named preset's (an explicit
+    value beside a preset is an error, never silently replaced: see ``ContactConfig``)."""
+    _v.choice(f"{where}.preset", contact.preset, (*CONTACT_PRESETS, "custom"))
+    values = dict(vars(contact))
+    preset = CONTACT_PRESETS.get(contact.preset, {})
+    for key in ("hunt_crossley_dissipation", "relaxation_time"):
+        given = values[key]
+        if key not in preset:  # custom: a field left out is 0 (no dissipation)
+            values[key] = 0.0 if given is None else given
+            continue
+        if given is None:
+            values[key] = preset[key]
+        elif given != preset[key]:
+            _v.fail(
+                f"{where}.{key}",
+                given,
+                f"{preset[key]!r}, the value of {where}.preset = {contact.preset!r} "
+                f"(set {where}.preset=custom to choose it)",
+            )
+    return ContactConfig(**values)
+
+
+def tilt_rotation(d: int, angle_deg: float) -> np.ndarray:
+    a = np.radians(angle_deg)
+    c, s = np.cos(a), np.sin(a)
+    if d == 2:
+        return np.array([[c, -s], [s, c]])
+    # About the world x axis: +angle turns +z toward -y. The iiwa tasks slide along +y, so the
+    # slide runs up (+) or down (-) the slope; a tilt about y puts the start or x^c out of reach.
+    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+
+
+def apply_tilt(scenario: Scenario) -> Scenario:
+    """The scenario rotated by ``tilt_deg`` about its surface point (see ``Scenario.tilt_deg``)."""
+    angle = _v.finite_scalar("tilt_deg", scenario.tilt_deg)
+    if angle == 0.0:
+        return scenario
+    if not surface_is_flat(scenario.surface):
+        _v.fail("tilt_deg", angle, "0 for a curved surface (rotate its axis instead)")
+    d = len(scenario.surface.normal)
+    R = tilt_rotation(d, angle)
+    pivot = np.asarray(scenario.surface.point, float)
+
+    def point(x):
+        return None if x is None else (pivot + R @ (np.asarray(x, float) - pivot)).tolist()
+
+    def vector(x):
+        return None if x is None else (R @ np.asarray(x, float)).tolist()
+
+    def matrix(m):
+        return None if m is None else (R @ np.asarray(m, float) @ R.T).tolist()
+
+    n = scenario.nominal
+    m = scenario.modulation
+    return dataclasses.replace(
+        scenario,
+        surface=dataclasses.replace(
+            scenario.surface, normal=vector(scenario.surface.normal), point=list(pivot)
+        ),
+        nominal=dataclasses.replace(n, D=matrix(n.D), K=matrix(n.K), target=point(n.target)),
+        modulation=dataclasses.replace(m, Sigma=matrix(m.Sigma)),
+        initial_position=point(scenario.initial_position),
+        initial_velocity=vector(scenario.initial_velocity),
+        contact_point=point(scenario.contact_point),
+        leave_point=point(scenario.leave_point),
+        stop_point=point(scenario.stop_point),
+        tilt_deg=0.0,
+        description=f"{scenario.description} [tilted by {angle:g} deg]".strip(),
+    )
+
+
+def derive_parameters(scenario: Scenario) -> Scenario:
+    """Applies ``tilt_deg`` and the contact preset (``resolve_contact``), then fills rho and omega
+    from Proposition 1 when ``modulation.normal_limits`` is set (ERRATA 1), and v and omega from
+    Proposition 4 when ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
+    scenario = apply_tilt(apply_fender_plane(scenario))
+    scenario = dataclasses.replace(scenario, contact=resolve_contact(scenario.contact))
+    m = scenario.modulation
+    if m.normal_limits is not None:
+        limits = _v.vector("modulation.normal_limits", m.normal_limits, 2)
+        if not np.all(limits > 0.0):
+            _v.fail("modulation.normal_limits", m.normal_limits, "[vn_max, an_max], both > 0")
+        rho, omega = proposition1(*limits)
+        m = dataclasses.replace(m, rho=rho, omega=omega)
+        scenario = dataclasses.replace(scenario, modulation=m)
+    scenario = derive_paper_nominal(scenario)
+    m = scenario.modulation
+    if m.eta_bar is None and m.entry_velocity is None:
+        return scenario
+    if m.eta_bar is None or m.entry_velocity is None:
+        _v.fail(
+            "modulation.eta_bar/entry_velocity",
+            [m.eta_bar, m.entry_velocity],
+            "both set, or neither",
+        )
+    v, omega = proposition4(m.rho, m.entry_velocity, m.delta, m.eta_bar)
+    return dataclasses.replace(scenario, modulation=dataclasses.replace(m, v=v, omega=omega))
+
+
+#: The marker noise's own stream of the scenario's seed (the sensor noise has another).
+MARKER_NOISE_STREAM = 2
+
+
+def measured_markers(scenario: Scenario) -> np.ndarray:
+    """The fender's markers as the motion capture measures them: ``fender.markers`` plus Gaussian
+    noise of ``fender.marker_noise`` per coordinate, from ``seed`` (its ``MARKER_NOISE_STREAM``)."""
+    f = scenario.fender
+    markers = np.asarray(f.markers, float)
+    if markers.shape != (3, 3) or not np.all(np.isfinite(markers)):
+        _v.fail("fender.markers", f.markers, "3 points of 3 finite numbers each (m)")
+    noise = _v.nonnegative("fender.marker_noise", f.marker_noise)
+    if scenario.seed < 0:
+        _v.fail("seed", scenario.seed, ">= 0")
+    sequence = np.random.SeedSequence(entropy=int(scenario.seed), spawn_key=(MARKER_NOISE_STREAM,))
+    return markers + noise * np.random.default_rng(sequence).standard_normal((3, 3))
+
+
+def apply_fender_plane(scenario: Scenario) -> Scenario:
+    """With a ``fender``: ``surface`` becomes the plane through its measured markers (the same
+    for the same markers, noise and seed, so re-deriving a dumped scenario changes nothing)."""
+    if scenario.fender is None:
+        return scenario
+    if scenario.tilt_deg != 0.0:
+        _v.fail("tilt_deg", scenario.tilt_deg, "0 with a fender (the panel is fixed)")
+
+    normal, point = plane_through_points(measured_markers(scenario))
+    surface = dataclasses.replace(
+        scenario.surface, shape="plane", normal=normal.tolist(), point=point.tolist()
+    )
+    return dataclasses.replace(scenario, surface=surface)
+
+
+def derive_paper_nominal(scenario: Scenario) -> Scenario:
+    """``nominal.form: paper``: D and K of Section IV's DS scaled to this arm (``NominalConfig``)."""
+    n = scenario.nominal
+    _v.choice("nominal.form", n.form, ("matrices", "paper"))
+    if n.form != "paper":
+        return scenario
+    start = np.asarray(scenario.initial_position, float)
+    target = _v.vector("nominal.target", n.target)
+    if start.shape != (3,) or target.shape != (3,):
+        _v.fail("nominal.form", n.form, "'matrices' for a 2-D scenario (the paper's DS is 3-D)")
+    surface = make_surface(scenario.surface)
+    _, Q = surface.local_frame(start[None, :])
+    D, K = paper_gains(Q[0, :, 0], start, target)
+    rho = scenario.modulation.rho
+
+    def above(x):
+        return float(surface.distance(x)) > rho
+
+    c = fitted_time_scale(
+        D, K, start, target, _required(n.peak_speed, "nominal.peak_speed"),
+        _required(n.peak_acceleration, "nominal.peak_acceleration"), above,
+    )  # fmt: skip
+    derived = dataclasses.replace(n, D=(c * D).tolist(), K=(c * c * K).tolist())
+    return dataclasses.replace(scenario, nominal=derived)
+
+
+def _required(value, name):
+    if value is None:
+        _v.fail(name, value, "a positive number with nominal.form = 'paper'")
+    return value

@@ -1,0 +1,249 @@
+"""Scenario files and ``--set`` overrides: a named scenario (``base:`` chains), a YAML file's fields
+over it, then dotted ``KEY=VALUE`` overrides, each checked against the schema and named when bad.
+``load_setup`` is the edge: the one call that turns them into a ``Setup``."""
+
+import copy
+import dataclasses
+import typing
+from importlib import resources
+from pathlib import Path
+
+from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
+
+from drake_contact.scenario import schema
+from drake_contact.scenario.derive import derive_parameters
+from drake_contact.scenario.schema import CONTACT_PRESETS, Scenario
+from drake_contact.scenario.setup import Setup, resolve
+
+
+def _preset_layer(data: dict, layer: dict) -> None:
+    """A layer (a scenario file, the ``--set`` overrides) that names a contact preset resets the
+    preset's fields it does not give itself, so they take the new preset's values."""
+    contact = layer.get("contact") or {}
+    if not isinstance(contact, dict) or "preset" not in contact:
+        return
+    target = data.get("contact") or {}
+    if isinstance(target, dict):
+        for key in CONTACT_PRESETS.get(contact["preset"], {}):
+            if key not in contact:
+                target.pop(key, None)
+
+
+def scenario_names() -> list[str]:
+    folder = resources.files("drake_contact") / "scenarios"
+    return sorted(p.name[:-5] for p in folder.iterdir() if p.name.endswith(".yaml"))
+
+
+def _named_yaml(name: str) -> str:
+    if name not in scenario_names():
+        raise ValueError(
+            f"scenario = {name!r} is unknown: allowed one of {', '.join(scenario_names())}"
+        )
+    return (resources.files("drake_contact") / "scenarios" / f"{name}.yaml").read_text()
+
+
+#: Keys of the layout before Drake's ``MultibodyPlantConfig`` was embedded, and where they are now.
+MOVED_KEYS = {
+    "plant.gravity": "gravity",
+    "plant.contact": "contact",
+    "plant.surface_geometry": "surface.collision_geometry",
+}
+
+
+def _unknown_key(key: str, known) -> ValueError:
+    for old, new in MOVED_KEYS.items():
+        if key == old or key.startswith(old + "."):
+            return ValueError(f"key = {key!r} is unknown: it moved to {new + key[len(old) :]!r}")
+    return ValueError(f"key = {key!r} is unknown: allowed fields {', '.join(sorted(known))}")
+
+
+def _check_keys(data, cls, prefix: str = "") -> None:
+    """Names the first key of ``data`` that ``cls``'s schema does not have (dotted, from the top)."""
+    if not isinstance(data, dict):
+        return
+    fields = _fields_of(cls)
+    for key, value in data.items():
+        dotted = f"{prefix}{key}"
+        if key not in fields:
+            raise _unknown_key(dotted, fields)
+        block = _block_of(fields[key])
+        if block is not None:
+            _check_keys(value, block, dotted + ".")
+
+
+def _from_data(data: dict, where: str) -> Scenario:
+    try:
+        _check_keys(data, Scenario)
+    except ValueError as error:
+        raise ValueError(f"{where} is invalid: {error}") from None
+    try:
+        return yaml_load_typed(schema=Scenario, data=yaml_dump_plain(data))
+    except (RuntimeError, ValueError, TypeError, AssertionError) as error:
+        raise ValueError(f"{where} is invalid: {' '.join(str(error).split())}") from None
+
+
+def yaml_dump_plain(data) -> str:
+    """Plain data (dicts, lists, scalars) as YAML text, with Drake's writer (no PyYAML)."""
+    return yaml_dump(data)
+
+
+def scenario_to_dict(scenario: Scenario) -> dict:
+    return yaml_load(data=yaml_dump_typed(scenario)) or {}
+
+
+def _set_dotted(data: dict, key: str, value) -> None:
+    """Sets ``data[a][b]...[leaf] = value`` for ``key = "a.b...leaf"``, checked against the
+    schema (a block that is ``None`` by default, like ``push``, is created)."""
+    node, cls = data, Scenario
+    parts = key.split(".")
+    for part in parts[:-1]:
+        block = _block_of(_fields_of(cls).get(part))
+        if block is None:
+            if any(key.startswith(old + ".") or key == old for old in MOVED_KEYS):
+                raise _unknown_key(key, ())
+            raise ValueError(f"key = {key!r} is unknown: no block {part!r}")
+        if not isinstance(node.get(part), dict):
+            node[part] = {}
+        node, cls = node[part], block
+    known = set(_fields_of(cls))
+    if parts[-1] not in known:
+        raise _unknown_key(key, known)
+    node[parts[-1]] = value
+
+
+def _is_block(cls) -> bool:
+    """A dataclass of ours or a Drake config struct (``__fields__``, as ``yaml_load_typed``)."""
+    return dataclasses.is_dataclass(cls) or hasattr(cls, "__fields__")
+
+
+def _fields_of(cls) -> dict:
+    """``{name: type}`` of a block's fields."""
+    if dataclasses.is_dataclass(cls):
+        return {f.name: f.type for f in dataclasses.fields(cls)}
+    return {f.name: f.type for f in cls.__fields__}
+
+
+def _block_of(field_type):
+    """The block a field holds (``X`` or ``X | None``), or None for a plain value."""
+    if isinstance(field_type, str):
+        field_type = getattr(schema, field_type, None)
+    if isinstance(field_type, type) and _is_block(field_type):
+        return field_type
+    for arg in typing.get_args(field_type):
+        if isinstance(arg, type) and _is_block(arg):
+            return arg
+    return None
+
+
+def _schema_at(parts: list[str]):
+    cls = Scenario
+    for part in parts:
+        cls = _block_of(_fields_of(cls)[part])
+    return cls
+
+
+def parse_override(text: str) -> tuple[str, object]:
+    """``"modulation.omega=5"`` -> ``("modulation.omega", 5)``; the value is read as YAML."""
+    if "=" not in text:
+        raise ValueError(f"--set {text!r} is invalid: allowed KEY=VALUE, e.g. modulation.omega=5")
+    key, raw = text.split("=", 1)
+    try:
+        value = yaml_load(data=f"value: {raw}")["value"]
+    except Exception as error:  # noqa: BLE001 - pydrake raises PyYAML's errors, or RuntimeError
+        raise ValueError(f"--set {key} = {raw!r} is not a YAML value: {error}") from None
+    return key.strip(), value
+
+
+def load_setup(
+    name: str | None = None,
+    scenario_file: str | Path | None = None,
+    overrides: list[str] = (),
+) -> Setup:
+    """A named scenario, then a YAML file's fields over it, then ``KEY=VALUE`` overrides, as a
+    ``Setup`` (``resolve``: derived and validated once): what every command, notebook and study
+    starts from."""
+    data = _resolve_base(_read_yaml(_named_yaml(name), f"scenario = {name!r}")) if name else {}
+    if scenario_file is not None:
+        path = Path(scenario_file)
+        if not path.is_file():
+            raise ValueError(
+                f"--scenario-file = {str(path)!r} is invalid: allowed an existing file"
+            )
+        extra = _read_yaml(path.read_text(), f"--scenario-file = {str(path)!r}")
+        _preset_layer(data, extra)
+        _merge(data, extra)
+    base = copy.deepcopy(data)
+    layer = {}
+    for text in overrides:
+        _set_dotted(layer, *parse_override(text))
+    _preset_layer(data, layer)
+    for text in overrides:
+        key, value = parse_override(text)
+        _set_dotted(data, key, value)
+        # Type-check each override alone, so a bad one is named.
+        alone = copy.deepcopy(base)
+        _set_dotted(alone, key, value)
+        parts = key.split(".")
+        field_type = _fields_of(_schema_at(parts[:-1]))[parts[-1]]
+        _from_data(alone, f"--set {key} = {value!r} (a {_type_name(field_type)})")
+    return resolve(_from_data(data, f"scenario {name or scenario_file}"))
+
+
+def apply_overrides(scenario: Scenario, overrides) -> Scenario:
+    """``scenario`` with dotted ``KEY=VALUE`` overrides applied, derived fields refreshed."""
+    data = scenario_to_dict(scenario)
+    layer = {}
+    for text in overrides:
+        _set_dotted(layer, *parse_override(text))
+    _preset_layer(data, layer)
+    for text in overrides:
+        key, value = parse_override(text)
+        _set_dotted(data, key, value)
+    return derive_parameters(_from_data(data, f"scenario {scenario.name}"))
+
+
+def _resolve_base(data: dict) -> dict:
+    """A scenario file may start from another: ``base: leave`` loads it, then this file's fields
+    are merged over it (nested blocks field by field)."""
+    base = data.pop("base", None)
+    if base is None:
+        return data
+    merged = _resolve_base(_read_yaml(_named_yaml(base), f"scenario = {base!r}"))
+    _preset_layer(merged, data)
+    _merge(merged, data)
+    return merged
+
+
+def _read_yaml(text: str, where: str) -> dict:
+    """A scenario file's mapping; malformed YAML is a one-line ValueError naming the file."""
+    try:
+        data = yaml_load(data=text)
+    except Exception as error:  # noqa: BLE001 - pydrake raises PyYAML's errors, or RuntimeError
+        first = " ".join(str(error).split())[:200]
+        raise ValueError(f"{where} is invalid: allowed a YAML mapping ({first})") from None
+    if data is None:
+        return {}
+    if not isinstance(data, dict):
+        raise ValueError(f"{where} is invalid: allowed a YAML mapping of fields, not {data!r}")
+    return data
+
+
+def _type_name(field_type) -> str:
+    return getattr(field_type, "__name__", None) or str(field_type).replace("typing.", "")
+
+
+def _merge(base: dict, extra: dict) -> None:
+    for key, value in extra.items():
+        if isinstance(value, dict) and isinstance(base.get(key), dict):
+            _merge(base[key], value)
+        else:
+            base[key] = value
+
+
+def dump_scenario(scenario: Scenario, path: Path) -> None:
+    path.write_text(yaml_dump_typed(scenario))
+
+
+def load_scenario(name=None, scenario_file=None, overrides=()) -> Scenario:
+    """TRANSITIONAL: ``load_setup(...).scenario``."""
+    return load_setup(name, scenario_file, overrides).scenario

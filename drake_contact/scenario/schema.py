@@ -1,0 +1,246 @@
+"""The typed scenario: every block a run needs, as dataclasses that embed Drake's own config structs
+(``MultibodyPlantConfig``, ``SimulatorConfig``), loaded and dumped with ``pydrake.common.yaml``."""
+
+from dataclasses import dataclass, field
+
+from pydrake.common.yaml import yaml_dump_typed
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
+
+
+@dataclass
+class ModulationConfig:
+    """The law's parameters (``drake_contact.law.ModulationParams``) and the M = I switch."""
+
+    enabled: bool = True  # False: run the baseline instead of the law
+    baseline: str = "identity"  # when enabled is false: a registered baseline (registry.py)
+    rho: float = 0.1  # m
+    sigma: float = 0.01  # m
+    omega: float = 10.0  # 1/s
+    v: float = 0.01  # m/s
+    delta: float = -0.02  # m/s
+    elastic: bool = False
+    tangential: str = "attractor"  # or "normal_only" (Eq 7)
+    departure: str = "latch"  # or "bump" (Eq 10 alone)
+    Sigma: list[list[float]] | None = None  # Eq 10, d x d; None = identity
+    contact_tolerance: float = 0.0  # m
+    contact_depth: float = 0.0  # m, penetration held once in contact
+    #: m and m/s: when both are set, v and omega are derived from Proposition 4 / Eq 16 with the
+    #: entry state (xn0 = rho, vn0 = entry_velocity) and the uncertainty bound eta_bar.
+    eta_bar: float | None = None
+    entry_velocity: float | None = None
+    #: [vn_max (m/s), an_max (m/s^2)]: the arm's normal velocity and acceleration limits over the
+    #: task (``drake-contact reach``, ``arm_limits.ArmNormalLimits``). When set, rho and omega are
+    #: derived from them by Proposition 1 (ERRATA item 1) at load, and the dump shows both.
+    normal_limits: list[float] | None = None
+    stop_tolerance: float = 2e-3  # m
+    stop_speed: float = 5e-3  # m/s
+    #: Beyond the paper (``drake_contact.law``'s docstring): m, >= 0, the approach's band acts on the height
+    #: above a plane this far below the surface, so the touch is near delta in bounded time.
+    approach_depth: float = 0.0
+    #: N, >= 0: the normal force held in contact from the measured force (0: the paper's law).
+    contact_force: float = 0.0
+    force_gain: float = 9e-3  # m/s^2 per N, > 0: the force row's admittance gain
+    force_damping: float = 30.0  # 1/s, > 0: the force row's damping (see ModulationParams)
+    departure_lead: float = 0.0  # s, >= 0: depart when x + lead xdot reaches x^l (0: the paper)
+    #: Beyond the paper: "position" (the paper: CONTACT when xn <= contact_tolerance), "force"
+    #: (when the sensed normal force reaches contact_detection_force, N) or "either".
+    contact_detection: str = "position"
+    contact_detection_force: float = 0.1  # N, > 0 (ModulationParams: why 0.1 N)
+
+
+@dataclass
+class SurfaceConfig:
+    """A plane (``normal``, ``point`` on it) or a curved surface: a sphere or a cylinder of
+    ``radius`` about ``point`` (the centre; for a cylinder a point of its ``axis``). In 2-D both
+    curved shapes are a circle; ``normal`` then only fixes the dimension."""
+
+    shape: str = "plane"  # a registered surface shape: "plane", "sphere", "cylinder", ...
+    normal: list[float] = field(default_factory=lambda: [0.0, 1.0])
+    point: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    radius: float = 0.0  # m, curved shapes
+    axis: list[float] | None = None  # cylinder axis (3-D)
+    #: The physical surface's collision geometry: "box" (the model file's table top / plate, or
+    #: the curved body itself) or "halfspace" (a rigid ``HalfSpace`` through its top face that
+    #: touches the tool only; planes only). The same contact on the top face (leave: logs equal to
+    #: 1e-12), the tip-in-contact plant step about twice as fast (``drake-contact bench station``).
+    collision_geometry: str = "box"
+
+
+@dataclass
+class FenderConfig:
+    """Set-up 2 (Section IV): the TRUE surface is the bumpy panel ``drake_contact.scenario.fender.FENDER``
+    (its mesh ``models/fender.obj``) with its frame at ``point`` (world, no rotation); the law's
+    ``surface`` is the plane through the three ``markers`` (on the true surface), each measured
+    with Gaussian noise of ``marker_noise`` (m, per coordinate) drawn from the scenario's ``seed``.
+    The plane is computed at load and written in ``surface``; ``surface`` as given is replaced."""
+
+    point: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, world
+    markers: list[list[float]] = field(default_factory=list)  # 3 x 3, m, world
+    marker_noise: float = 0.0  # m, >= 0
+
+
+@dataclass
+class NominalConfig:
+    """``f = -D xdot - K (x - target)``; D and K are full d x d matrices."""
+
+    D: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
+    K: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
+    target: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    time_scale: float = 1.0  # c: f = -c D xdot - c^2 K (x - target), all speeds times c
+    #: "matrices": D and K as written. "paper": Section IV's DS (``nominal.PAPER_D``,
+    #: ``PAPER_K``, in ``nominal.paper_frame`` of the surface normal, the start and the target),
+    #: time-scaled at load so that its path from ``initial_position`` down to the transition
+    #: region peaks at ``peak_speed`` (m/s) or ``peak_acceleration`` (m/s^2), whichever binds
+    #: (``nominal.fitted_time_scale``); D and K are then the derived ones, which is what
+    #: ``scenario.yaml`` records (``time_scale`` still multiplies them). 3-D scenarios only.
+    form: str = "matrices"
+    peak_speed: float | None = None
+    peak_acceleration: float | None = None
+
+
+@dataclass
+class ContactConfig:
+    """The compliant hydroelastic contact between the tool tip and the (rigid) surface.
+
+    ``preset`` names a set of dissipation values (``CONTACT_PRESETS``); a field it sets that is left
+    ``None`` takes the preset's value when the scenario is resolved (``resolve_contact``), so a
+    loaded scenario holds, and dumps, the numbers that are simulated. A value written beside a
+    named preset that differs from the preset's is an error: ``preset: custom`` takes the fields as
+    written (a field left out is then 0).
+    """
+
+    preset: str = "elastic"
+    hydroelastic_modulus: float = 1e7  # Pa, of the compliant tool tip
+    #: s/m, used by the "lagged" and "similar" approximations; None: the preset's
+    hunt_crossley_dissipation: float | None = None
+    relaxation_time: float | None = None  # s, used by the "sap" approximation; None: the preset's
+    friction: float = 0.2  # static = dynamic Coulomb coefficient
+    margin: float = 0.0  # m, hydroelastic margin
+    resolution_hint: float = 0.01  # m, compliant tip mesh resolution
+
+
+def default_plant_config() -> MultibodyPlantConfig:
+    """What the stations simulate unless a scenario says otherwise: a 1 ms discrete plant, the
+    "lagged" approximation, hydroelastic contact with point-contact fallback (the tool tip is
+    compliant hydroelastic, ``ContactConfig``).
+
+    ``use_sampled_output_ports`` (Drake's default, True): the plant's update is an unrestricted
+    update, which the simulator runs before the controllers' discrete updates, so at a tick t_k
+    they read the state x(t_k + time_step) while the loggers record x(t_k). False: one
+    simultaneous discrete update, the controllers read x(t_k) (a different closed loop; contact
+    results are then those of the step from the current state)."""
+    return MultibodyPlantConfig(
+        time_step=1e-3,
+        discrete_contact_approximation="lagged",
+        contact_model="hydroelastic_with_fallback",
+        use_sampled_output_ports=True,
+    )
+
+
+@dataclass
+class ControllerConfig:
+    period: float = 0.005  # s, the DS and servo rate (200 Hz as on the paper's robot)
+    #: rad/s: the velocity servo's bandwidth; joint damping Kd = 2 M_jj servo_bandwidth (Kp = 0).
+    servo_bandwidth: float = 100.0
+
+
+@dataclass
+class SurfaceMotionConfig:
+    """The surface carried by a moving body (Section IV-2: the fender moved by hand): its offset is
+    ``translation * s(t)`` and its rotation ``tilt_deg * s(t)`` about ``tilt_axis`` through the
+    surface point, with ``s = (1 - cos(2 pi frequency (t - start))) / 2`` (0 before ``start``)."""
+
+    translation: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, peak, world
+    tilt_deg: float = 0.0  # deg, peak
+    tilt_axis: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])  # world (3-D; 2-D: z)
+    frequency: float = 0.1  # Hz: the peak comes at t = start + 1 / (2 frequency)
+    start: float = 0.0  # s
+    #: campaigns: draw the translation's direction uniformly (same magnitude)
+    random_direction: bool = False
+
+
+@dataclass
+class SensingConfig:
+    """How the controller sees a moving surface (the true pose, or a tracker's: delayed, noisy)
+    and the tool's contact force (a wrist F/T sensor's: sampled every controller period, delayed,
+    noisy; ``drake_contact.systems.ForceSensor``)."""
+
+    delay: float = 0.0  # s, rounded to whole controller periods
+    position_noise: float = 0.0  # m, per axis, per sample
+    angle_noise_deg: float = 0.0  # deg, per sample
+    use_velocity: bool = True  # the law acts on the velocity relative to the surface
+    force_noise: float = 0.0  # N, per axis, per sample (Gaussian)
+    force_delay: float = 0.0  # s, a whole number of controller periods
+
+
+@dataclass
+class PushConfig:
+    """A push on the end effector: ``force`` (N, world) on the tool during [start, start + duration)."""
+
+    force: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
+    start: float = 0.0  # s
+    duration: float = 0.0  # s
+    #: campaigns: draw the force's direction uniformly (same magnitude)
+    random_direction: bool = False
+
+
+@dataclass
+class Scenario:
+    name: str = "custom"
+    station: str = "planar"  # a registered station: "planar", "iiwa", "ur5e", ...
+    description: str = ""
+    modulation: ModulationConfig = field(default_factory=ModulationConfig)
+    surface: SurfaceConfig = field(default_factory=SurfaceConfig)
+    nominal: NominalConfig = field(default_factory=NominalConfig)
+    #: Drake's own plant config, applied as is (``AddMultibodyPlant``); see
+    #: ``default_plant_config`` for what the stations simulate.
+    plant: MultibodyPlantConfig = field(default_factory=default_plant_config)
+    #: Drake's own simulator config (``ApplySimulatorConfig`` wherever a run's Simulator is made).
+    #: The stations' Diagrams have no continuous state, so its integrator fields do not matter.
+    simulator: SimulatorConfig = field(default_factory=SimulatorConfig)
+    gravity: list[float] = field(default_factory=lambda: [0.0, -9.81, 0.0])  # m/s^2, world frame
+    contact: ContactConfig = field(default_factory=ContactConfig)
+    controller: ControllerConfig = field(default_factory=ControllerConfig)
+    initial_position: list[float] = field(default_factory=lambda: [0.0, 0.3])
+    initial_velocity: list[float] | None = None
+    #: m: campaigns draw initial positions uniformly in initial_position +- this (per axis).
+    initial_position_range: list[float] | None = None
+    #: campaigns: "box" draws starts uniformly in the box; "feasible" redraws a start until the
+    #: whole task is feasible from it (``reachability.draw_start``; iiwa scenarios on a plane).
+    initial_position_draw: str = "box"
+    #: m: where the true surface is, along the normal, from the plane the law believes in
+    #: (Proposition 4's eta; 0 = known surface). The law always uses ``surface``.
+    surface_offset: float = 0.0
+    #: m: campaigns draw surface_offset uniformly in [low, high].
+    surface_offset_range: list[float] | None = None
+    contact_point: list[float] | None = None
+    leave_point: list[float] | None = None
+    stop_point: list[float] | None = None
+    surface_motion: SurfaceMotionConfig | None = None
+    sensing: SensingConfig = field(default_factory=SensingConfig)
+    push: PushConfig | None = None
+    #: Set-up 2: a bumpy fender is the true surface, the law's is the plane through its markers.
+    fender: FenderConfig | None = None
+    #: deg: rotates the whole task (surface, task points, start, nominal DS) about the surface
+    #: point: about z for the planar station, about the world x axis for the iiwa. Gravity stays.
+    #: Applied at load; the resolved scenario holds the rotated values and tilt_deg = 0.
+    tilt_deg: float = 0.0
+    duration: float = 8.0  # s, simulated
+    seed: int = 0
+
+    def __eq__(self, other):
+        # Drake's config structs compare by identity: two scenarios are equal when they dump the
+        # same (every field, Drake's included).
+        if other.__class__ is not self.__class__:
+            return NotImplemented
+        return yaml_dump_typed(self) == yaml_dump_typed(other)
+
+
+#: Named sets of contact properties. "elastic" lets an unmodulated impact bounce; "damped" is the
+#: dissipative contact most simulations default to. The restitution each gives is measured by the
+#: free-drop test and reported in the README.
+CONTACT_PRESETS = {
+    "elastic": dict(hunt_crossley_dissipation=0.0, relaxation_time=0.0),
+    "damped": dict(hunt_crossley_dissipation=50.0, relaxation_time=0.1),
+}

@@ -1,0 +1,217 @@
+"""Every check a scenario must pass before anything is simulated: one pass over the derived scenario
+(``resolve`` runs it after ``derive_parameters``), each failure a ValueError naming the field."""
+
+import numpy as np
+from pydrake.multibody.plant import MultibodyPlantConfig
+from pydrake.systems.analysis import SimulatorConfig
+
+from drake_contact import checks as _v
+from drake_contact import registry
+from drake_contact.scenario.build import make_law, make_nominal, surface_is_flat, true_surface
+from drake_contact.scenario.schema import ContactConfig, Scenario
+
+#: m: how far a task point (contact_point, leave_point, stop_point) may lie from the surface the
+#: law believes in. They are where the tool is while in contact, so on that surface; in contact the
+#: tool sits within its tip's penetration of it (sub-millimetre, see ``contact_error`` in the
+#: README), so a point farther than 1 mm off cannot be reached in contact. 1 mm is also below the
+#: default ``modulation.stop_tolerance`` (2 mm), within which a stop point must be reached.
+TASK_POINT_TOLERANCE = 1e-3
+
+
+def validate_scenario(scenario: Scenario) -> None:
+    """Every check that can fail, run before any simulation starts (``resolve`` runs them once,
+    on the derived scenario)."""
+    checked_parts(scenario)
+
+
+def checked_parts(scenario: Scenario):
+    """``validate_scenario``'s checks, in order; returns the parts they built to check them:
+    ``(law, true surface, nominal)`` (``resolve`` keeps them in the ``Setup``)."""
+    _v.choice("station", scenario.station, registry.station_names())
+    _v.choice("modulation.baseline", scenario.modulation.baseline, registry.baseline_names())
+    fender = scenario.fender
+    panel = None
+    if fender is not None:
+        panel = validate_fender(scenario)
+    law = make_law(scenario)
+    true = panel if panel is not None else true_surface(scenario, law.surface)
+    d = law.dim
+    # A fender's task points are on the panel the tool touches, not on the law's plane.
+    on = law.surface if fender is None else true
+    for name in ("contact_point", "leave_point", "stop_point"):
+        point = getattr(law.task, name)
+        if point is not None:
+            off = float(on.distance(point))
+            if not abs(off) <= TASK_POINT_TOLERANCE:
+                _v.fail(
+                    name,
+                    getattr(scenario, name),
+                    f"a point on the surface, within {TASK_POINT_TOLERANCE * 1e3:g} mm "
+                    f"(it is {off * 1e3:.4g} mm off; the tool reaches it in contact)",
+                )
+    station_dim = registry.station(scenario.station).dim
+    if d != station_dim:
+        _v.fail(
+            "surface.normal",
+            scenario.surface.normal,
+            f"{station_dim} numbers for the {scenario.station} station",
+        )
+    nominal = make_nominal(scenario)
+    if nominal.target.shape[0] != d:
+        _v.fail("nominal.target", scenario.nominal.target, f"a vector of {d} numbers")
+    _v.vector("initial_position", scenario.initial_position, d)
+    if scenario.initial_velocity is not None:
+        _v.vector("initial_velocity", scenario.initial_velocity, d)
+    if scenario.initial_position_range is not None:
+        spread = _v.vector("initial_position_range", scenario.initial_position_range, d)
+        if np.any(spread < 0):
+            _v.fail("initial_position_range", spread, "half-widths >= 0")
+    _v.choice("initial_position_draw", scenario.initial_position_draw, ("box", "feasible"))
+    _v.finite_scalar("surface_offset", scenario.surface_offset)
+    motion = scenario.surface_motion
+    if motion is not None:
+        _v.vector("surface_motion.translation", motion.translation, 3)
+        _v.finite_scalar("surface_motion.tilt_deg", motion.tilt_deg)
+        axis = _v.vector("surface_motion.tilt_axis", motion.tilt_axis, 3)
+        if not np.linalg.norm(axis) > 0:
+            _v.fail("surface_motion.tilt_axis", motion.tilt_axis, "a non-zero vector")
+        _v.positive("surface_motion.frequency", motion.frequency)
+        _v.nonnegative("surface_motion.start", motion.start)
+        if not surface_is_flat(scenario.surface):
+            _v.fail("surface_motion", "set", "none for a curved surface (planes only)")
+    sensing = scenario.sensing
+    _v.nonnegative("sensing.delay", sensing.delay)
+    _v.nonnegative("sensing.position_noise", sensing.position_noise)
+    _v.nonnegative("sensing.angle_noise_deg", sensing.angle_noise_deg)
+    _v.nonnegative("sensing.force_noise", sensing.force_noise)
+    _v.nonnegative("sensing.force_delay", sensing.force_delay)
+    m = scenario.modulation
+    if m.contact_detection != "position" and m.contact_detection_force < 5.0 * sensing.force_noise:
+        # Below 5 sigma the sensor's noise alone latches a contact in the air (p ~ 3e-7 a tick).
+        _v.fail(
+            "modulation.contact_detection_force",
+            m.contact_detection_force,
+            f">= 5 sensing.force_noise = {5.0 * sensing.force_noise} N with contact_detection = "
+            f"{m.contact_detection!r}",
+        )
+    if scenario.push is not None:
+        _v.vector("push.force", scenario.push.force, 3)
+        _v.nonnegative("push.start", scenario.push.start)
+        _v.nonnegative("push.duration", scenario.push.duration)
+    if scenario.surface_offset_range is not None:
+        lo, hi = _v.vector("surface_offset_range", scenario.surface_offset_range, 2)
+        if not lo <= hi:
+            _v.fail(
+                "surface_offset_range", scenario.surface_offset_range, "[low, high], low <= high"
+            )
+    start = np.array(scenario.initial_position, float)
+    if not (law.surface.distance(start) > 0.0 and true.distance(start) > 0.0):
+        _v.fail("initial_position", scenario.initial_position, "a point above the surface")
+    _v.positive("duration", scenario.duration)
+    if scenario.seed < 0:
+        _v.fail("seed", scenario.seed, ">= 0")
+    validate_plant(scenario.plant, contact=scenario.contact, gravity=scenario.gravity)
+    validate_simulator(scenario.simulator)
+    p = scenario.plant
+    geometry = scenario.surface.collision_geometry
+    _v.choice("surface.collision_geometry", geometry, ("box", "halfspace"))
+    if geometry == "halfspace" and not surface_is_flat(scenario.surface):
+        _v.fail("surface.collision_geometry", geometry, "'box' for a curved surface")
+    k = scenario.controller
+    period = _v.positive("controller.period", k.period)
+    ratio = period / p.time_step
+    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
+        _v.fail(
+            "controller.period", k.period, f"a whole multiple of plant.time_step = {p.time_step}"
+        )
+    _v.positive("controller.servo_bandwidth", k.servo_bandwidth)
+    ticks = sensing.force_delay / period
+    if abs(ticks - round(ticks)) > 1e-9:
+        _v.fail(
+            "sensing.force_delay",
+            sensing.force_delay,
+            f"a whole multiple of controller.period = {period}",
+        )
+    return law, true, nominal
+
+
+def validate_fender(scenario: Scenario):
+    """A fender's checks: its block's values, markers on the panel, and what it cannot combine
+    with (the law's surface is the markers' plane; the panel does not move). Returns the panel
+    (``true_surface``). The markers themselves (three, not collinear, their noise) were checked
+    when their plane was derived (``derive.apply_fender_plane``)."""
+    f = scenario.fender
+    if not registry.station(scenario.station).supports_fender:
+        fenders = [n for n in registry.station_names() if registry.station(n).supports_fender]
+        _v.fail("fender", "set", "none unless station is " + " or ".join(map(repr, fenders)))
+    panel = true_surface(scenario)
+    markers = np.asarray(f.markers, float)
+    for i, marker in enumerate(markers):
+        off = float(panel.distance(marker))
+        if not abs(off) <= TASK_POINT_TOLERANCE:
+            _v.fail(
+                f"fender.markers[{i}]",
+                f.markers[i],
+                f"a point on the fender, within {TASK_POINT_TOLERANCE * 1e3:g} mm "
+                f"(it is {off * 1e3:.4g} mm off)",
+            )
+    for name, value, allowed in (
+        ("surface_offset", scenario.surface_offset, 0.0),
+        ("surface_offset_range", scenario.surface_offset_range, None),
+        ("surface_motion", scenario.surface_motion, None),
+    ):
+        if value != allowed:
+            _v.fail(name, value, f"{allowed!r} with a fender (the panel is fixed)")
+    if scenario.surface.collision_geometry != "box":
+        _v.fail(
+            "surface.collision_geometry",
+            scenario.surface.collision_geometry,
+            "'box' with a fender (its model's mesh)",
+        )
+    return panel
+
+
+#: ``MultibodyPlantConfig.discrete_contact_approximation``s the stations support (TAMSI has no
+#: hydroelastic margin; "" would be TAMSI).
+DISCRETE_CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar")
+#: ``MultibodyPlantConfig.contact_model``s: the tool tip is compliant hydroelastic.
+CONTACT_MODELS = ("hydroelastic_with_fallback", "hydroelastic", "point")
+
+
+def validate_plant(
+    plant: MultibodyPlantConfig,
+    *,
+    contact: ContactConfig | None = None,
+    gravity=(0.0, 0.0, -9.81),
+) -> None:
+    """The plant's, contact's and gravity's checks (also used by runs that have no scenario)."""
+    _v.positive("plant.time_step", plant.time_step)
+    _v.choice(
+        "plant.discrete_contact_approximation",
+        plant.discrete_contact_approximation,
+        DISCRETE_CONTACT_APPROXIMATIONS,
+    )
+    _v.choice("plant.contact_model", plant.contact_model, CONTACT_MODELS)
+    if not isinstance(plant.use_sampled_output_ports, bool):
+        _v.fail("plant.use_sampled_output_ports", plant.use_sampled_output_ports, "true or false")
+    _v.vector("gravity", gravity, 3)
+    if contact is not None:
+        validate_contact(contact)
+
+
+def validate_contact(contact: ContactConfig) -> None:
+    """The values of a contact block whose preset is applied (``derive.resolve_contact``)."""
+    c = contact
+    _v.positive("contact.hydroelastic_modulus", c.hydroelastic_modulus)
+    _v.nonnegative("contact.hunt_crossley_dissipation", c.hunt_crossley_dissipation)
+    _v.nonnegative("contact.relaxation_time", c.relaxation_time)
+    _v.nonnegative("contact.friction", c.friction)
+    _v.nonnegative("contact.margin", c.margin)
+    _v.positive("contact.resolution_hint", c.resolution_hint)
+
+
+def validate_simulator(config: SimulatorConfig) -> None:
+    """The run starts at t = 0 (its logs and ``duration`` count from there)."""
+    if config.start_time != 0.0:
+        _v.fail("simulator.start_time", config.start_time, "0 (a run starts at t = 0 s)")
+    _v.nonnegative("simulator.target_realtime_rate", config.target_realtime_rate)

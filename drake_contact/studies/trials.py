@@ -1,0 +1,154 @@
+"""A campaign's trials: what each one draws (a function of the campaign's seed and its index alone),
+the ``Setup`` it runs (the edge where a trial's scenario is resolved) and its record."""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import traceback
+from dataclasses import dataclass
+
+import numpy as np
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+
+from drake_contact import registry
+from drake_contact.metrics.records import RunMetrics, TrialDraw, TrialRecord
+from drake_contact.scenario import Scenario, Setup, apply_overrides, resolve
+
+
+@dataclass(frozen=True)
+class TrialSpec:
+    index: int
+    case: str  # registry.LAW or a registered baseline (registry.case_names())
+    seed: list[int]
+    initial_position: list[float]
+    surface_offset: float
+    scenario_yaml: str  # the campaign's scenario; the trial applies its draws to it
+    #: dotted ``KEY=VALUE`` overrides of this trial (a stability map's cell), applied first
+    overrides: tuple[str, ...] = ()
+
+    @property
+    def key(self) -> tuple[int, str]:
+        return (self.index, self.case)
+
+
+def draw_trial(
+    setup: Setup, seed: int, index: int, checker=None
+) -> tuple[list[float], float, tuple]:
+    """Trial ``index``'s draws, a function of (seed, index) alone: its initial position, surface
+    offset, and overrides for a push or a surface motion whose direction is random.
+
+    With ``initial_position_draw: feasible`` the start is ``reachability.draw_start``'s (redrawn
+    until the whole task is feasible; ``checker`` is its ``TaskChecker``, built once per campaign);
+    the other draws come from the same generator after the box's first draw, as before."""
+    scenario = setup.scenario
+    rng = np.random.default_rng([seed, index])
+    center = np.asarray(scenario.initial_position, float)
+    spread = np.zeros_like(center)
+    if scenario.initial_position_range is not None:
+        spread = np.asarray(scenario.initial_position_range, float)
+    position = center + rng.uniform(-1.0, 1.0, center.shape) * spread
+    if scenario.initial_position_draw == "feasible":
+        from drake_contact.studies.reach import draw_start
+
+        position, _ = draw_start(setup, seed, index, checker=checker)
+    offset = scenario.surface_offset
+    if scenario.surface_offset_range is not None:
+        offset = float(rng.uniform(*scenario.surface_offset_range))
+    overrides = []
+    d = center.shape[0]
+    push, motion = scenario.push, scenario.surface_motion
+    if push is not None and push.random_direction:
+        overrides.append(f"push.force={_random_like(rng, push.force, d)}")
+    if motion is not None and motion.random_direction:
+        overrides.append(f"surface_motion.translation={_random_like(rng, motion.translation, d)}")
+    return [float(x) for x in position], float(offset), tuple(overrides)
+
+
+def _random_like(rng, vector, d: int) -> list[float]:
+    """A vector of the same magnitude in a uniformly random direction (in the plane when d = 2)."""
+    direction = np.zeros(3)
+    direction[:d] = rng.normal(size=d)
+    direction /= np.linalg.norm(direction)
+    return [float(x) for x in np.linalg.norm(vector) * direction]
+
+
+def trial_seed(seed: int, index: int) -> int:
+    """The seed of trial ``index``'s sensor noise: from (campaign seed, index), like its draws,
+    but a stream of its own (``spawn_key``), so it is independent of the draws."""
+    sequence = np.random.SeedSequence(entropy=[int(seed), int(index)], spawn_key=(1,))
+    return int(sequence.generate_state(1)[0])
+
+
+def trial_specs(setup: Setup, trials: int, seed: int, baseline: str | None) -> list[TrialSpec]:
+    """The specs of ``trials`` trials of ``setup`` (each paired with ``baseline`` when given)."""
+    scenario = setup.scenario
+    text = yaml_dump_typed(scenario)
+    cases = [registry.LAW] + ([baseline] if baseline else [])
+    specs = []
+    checker = None
+    if scenario.initial_position_draw == "feasible":
+        from drake_contact.studies.reach import TaskChecker
+
+        checker = TaskChecker(setup)
+    for index in range(trials):
+        position, offset, overrides = draw_trial(setup, seed, index, checker)
+        for case in cases:
+            specs.append(TrialSpec(index, case, [seed, index], position, offset, text, overrides))
+    return specs
+
+
+def trial_setup(spec: TrialSpec) -> Setup:
+    """The ``Setup`` trial ``spec`` runs: the campaign's scenario, the trial's overrides, its case
+    and its draws, resolved (a trial is an edge: its scenario is made here)."""
+    scenario = yaml_load_typed(schema=Scenario, data=spec.scenario_yaml)
+    if spec.overrides:
+        scenario = apply_overrides(scenario, spec.overrides)
+    if spec.case == registry.LAW:
+        modulation = dataclasses.replace(scenario.modulation, enabled=True)
+    else:
+        modulation = dataclasses.replace(scenario.modulation, enabled=False, baseline=spec.case)
+    scenario = dataclasses.replace(
+        scenario,
+        modulation=modulation,
+        # The nominal DS as the campaign derived it (``nominal.form: paper`` is fitted from the
+        # scenario's own start): kept, so that resolving the trial does not fit it to its start.
+        nominal=dataclasses.replace(scenario.nominal, form="matrices"),
+        initial_position=list(spec.initial_position),
+        surface_offset=spec.surface_offset,
+        seed=trial_seed(*spec.seed),
+    )
+    # Resolving measures a fender's markers again with the trial's seed: the law's plane is per
+    # trial.
+    return resolve(scenario)
+
+
+def run_trial(spec: TrialSpec) -> dict:
+    """One trial, in a worker. Returns its record (``metrics.records.TrialRecord.as_json``); never raises
+    (a failure is a record too)."""
+    from drake_contact.run import RunScenario
+
+    record = functools.partial(
+        TrialRecord,
+        trial=spec.index,
+        case=spec.case,
+        overrides=list(spec.overrides),
+        seed=spec.seed,
+        draw=TrialDraw(initial_position=spec.initial_position, surface_offset=spec.surface_offset),
+    )
+    try:
+        result = RunScenario(trial_setup(spec))
+    except Exception as error:  # noqa: BLE001 - a failed trial is data, not a crash
+        return record(
+            status="failed",
+            error=f"{type(error).__name__}: {error}",
+            traceback=traceback.format_exc(limit=5),
+        ).as_json()
+    logs = result.logs
+    trace = {
+        "t": logs["t"].tolist(),
+        "height": logs["xn"].tolist(),
+        "vn": logs["vn"].tolist(),
+        "f_normal": logs["f_normal"].tolist(),
+    }
+    return record(status="ok", metrics=RunMetrics(**result.metrics), trace=trace).as_json()
