@@ -44,33 +44,25 @@ def _bench(args) -> int:
     return 0
 
 
-def _summary_line(metrics: dict) -> str:
-    def fmt(key, unit="", scale=1.0, digits=4):
-        value = metrics.get(key)
-        if value is None:
-            return f"{key}=null"
-        return f"{key}={value * scale:.{digits}g}{unit}"
+def _summary_line(metrics) -> str:
+    """One run's ``RunMetrics`` in a line: its case's label, then the metrics whose field says
+    how the line shows it (``records.line_formats``)."""
+    from drake_contact.metrics.records import line_formats
 
-    return "  ".join(
-        [
-            f"{ {'identity': 'M = I'}.get(metrics['law'], metrics['law']):>9}:",
-            f"impacts={metrics['impacts']}",
-            f"stable={str(metrics['stable']).lower()}",
-            f"hops={metrics['hops']}",
-            fmt("time_to_contact", " s"),
-            fmt("pre_contact_velocity", " m/s"),
-            fmt("peak_normal_force", " N"),
-            fmt("slide_contact_fraction"),
-            fmt("slide_force_mean", " N"),
-            fmt("contact_error", " m"),
-            fmt("leave_error", " m"),
-            fmt("stop_error", " m"),
-            fmt("realtime_factor", "x", digits=3),
-        ]
-    )
+    cells = [f"{registry.case_label(metrics.law):>9}:"]
+    for key, form in line_formats().items():
+        value = getattr(metrics, key)
+        if value is None:
+            cells.append(f"{key}=null")
+        elif isinstance(value, bool):
+            cells.append(f"{key}={str(value).lower()}")
+        else:
+            cells.append(f"{key}={form.format(value)}")
+    return "  ".join(cells)
 
 
 def _run(args) -> int:
+    import dataclasses
     import json
 
     from drake_contact.outputs.run_plots import save_comparison_plots, save_run_plots
@@ -113,7 +105,7 @@ def _run(args) -> int:
                 print(f"  {key:>24}: {row['base']} -> {row['refined']}  ({text})")
     if args.compare:
         save_comparison_plots(results[0], results[1], out)
-        both = {law_name(r.scenario): r.metrics for r in results}
+        both = {law_name(r.scenario): dataclasses.asdict(r.metrics) for r in results}
         (out / "comparison.json").write_text(json.dumps(both, indent=2) + "\n")
     print(f"wrote {out}/")
     return 0
@@ -140,11 +132,11 @@ def _assess(args) -> int:
         dask_address=args.dask,
         overrides=args.set or [],
     )
-    summary = write_assessment(records, scenario.name, out, scenario.modulation.delta)
+    summary = write_assessment(records, scenario, out)
     save_campaign_plots(records, scenario, out)
     for case, s in summary.items():
-        frac = "n/a" if s["stable_fraction"] is None else f"{s['stable_fraction']:.2f}"
-        print(f"{case:>9}: N={s['N']} failures={s['failures']} stable fraction={frac}")
+        frac = "n/a" if s.stable_fraction is None else f"{s.stable_fraction:.2f}"
+        print(f"{case:>9}: N={s.trials} failures={s.failures} stable fraction={frac}")
     print((out / "table.md").read_text())
     _write_report(args, out, records)
     print(f"wrote {out}/")
@@ -156,7 +148,7 @@ def _check_replays(n) -> None:
         raise CliError(f"--replays = {n} is invalid: allowed a whole number >= 0")
 
 
-def _write_report(args, out: Path, records: list[dict]) -> None:
+def _write_report(args, out: Path, records) -> None:
     """``command.txt``, the replays of the ``--replays`` worst trials and ``report.html``."""
     import shlex
 
@@ -204,7 +196,7 @@ def _map(args) -> int:
             f"stable: law {m['stable_fraction']} (touched {m['touched_fraction']}) / "
             f"{result['baseline']} {b['stable_fraction']}"
         )
-    from drake_contact.studies.campaign import read_records
+    from drake_contact.metrics.records import read_records
 
     _write_report(args, out, read_records(out / "trials.jsonl"))
     print(f"wrote {out}/")

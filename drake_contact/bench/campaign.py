@@ -23,7 +23,7 @@ def bench_campaign(
             start = time.perf_counter()
             records = RunCampaign(setup, trials, Path(folder), workers=workers, progress=False)
             walls[workers] = time.perf_counter() - start
-            failures = sum(r["status"] != "ok" for r in records)
+            failures = sum(not r.ok for r in records)
     result = {
         "benchmark": "campaign",
         "scenario": scenario_name,
@@ -73,7 +73,7 @@ def bench_assess(
         )
         # The workers have exited (the pool is shut down): their CPU time is the children's.
         cpu_workers = cpu(resource.RUSAGE_CHILDREN) - cpu_workers
-        write_assessment(records, scenario.name, Path(folder), scenario.modulation.delta)
+        write_assessment(records, scenario, Path(folder))
         save_campaign_plots(records, scenario, Path(folder))
         wall = time.perf_counter() - start
         cpu_self = cpu(resource.RUSAGE_SELF) - cpu_self
@@ -85,7 +85,7 @@ def bench_assess(
         "workers": workers,
         "baseline": baseline,
         "runs": runs,
-        "failures": sum(r["status"] != "ok" for r in records),
+        "failures": sum(not r.ok for r in records),
         "wall_s": wall,
         "wall_per_trial_s": wall / trials,
         "estimate_30_trials_s": 30.0 * wall / trials,

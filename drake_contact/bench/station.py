@@ -155,7 +155,7 @@ def bench_station(
         samples["b_plant"].append((wall, cpu))
         if full_run:
             run = RunScenario(setup)
-            samples["run"].append((run.metrics["wall_time"], run.metrics["wall_time"]))
+            samples["run"].append((run.metrics.wall_time, run.metrics.wall_time))
     a = timing(samples["a"], sim_time)
     a.update(_tool_contact(plant_alone, context_a, tool_body))
     a_free = timing(samples["a_free"], sim_time)
@@ -221,18 +221,19 @@ def bench_station(
             )
         )
         checks = {
-            "modulated_impacts": m["impacts"],
-            "pre_contact_velocity": m["pre_contact_velocity"],
-            "contact_error": m["contact_error"],
-            "leave_error": m["leave_error"],
-            "identity_impacts": identity.metrics["impacts"],
+            "modulated_impacts": m.impacts,
+            "pre_contact_velocity": m.pre_contact_velocity,
+            "contact_error": m.contact_error,
+            "leave_error": m.leave_error,
+            "identity_impacts": identity.metrics.impacts,
+            "hops": m.hops,
         }
-        checks["hops"] = m.get("hops")
+        bounded = [(getattr(m, k), bound) for k, bound in STATION_CHECKS.items()]
         checks["ok"] = bool(
-            m["impacts"] == 1
-            and not m.get("hops")
-            and identity.metrics["impacts"] >= 2
-            and all(m[k] is not None and abs(m[k]) <= bound for k, bound in STATION_CHECKS.items())
+            m.impacts == 1
+            and not m.hops
+            and identity.metrics.impacts >= 2
+            and all(v is not None and abs(v) <= bound for v, bound in bounded)
         )
         r["physics"] = checks
         result["scenario_run"] = r

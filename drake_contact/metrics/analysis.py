@@ -59,12 +59,15 @@ import numpy as np
 
 from drake_contact.law import ModulationParams, Phase, objective1_condition
 from drake_contact.metrics import records
-from drake_contact.metrics.records import RunMetrics
+from drake_contact.metrics.records import (
+    ArmMetrics,
+    ImpactMetrics,
+    Objective1Metrics,
+    RunMetrics,
+)
 
 #: Keys of ``metrics.json``, in order (derived from ``metrics.records.RunMetrics``).
 METRIC_KEYS = records.keys(RunMetrics)
-#: The keys ``impact_metrics`` measures.
-IMPACT_KEYS = records.keys(RunMetrics, "impact")
 
 
 @dataclass(frozen=True)
@@ -119,7 +122,7 @@ def _plant_signals(logs: dict):
     return tuple(np.asarray(logs[k], float) for k in keys)
 
 
-def impact_metrics(logs: dict, spec: ImpactSpec) -> dict:
+def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
     """Metrics of one run from its logs.
 
     Controller ticks: ``t, vn, phase, gamma`` and ``p_task`` (or ``p_WT``), the tool's position in
@@ -135,7 +138,7 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> dict:
     tp, f, xn, vnp, pp = _plant_signals(logs)
 
     intervals = contact_intervals(f, spec.force_floor)
-    out = dict.fromkeys(IMPACT_KEYS)
+    out = dict.fromkeys(records.keys(ImpactMetrics))
     entered = np.flatnonzero(gamma <= spec.rho)
     if entered.size:
         out["pre_transition_velocity"] = float(vn[entered[0]])
@@ -190,11 +193,20 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> dict:
     out["liftoff_error"] = _error(out["liftoff_point"], spec.leave_point)
     out["leave_error"] = out["liftoff_error"]
     out["stop_error"] = _error(out["stop_point"], spec.stop_point)
-    return out
+    return ImpactMetrics(**out)
 
 
-def held_force(logs: dict, settling: float = 0.2, force_floor: float = 1e-12) -> dict | None:
-    """The normal force the slide held: ``{"mean", "min", "max"}`` (N) over the plant steps from
+@dataclass(frozen=True)
+class HeldForce:
+    """The normal force a slide held (N): ``held_force``."""
+
+    mean: float
+    min: float
+    max: float
+
+
+def held_force(logs: dict, settling: float = 0.2, force_floor: float = 1e-12) -> HeldForce | None:
+    """The normal force the slide held, ``HeldForce`` (N), over the plant steps from
     ``settling`` s after the first touch to the controller's switch to DEPARTED (the end of the
     run without one), zero-force steps included; None without a touch or with a shorter slide.
 
@@ -213,7 +225,7 @@ def held_force(logs: dict, settling: float = 0.2, force_floor: float = 1e-12) ->
     held = np.where(f > force_floor, f, 0.0)[(tp >= t_first + settling) & (tp < t_switch)]
     if not held.size:
         return None
-    return {"mean": float(held.mean()), "min": float(held.min()), "max": float(held.max())}
+    return HeldForce(float(held.mean()), float(held.min()), float(held.max()))
 
 
 #: ``arm_metrics``: a joint at this fraction of its velocity limit is at the limit.
@@ -230,16 +242,16 @@ def arm_metrics(
     v_limit=None,
     joints=None,
     force_floor: float = 1e-12,
-) -> dict:
+) -> ArmMetrics:
     """``ik_limited_fraction``, ``max_tracking_error``, ``tracking_error_bound`` and
     ``arm_followed`` of one run (module docstring), from ``t``, ``x_cmd``, ``state`` and the
     plant-step ``t_plant``, ``p_WT_plant``. ``joints``: the state's position indices of the arm
     whose ``q_lower``, ``q_upper``, ``v_limit`` (rad, rad/s) are given (all positions when None);
     without limits ``ik_limited_fraction`` is None. Python after the run, never a tick."""
     t = np.asarray(logs["t"], float)
-    out = dict.fromkeys(records.keys(RunMetrics, "arm"))
+    out = dict.fromkeys(records.keys(ArmMetrics))
     if len(t) < 2:
-        return out
+        return ArmMetrics(**out)
     h = float(t[1] - t[0])
     out["tracking_error_bound"] = abs(delta) * h / 2.0
     if v_limit is not None:
@@ -275,22 +287,22 @@ def arm_metrics(
             )
             out["max_tracking_error"] = float(err.max())
             out["arm_followed"] = bool(out["max_tracking_error"] <= out["tracking_error_bound"])
-    return out
+    return ArmMetrics(**out)
 
 
-def objective1_metrics(logs: dict, params: ModulationParams, eta: float = 0.0) -> dict:
+def objective1_metrics(logs: dict, params: ModulationParams, eta: float = 0.0) -> Objective1Metrics:
     """``entry_state``, ``objective1_condition`` and ``objective1_margin`` (module docstring):
     the entry at the first tick with Gamma <= rho, checked against the true surface at ``eta``
     (m, its height above the believed plane: the scenario's ``surface_offset``)."""
-    out = dict.fromkeys(records.keys(RunMetrics, "objective1"))
+    out = dict.fromkeys(records.keys(Objective1Metrics))
     gamma = np.asarray(logs["gamma"], float)
     entered = np.flatnonzero(gamma <= params.rho)
     if not entered.size:
-        return out
+        return Objective1Metrics(**out)
     k = entered[0]
     xn0, vn0 = float(logs["xn"][k]), float(logs["vn"][k])
     check = objective1_condition(xn0, vn0, params, eta)
     out["entry_state"] = [xn0, vn0]
     out["objective1_condition"] = check.holds
     out["objective1_margin"] = check.margin
-    return out
+    return Objective1Metrics(**out)

@@ -1,19 +1,26 @@
-"""The schema of a run's metrics and of a campaign trial's draws, declared once (plain Python).
+"""The schema of a run's metrics and of a campaign trial's record, declared once (plain Python).
 
 ``RunMetrics`` is what ``metrics.json`` holds and what every ``trials.jsonl`` record carries, in
-field order; ``TrialDraw`` is what a campaign drew for a trial beside them. Each field's
-``metadata`` says its unit, its label in Table I (``row`` orders the table), whether the
-assessment summarises it (``"scalar"`` as mean +- std, ``"vector"`` per axis) and its convergence
-floor: the scale below which a change is measured against that scale instead of the value (a
-0.6 mm error changing by 0.1 mm is not 17 %). ``analysis.METRIC_KEYS``,
-``assessment.SCALAR_METRICS`` / ``VECTOR_METRICS`` / its rows and ``run.CONVERGENCE_METRICS`` are
+field order; ``TrialDraw`` is what a campaign drew for a trial beside them, and ``TrialRecord``
+one line of ``trials.jsonl`` (``read_records`` reads them back). Each field's ``metadata`` says
+its unit, the function that measures it (``source``: ``ImpactMetrics``, ``ArmMetrics`` and
+``Objective1Metrics`` are its parts that ``metrics.analysis`` returns), its label in Table I
+(``row`` orders the table), whether the assessment summarises it (``"scalar"`` as mean +- std,
+``"vector"`` per axis), its convergence floor (the scale below which a change is measured
+against that scale instead of the value: a 0.6 mm error changing by 0.1 mm is not 17 %), how the
+CLI's summary line (``line``) and the report's trial tables (``column``) show it, and whether it
+is a wall-clock time (``wall_clock``: not reproduced by a rerun). Every list of metric names is
 derived from here. The meaning of each metric is documented in ``metrics.analysis``.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import json
 from dataclasses import dataclass
+from pathlib import Path
+
+from drake_contact import registry
 
 
 def metric(
@@ -26,10 +33,14 @@ def metric(
     convergence: float | None = None,
     in_map: bool = False,
     source: str = "impact",
+    line: str | None = None,
+    column: tuple[str, str] | None = None,
+    wall_clock: bool = False,
 ):
     """A field of a record (None until measured). ``absolute``: Table I shows its magnitude;
     ``in_map``: the stability map averages it per cell; ``source``: the function that measures
-    it (``impact``, ``arm``, ``objective1`` or ``run``)."""
+    it (``impact``, ``arm``, ``objective1`` or ``run``); ``line``: its format in the CLI's summary
+    line; ``column``: ``(title, format)`` of its column in the report's trial tables."""
     assert summary in (None, "scalar", "vector")
     return dataclasses.field(
         default=None,
@@ -42,6 +53,9 @@ def metric(
             "convergence": convergence,
             "in_map": in_map,
             "source": source,
+            "line": line,
+            "column": column,
+            "wall_clock": wall_clock,
         },
     )
 
@@ -57,13 +71,14 @@ class RunMetrics:
     modulated: bool | None = metric(source="run")
     law: str | None = metric(source="run")
     impacts: int | None = metric(
-        in_map=True, summary=S, label="Impacts per trial", row=9, convergence=1.0
-    )
-    stable: bool | None = metric()
-    hops: int | None = metric(summary=S, label="Hops per trial", row=10, convergence=1.0)
+        in_map=True, summary=S, label="Impacts per trial", row=9, convergence=1.0, line="{}",
+        column=("impacts", "{}"),
+    )  # fmt: skip
+    stable: bool | None = metric(line="{}", column=("stable", "{}"))
+    hops: int | None = metric(summary=S, label="Hops per trial", row=10, convergence=1.0, line="{}")
     hop_max_rise: float | None = metric(unit="m", summary=S, label="Highest hop [m]", row=11)
     time_to_contact: float | None = metric(
-        unit="s", summary=S, label="Time to contact [s]", row=7, convergence=0.1
+        unit="s", summary=S, label="Time to contact [s]", row=7, convergence=0.1, line="{:.4g} s"
     )
     pre_contact_velocity: float | None = metric(
         in_map=True,
@@ -73,6 +88,8 @@ class RunMetrics:
         row=5,
         absolute=True,
         convergence=1e-3,
+        line="{:.4g} m/s",
+        column=("pre-contact vn [m/s]", "{:.4g}"),
     )
     pre_transition_velocity: float | None = metric(
         in_map=True,
@@ -84,14 +101,16 @@ class RunMetrics:
         convergence=1e-3,
     )
     peak_normal_force: float | None = metric(
-        in_map=True, unit="N", summary=S, label="Peak normal force [N]", row=8, convergence=0.1
-    )
+        in_map=True, unit="N", summary=S, label="Peak normal force [N]", row=8, convergence=0.1,
+        line="{:.4g} N", column=("peak force [N]", "{:.4g}"),
+    )  # fmt: skip
     slide_contact_fraction: float | None = metric(
-        summary=S, label="Slide steps in contact", row=12, convergence=0.01
+        summary=S, label="Slide steps in contact", row=12, convergence=0.01, line="{:.4g}"
     )
     slide_force_mean: float | None = metric(
-        unit="N", summary=S, label="Slide force, mean [N]", row=13, convergence=0.1
-    )
+        unit="N", summary=S, label="Slide force, mean [N]", row=13, convergence=0.1,
+        line="{:.4g} N",
+    )  # fmt: skip
     slide_force_min: float | None = metric(
         unit="N", summary=S, label="Slide force, min [N]", row=14, convergence=0.1
     )
@@ -100,8 +119,9 @@ class RunMetrics:
     )
     contact_point: list | None = metric(unit="m", summary=V)
     contact_error: float | None = metric(
-        unit="m", summary=S, label="Contact error [m]", row=2, convergence=1e-3
-    )
+        unit="m", summary=S, label="Contact error [m]", row=2, convergence=1e-3, line="{:.4g} m",
+        column=("contact error [m]", "{:.3g}"),
+    )  # fmt: skip
     liftoff_point: list | None = metric(unit="m", summary=V)
     liftoff_error: float | None = metric(unit="m", summary=S)
     leave_point: list | None = metric(unit="m", summary=V)
@@ -111,12 +131,15 @@ class RunMetrics:
         label="Leaving error (physical lift-off) [m]",
         row=3,
         convergence=1e-3,
+        line="{:.4g} m",
+        column=("leave error [m]", "{:.3g}"),
     )
     departure_switch_point: list | None = metric(unit="m", summary=V)
     stop_point: list | None = metric(unit="m", summary=V)
     stop_error: float | None = metric(
-        unit="m", summary=S, label="Stopping error [m]", row=4, convergence=1e-3
-    )
+        unit="m", summary=S, label="Stopping error [m]", row=4, convergence=1e-3, line="{:.4g} m",
+        column=("stop error [m]", "{:.3g}"),
+    )  # fmt: skip
     ik_limited_fraction: float | None = metric(
         summary=S, label="Ticks at a joint limit (DiffIK)", row=16, source="arm"
     )
@@ -131,8 +154,8 @@ class RunMetrics:
         unit="m", summary=S, label="Eq 26 margin at entry [m]", row=18, source="objective1"
     )
     sim_time: float | None = metric(unit="s", source="run")
-    wall_time: float | None = metric(unit="s", summary=S, source="run")
-    realtime_factor: float | None = metric(summary=S, source="run")
+    wall_time: float | None = metric(unit="s", summary=S, source="run", wall_clock=True)
+    realtime_factor: float | None = metric(summary=S, source="run", line="{:.3g}x", wall_clock=True)
 
 
 @dataclass(frozen=True)
@@ -172,6 +195,25 @@ def table_rows() -> list[tuple[str, str, bool]]:
     return [(f.metadata["label"], f.name, f.metadata["absolute"]) for f in rows]
 
 
+def line_formats() -> dict[str, str]:
+    """``{metric: format}`` of the CLI's summary line of a run, in field order."""
+    return {
+        f.name: f.metadata["line"] for f in dataclasses.fields(RunMetrics) if f.metadata["line"]
+    }
+
+
+def columns() -> dict[str, tuple[str, str]]:
+    """``{metric: (title, format)}`` of the report's trial tables, in field order."""
+    return {
+        f.name: f.metadata["column"] for f in dataclasses.fields(RunMetrics) if f.metadata["column"]
+    }
+
+
+def reproduced() -> tuple[str, ...]:
+    """The metrics a rerun of the same trial reproduces exactly (all but the wall-clock ones)."""
+    return tuple(f.name for f in dataclasses.fields(RunMetrics) if not f.metadata["wall_clock"])
+
+
 def map_metrics() -> tuple[str, ...]:
     """The metrics the stability map averages over a cell's trials."""
     return tuple(f.name for f in dataclasses.fields(RunMetrics) if f.metadata["in_map"])
@@ -184,6 +226,37 @@ def convergence_floors() -> dict[str, float]:
         for f in dataclasses.fields(RunMetrics)
         if f.metadata["convergence"] is not None
     }
+
+
+def _part(name: str, source: str, doc: str):
+    """The dataclass of ``RunMetrics``'s fields measured by ``source`` (same names, types and
+    metadata): what that source's function in ``metrics.analysis`` returns."""
+    fields = [
+        (f.name, f.type, dataclasses.field(default=None, metadata=f.metadata))
+        for f in dataclasses.fields(RunMetrics)
+        if f.metadata["source"] == source
+    ]
+    part = dataclasses.make_dataclass(name, fields, frozen=True, namespace={"__doc__": doc})
+    part.__module__ = __name__
+    return part
+
+
+ImpactMetrics = _part(
+    "ImpactMetrics", "impact", "``RunMetrics``' fields that ``analysis.impact_metrics`` measures."
+)
+ArmMetrics = _part(
+    "ArmMetrics", "arm", "``RunMetrics``' fields that ``analysis.arm_metrics`` measures."
+)
+Objective1Metrics = _part(
+    "Objective1Metrics",
+    "objective1",
+    "``RunMetrics``' fields that ``analysis.objective1_metrics`` measures.",
+)
+
+
+def values(record) -> dict:
+    """``{field: value}`` of a record dataclass, shallow (what ``RunMetrics(**...)`` takes)."""
+    return {f.name: getattr(record, f.name) for f in dataclasses.fields(record)}
 
 
 @dataclass(frozen=True)
@@ -217,3 +290,79 @@ class TrialRecord:
         if self.metrics is None:
             return out | {"error": self.error, "traceback": self.traceback}
         return out | dataclasses.asdict(self.metrics) | {"trace": self.trace}
+
+    @classmethod
+    def from_json(cls, data: dict) -> TrialRecord:
+        """The record of a ``trials.jsonl`` line (``as_json``'s layout; a field a record of an
+        older schema lacks is None)."""
+        draw = TrialDraw(**{f.name: data.get(f.name) for f in dataclasses.fields(TrialDraw)})
+        metrics = None
+        if data["status"] == "ok":
+            metrics = RunMetrics(
+                **{f.name: data.get(f.name) for f in dataclasses.fields(RunMetrics)}
+            )
+        return cls(
+            trial=data["trial"],
+            case=data["case"],
+            overrides=list(data.get("overrides") or []),
+            seed=data.get("seed"),
+            draw=draw,
+            status=data["status"],
+            metrics=metrics,
+            trace=data.get("trace"),
+            error=data.get("error"),
+            traceback=data.get("traceback"),
+        )
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+    def value(self, key: str):
+        """The field ``key`` of the draw or of the metrics (None for a failed trial's metrics)."""
+        if key in _DRAW_KEYS:
+            return getattr(self.draw, key)
+        if key not in _METRIC_KEYS:
+            raise KeyError(f"key = {key!r} is unknown: allowed a field of TrialDraw or RunMetrics")
+        return None if self.metrics is None else getattr(self.metrics, key)
+
+
+_DRAW_KEYS = frozenset(f.name for f in dataclasses.fields(TrialDraw))
+_METRIC_KEYS = frozenset(f.name for f in dataclasses.fields(RunMetrics))
+
+
+def read_records(path: Path, cases=None) -> list[TrialRecord]:
+    """The trial records of ``trials.jsonl`` (a line that is not one is left out: see
+    ``scan_records``, which reports it). ``cases``: the case names a record may hold
+    (``registry.case_names()`` when None)."""
+    return [TrialRecord.from_json(record) for _, record in scan_records(path, cases)[0]]
+
+
+def scan_records(path: Path, cases=None) -> tuple[list[tuple[int, dict]], list[tuple[int, str]]]:
+    """``([(line number, record)], [(line number, text)])``: the records of ``trials.jsonl`` as
+    their JSON mappings, and the lines that are not one (garbage, a line cut short by a kill),
+    numbered from 1."""
+    if not path.exists():
+        return [], []
+    if cases is None:
+        cases = registry.case_names()
+    records, corrupt = [], []
+    for number, line in enumerate(path.read_text().splitlines(), start=1):
+        try:
+            record = json.loads(line)
+        except json.JSONDecodeError:
+            record = None
+        if _is_record(record, cases):
+            records.append((number, record))
+        else:
+            corrupt.append((number, line))
+    return records, corrupt
+
+
+def _is_record(record, cases) -> bool:
+    return (
+        isinstance(record, dict)
+        and isinstance(record.get("trial"), int)
+        and record.get("case") in cases
+        and record.get("status") in ("ok", "failed")
+    )

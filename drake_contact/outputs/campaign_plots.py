@@ -11,6 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from drake_contact import registry  # noqa: E402
+from drake_contact.metrics.records import TrialRecord  # noqa: E402
 from drake_contact.outputs.run_plots import save_figure  # noqa: E402
 
 
@@ -20,10 +21,10 @@ def _style(case):
 
 
 def _ok(records, case):
-    return [r for r in records if r["case"] == case and r["status"] == "ok"]
+    return [r for r in records if r.case == case and r.ok]
 
 
-def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list[Path]:
+def save_campaign_plots(records: list[TrialRecord], scenario, output_dir: Path) -> list[Path]:
     """Histogram of pre-contact vn (delta marked), all vn traces (Fig. 4), impacts per trial, and,
     when the surface offset varies, contact error and impact velocity against eta."""
     cases = [c for c in registry.case_names() if _ok(records, c)]
@@ -33,8 +34,8 @@ def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list
         return paths
 
     fig, ax = plt.subplots(figsize=(7, 4))
-    values = [np.array([r["pre_contact_velocity"] for r in _ok(records, c)
-                        if r["pre_contact_velocity"] is not None]) for c in cases]  # fmt: skip
+    values = [np.array([r.metrics.pre_contact_velocity for r in _ok(records, c)
+                        if r.metrics.pre_contact_velocity is not None]) for c in cases]  # fmt: skip
     finite = np.concatenate([v for v in values if v.size] or [np.zeros(1)])
     bins = np.linspace(min(finite.min(), delta) * 1.1, max(finite.max(), 0.0) + 1e-3, 40)
     for case, v in zip(cases, values, strict=True):
@@ -50,7 +51,7 @@ def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list
     for ax, case in zip(axes[0], cases, strict=True):
         color, label = _style(case)
         for r in _ok(records, case):
-            trace = r.get("trace")
+            trace = r.trace
             if trace:
                 ax.plot(trace["height"], trace["vn"], color=color, alpha=0.35, lw=0.8)
         ax.axhline(delta, color="k", ls="--", lw=1, label="δ")
@@ -67,7 +68,7 @@ def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list
     for k, case in enumerate(cases):
         color, label = _style(case)
         rs = _ok(records, case)
-        ax.bar([r["trial"] + k * width for r in rs], [r["impacts"] for r in rs], width=width,
+        ax.bar([r.trial + k * width for r in rs], [r.metrics.impacts for r in rs], width=width,
                color=color, label=label)  # fmt: skip
     ax.set_xlabel("trial")
     ax.set_ylabel("impacts")
@@ -80,21 +81,23 @@ def save_campaign_plots(records: list[dict], scenario, output_dir: Path) -> list
         fig, axes = plt.subplots(1, 3, figsize=(17, 4))
         for case in cases:
             color, label = _style(case)
-            rs = [r for r in _ok(records, case) if r["contact_error"] is not None]
-            eta = [r["surface_offset"] for r in rs]
-            axes[0].plot(eta, [r["contact_error"] for r in rs], "o", color=color, label=label)
+            rs = [r for r in _ok(records, case) if r.metrics.contact_error is not None]
+            eta = [r.draw.surface_offset for r in rs]
+            axes[0].plot(eta, [r.metrics.contact_error for r in rs], "o", color=color, label=label)
             axes[1].plot(
-                eta, [r["pre_contact_velocity"] for r in rs], "o", color=color, label=label
+                eta, [r.metrics.pre_contact_velocity for r in rs], "o", color=color, label=label
             )
-            timed = [r for r in rs if r.get("time_to_contact") is not None]
+            timed = [r for r in rs if r.metrics.time_to_contact is not None]
             axes[2].plot(
-                [r["surface_offset"] for r in timed],
-                [r["time_to_contact"] for r in timed],
+                [r.draw.surface_offset for r in timed],
+                [r.metrics.time_to_contact for r in timed],
                 "o",
                 color=color,
                 label=label,
             )
-            missed = [r["surface_offset"] for r in _ok(records, case) if r["contact_error"] is None]
+            missed = [
+                r.draw.surface_offset for r in _ok(records, case) if r.metrics.contact_error is None
+            ]
             if missed:
                 axes[2].plot(
                     missed,

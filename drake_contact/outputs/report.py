@@ -13,30 +13,25 @@ replays.
 from __future__ import annotations
 
 import base64
+import dataclasses
 import html
 import json
+import math
 import re
 from pathlib import Path
 
 from drake_contact import registry
-from drake_contact.studies.campaign import read_records
+from drake_contact.metrics import records as _records
+from drake_contact.metrics.records import TrialRecord, read_records
 from drake_contact.studies.trials import TrialSpec, trial_setup
 
-#: Columns of the trial tables: record key -> (title, format).
-TRIAL_COLUMNS = {
-    "trial": ("trial", "{}"),
-    "case": ("case", "{}"),
-    "stable": ("stable", "{}"),
-    "impacts": ("impacts", "{}"),
-    "pre_contact_velocity": ("pre-contact vn [m/s]", "{:.4g}"),
-    "peak_normal_force": ("peak force [N]", "{:.4g}"),
-    "contact_error": ("contact error [m]", "{:.3g}"),
-    "leave_error": ("leave error [m]", "{:.3g}"),
-    "stop_error": ("stop error [m]", "{:.3g}"),
-}
+#: The metric columns of the trial tables, ``{metric: (title, format)}`` (after the trial and
+#: its case; ``metrics.records.columns``).
+TRIAL_COLUMNS = _records.columns()
 
-#: Metrics a trial's rerun for its replay must reproduce exactly (the simulation is deterministic).
-REPLAY_CHECKED = ("impacts", "stable", "peak_normal_force", "pre_contact_velocity", "contact_point")
+#: Metrics a trial's rerun for its replay must reproduce exactly (the simulation is deterministic):
+#: all but the wall-clock ones.
+REPLAY_CHECKED = _records.reproduced()
 
 STYLE = """
 body { font-family: sans-serif; margin: 2em auto; padding: 0 1em; max-width: 1100px; color: #222; }
@@ -49,32 +44,44 @@ img { max-width: 100%; display: block; margin: 0.5em 0 1.5em; border: 1px solid 
 """
 
 
-def worst_trials(records: list[dict], n: int, case: str = registry.LAW) -> list[dict]:
+def worst_trials(records: list[TrialRecord], n: int, case: str = registry.LAW) -> list[TrialRecord]:
     """The ``n`` worst finished trials of ``case``: unstable first, then most impacts, then the
     largest peak normal force."""
-    ok = [r for r in records if r["case"] == case and r["status"] == "ok"]
-    ok.sort(key=lambda r: (bool(r["stable"]), -r["impacts"], -(r["peak_normal_force"] or 0.0)))
+    ok = [r for r in records if r.case == case and r.ok]
+
+    def badness(r):
+        m = r.metrics
+        return (bool(m.stable), -m.impacts, -(m.peak_normal_force or 0.0))
+
+    ok.sort(key=badness)
     return ok[: max(n, 0)]
 
 
-def replay_name(record: dict) -> str:
-    return f"trial_{record['trial']:03d}_{record['case']}.html"
+def replay_name(record: TrialRecord) -> str:
+    return f"trial_{record.trial:03d}_{record.case}.html"
 
 
-def record_spec(record: dict, scenario_yaml: str) -> TrialSpec:
+def record_spec(record: TrialRecord, scenario_yaml: str) -> TrialSpec:
     """The ``TrialSpec`` that produced ``record`` in a campaign of ``scenario_yaml``."""
     return TrialSpec(
-        index=record["trial"],
-        case=record["case"],
-        seed=list(record["seed"]),
-        initial_position=list(record["initial_position"]),
-        surface_offset=record["surface_offset"],
+        index=record.trial,
+        case=record.case,
+        seed=list(record.seed),
+        initial_position=list(record.draw.initial_position),
+        surface_offset=record.draw.surface_offset,
         scenario_yaml=scenario_yaml,
-        overrides=tuple(record.get("overrides") or ()),
+        overrides=tuple(record.overrides or ()),
     )
 
 
-def WriteTrialReplays(folder: Path, records: list[dict], n: int) -> list[Path]:
+def _same(a, b) -> bool:
+    """Equal, NaN equal to NaN (a JSON round trip keeps both)."""
+    if isinstance(a, float) and isinstance(b, float) and math.isnan(a) and math.isnan(b):
+        return True
+    return a == b
+
+
+def WriteTrialReplays(folder: Path, records: list[TrialRecord], n: int) -> list[Path]:
     """Reruns the ``n`` worst trials of the law with Meshcat; writes ``replays/trial_*.html``."""
     from pydrake.geometry import StartMeshcat
 
@@ -89,11 +96,11 @@ def WriteTrialReplays(folder: Path, records: list[dict], n: int) -> list[Path]:
     paths = []
     for record in chosen:
         result = RunScenario(trial_setup(record_spec(record, text)), meshcat, recording=True)
-        rerun = json.loads(json.dumps({k: result.metrics.get(k) for k in REPLAY_CHECKED}))
-        changed = [k for k in REPLAY_CHECKED if rerun[k] != record.get(k)]
+        rerun = json.loads(json.dumps(dataclasses.asdict(result.metrics)))
+        changed = [k for k in REPLAY_CHECKED if not _same(rerun[k], record.value(k))]
         if changed:  # a replay of another trial would mislead: stop rather than write it
             raise RuntimeError(
-                f"trial {record['trial']} ({record['case']}) reran with different {changed}: "
+                f"trial {record.trial} ({record.case}) reran with different {changed}: "
                 "trials.jsonl is not from this scenario.yaml"
             )
         paths.append(WriteReplay(meshcat, result, folder / "replays" / replay_name(record)))
@@ -136,8 +143,8 @@ def markdown_table_html(text: str) -> str:
     return "\n".join(out)
 
 
-def _value(record, key) -> str:
-    value = record.get(key)
+def _value(record: TrialRecord, key) -> str:
+    value = record.value(key)
     if value is None:
         return "-"
     title, fmt = TRIAL_COLUMNS[key]
@@ -147,15 +154,17 @@ def _value(record, key) -> str:
         return str(value)
 
 
-def trials_table(records: list[dict], links: dict | None = None) -> str:
-    keys = [k for k in TRIAL_COLUMNS if any(r.get(k) is not None for r in records)]
-    lines = ["<table><tr>" + "".join(f"<th>{_esc(TRIAL_COLUMNS[k][0])}</th>" for k in keys)]
+def trials_table(records: list[TrialRecord], links: dict | None = None) -> str:
+    keys = [k for k in TRIAL_COLUMNS if any(r.value(k) is not None for r in records)]
+    titles = ["trial", "case"] + [TRIAL_COLUMNS[k][0] for k in keys]
+    lines = ["<table><tr>" + "".join(f"<th>{_esc(title)}</th>" for title in titles)]
     lines[0] += "<th>replay</th></tr>" if links is not None else "</tr>"
     for r in records:
-        bad = r.get("status") != "ok" or not r.get("stable")
-        cells = "".join(f"<td>{_esc(_value(r, k))}</td>" for k in keys)
+        bad = not r.ok or not r.metrics.stable
+        cells = f"<td>{r.trial}</td><td>{_esc(r.case)}</td>"
+        cells += "".join(f"<td>{_esc(_value(r, k))}</td>" for k in keys)
         if links is not None:
-            link = links.get((r["trial"], r["case"]))
+            link = links.get((r.trial, r.case))
             cells += f'<td><a href="{_esc(link)}">replay</a></td>' if link else "<td>-</td>"
         lines.append(f'<tr class="{"bad" if bad else ""}">{cells}</tr>')
     lines.append("</table>")
@@ -212,18 +221,13 @@ def report_html(folder: Path) -> str:
         parts.append(markdown_table_html((folder / "table.md").read_text()))
     if (folder / "map.json").exists():
         parts.append(map_table(json.loads((folder / "map.json").read_text())))
-    failed = [r for r in records if r["status"] != "ok"]
-    flagged = [
-        r
-        for r in records
-        if r["status"] == "ok"
-        and (r.get("flags") or (r["case"] == registry.LAW and not r["stable"]))
-    ]
+    failed = [r for r in records if not r.ok]
+    flagged = [r for r in records if r.ok and r.case == registry.LAW and not r.metrics.stable]
     parts.append(f"<h2>Failed trials ({len(failed)})</h2>")
     for r in failed:
-        parts.append(f"<p>trial {r['trial']} ({_esc(r['case'])}): {_esc(r.get('error'))}</p>")
-        if r.get("traceback"):
-            parts.append(f"<pre>{_esc(r['traceback'])}</pre>")
+        parts.append(f"<p>trial {r.trial} ({_esc(r.case)}): {_esc(r.error)}</p>")
+        if r.traceback:
+            parts.append(f"<pre>{_esc(r.traceback)}</pre>")
     parts.append(f"<h2>Flagged trials ({len(flagged)}): the law did not hold one contact</h2>")
     if flagged:
         parts.append(trials_table(flagged))
@@ -237,7 +241,7 @@ def report_html(folder: Path) -> str:
             links[(int(match.group(1)), match.group(2))] = f"replays/{path.name}"
     parts.append(f"<h2>Replays of the worst trials ({len(links)})</h2>")
     if links:
-        by_key = {(r["trial"], r["case"]): r for r in records}
+        by_key = {(r.trial, r.case): r for r in records}
         shown = [by_key[k] for k in links if k in by_key]
         parts.append(trials_table(shown, links))
     else:

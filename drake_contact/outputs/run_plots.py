@@ -162,7 +162,7 @@ def plot_surface_motion(ax, logs, title=None):
 def save_run_plots(result, output_dir: Path) -> list[Path]:
     """``trajectory.png`` and ``normal.png`` (velocity, velocity vs height, force) of one run."""
     scenario, logs = result.scenario, result.logs
-    label = _label(scenario, result.metrics["law"])
+    label = _label(scenario, result.metrics.law)
     paths = []
     fig, ax = plt.subplots(figsize=(7, 4.5))
     plot_trajectory(ax, logs, scenario, title=label)
@@ -186,12 +186,12 @@ def save_comparison_plots(modulated, identity, output_dir: Path) -> list[Path]:
     fig, axes = plt.subplots(1, 2, figsize=(13, 4.5))
     for ax, result in zip(axes, (modulated, identity), strict=True):
         plot_trajectory(
-            ax, result.logs, result.scenario, _label(result.scenario, result.metrics["law"])
+            ax, result.logs, result.scenario, _label(result.scenario, result.metrics.law)
         )
     paths.append(save_figure(fig, output_dir / "compare_trajectory.png"))
     fig, axes = plt.subplots(2, 2, figsize=(13, 7))
     for col, result in enumerate((modulated, identity)):
-        label = _label(result.scenario, result.metrics["law"])
+        label = _label(result.scenario, result.metrics.law)
         plot_normal_velocity(axes[0, col], result.logs, result.scenario, label)
         plot_normal_force(axes[1, col], result.logs, label)
     paths.append(save_figure(fig, output_dir / "compare_normal.png"))

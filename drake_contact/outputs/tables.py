@@ -1,4 +1,5 @@
-"""Table I in Markdown (``table.md``): a campaign's cases beside the paper's values."""
+"""Table I in Markdown (``table.md``): a campaign's cases beside the paper's values (the row of
+``scenario.paper.PAPER`` its scenario names), and ``assessment.json``."""
 
 from __future__ import annotations
 
@@ -8,13 +9,15 @@ from pathlib import Path
 import numpy as np
 
 from drake_contact import registry
-from drake_contact.metrics.assessment import PAPER, TABLE_ROWS, summarize
+from drake_contact.metrics.assessment import TABLE_ROWS, CaseSummary, summarize
+from drake_contact.metrics.records import TrialRecord
+from drake_contact.scenario.paper import PAPER
 
 
-def _pm(stats, key="mean", digits=3, absolute=False) -> str:
+def _pm(stats, digits=3, absolute=False) -> str:
     if stats is None:
         return "-"
-    mean, std = np.asarray(stats["mean"]), np.asarray(stats["std"])
+    mean, std = np.asarray(stats.mean), np.asarray(stats.std)
     if absolute:
         mean = np.abs(mean)
     if mean.ndim == 0:
@@ -23,67 +26,71 @@ def _pm(stats, key="mean", digits=3, absolute=False) -> str:
     return f"[{inner}]"
 
 
-def table_markdown(name: str, summary: dict, delta: float | None = None) -> str:
-    """Table I's rows for our cases, with the paper's column beside them."""
-    paper = PAPER.get(name, {})
+def _paper_text(value) -> str:
+    if value is None:
+        return "-"
+    return value if isinstance(value, str) else f"{value[0]:g} ± {value[1]:g}"
+
+
+def table_markdown(scenario, summary: dict[str, CaseSummary]) -> str:
+    """Table I's rows for our cases of a campaign of ``scenario``, with the paper's column beside
+    them (the row ``scenario.paper`` names: none when the paper has no such task)."""
+    paper = None if scenario.paper is None else PAPER[scenario.paper]
     cases = list(summary)
     header = "| | " + " | ".join(_case_title(c) for c in cases) + " | paper |"
-    lines = [f"### {name}", "", header, "|---" * (len(cases) + 2) + "|"]
+    lines = [f"### {scenario.name}", "", header, "|---" * (len(cases) + 2) + "|"]
     for label, key, absolute in TABLE_ROWS:
-        if key not in paper and all(_blank(summary[c].get(key)) for c in cases):
+        ref = getattr(paper, key, None)
+        if ref is None and all(_blank(summary[c].stats.get(key)) for c in cases):
             continue
-        ours = [_pm(summary[c].get(key), absolute=absolute) for c in cases]
-        ref = paper.get(key)
-        ref_text = (
-            ref if isinstance(ref, str) else ("-" if ref is None else f"{ref[0]:g} ± {ref[1]:g}")
-        )
-        lines.append(f"| {label} | " + " | ".join(ours) + f" | {ref_text} |")
+        ours = [_pm(summary[c].stats.get(key), absolute=absolute) for c in cases]
+        lines.append(f"| {label} | " + " | ".join(ours) + f" | {_paper_text(ref)} |")
     stable = [
-        "-" if summary[c]["stable_fraction"] is None else
-        f"{summary[c]['stable']}/{summary[c]['N'] - summary[c]['failures']}"
+        "-" if summary[c].stable_fraction is None else
+        f"{summary[c].stable}/{summary[c].trials - summary[c].failures}"
         for c in cases
     ]  # fmt: skip
     for i, c in enumerate(cases):
-        flagged = summary[c].get("stable_arm_not_followed", 0)
+        flagged = summary[c].stable_arm_not_followed
         if flagged:
             stable[i] += f" ({flagged} with the arm not following)"
-    lines.append("| Stable contacts | " + " | ".join(stable) + f" | {'30/30' if paper else '-'} |")
+    paper_stable = "-" if paper is None else paper.stable_contacts
+    lines.append("| Stable contacts | " + " | ".join(stable) + f" | {paper_stable} |")
     followed = [
-        f"{summary[c].get('arm_not_followed', 0)} ({summary[c].get('ik_limited_trials', 0)} with "
+        f"{summary[c].arm_not_followed} ({summary[c].ik_limited_trials} with "
         "ticks at a joint limit)"
         for c in cases
     ]
     lines.append("| Arm could not follow (tracking error > \\|δ\\| h / 2) | "
                  + " | ".join(followed) + " | - |")  # fmt: skip
     violations = [
-        f"{summary[c].get('objective1_violations', 0)}/{summary[c].get('objective1_checked', 0)}"
-        for c in cases
+        f"{summary[c].objective1_violations}/{summary[c].objective1_checked}" for c in cases
     ]
     lines.append("| Entries violating Objective 1's condition (Eq 26) | "
                  + " | ".join(violations) + " | - |")  # fmt: skip
-    failures = [str(summary[c]["failures"]) for c in cases]
+    failures = [str(summary[c].failures) for c in cases]
     lines.append("| Failed trials | " + " | ".join(failures) + " | - |")
-    if delta is not None:
-        lines += [
-            "",
-            f"δ = {delta} m/s; our velocities are magnitudes of the signed normal velocity.",
-        ]
+    delta = scenario.modulation.delta
+    lines += ["", f"δ = {delta} m/s; our velocities are magnitudes of the signed normal velocity."]
     return "\n".join(lines) + "\n"
 
 
 def _blank(stats) -> bool:
     """No value, or a quantity that was zero in every trial (e.g. eta for a known surface)."""
-    return stats is None or (not np.any(stats["mean"]) and not np.any(stats["std"]))
+    return stats is None or (not np.any(stats.mean) and not np.any(stats.std))
 
 
 def _case_title(case: str) -> str:
     return f"{registry.case_label(case)} (ours)"
 
 
-def write_assessment(records: list[dict], name: str, output_dir: Path, delta=None) -> dict:
-    """The summary of ``records`` (``metrics.assessment.summarize``) in ``assessment.json`` and its
-    Table I in ``table.md``; returns the summary."""
-    summary = summarize(records)
-    (output_dir / "assessment.json").write_text(json.dumps(summary, indent=2) + "\n")
-    (output_dir / "table.md").write_text(table_markdown(name, summary, delta))
+def write_assessment(
+    trials: list[TrialRecord], scenario, output_dir: Path
+) -> dict[str, CaseSummary]:
+    """The summary of ``trials`` (``metrics.assessment.summarize``) in ``assessment.json`` and its
+    Table I (``table_markdown``) in ``table.md``; returns the summary."""
+    summary = summarize(trials)
+    layout = {case: s.as_json() for case, s in summary.items()}
+    (output_dir / "assessment.json").write_text(json.dumps(layout, indent=2) + "\n")
+    (output_dir / "table.md").write_text(table_markdown(scenario, summary))
     return summary

@@ -26,11 +26,11 @@ def refined(setup: Setup) -> Setup:
     return resolve(dataclasses.replace(scenario, plant=plant, contact=contact))
 
 
-def convergence_report(base: dict, fine: dict) -> dict:
+def convergence_report(base: records.RunMetrics, fine: records.RunMetrics) -> dict:
     """Per headline metric: both values and the relative change (None where a value is missing)."""
     report = {}
     for key, scale in CONVERGENCE_METRICS.items():
-        a, b = base.get(key), fine.get(key)
+        a, b = getattr(base, key), getattr(fine, key)
         change = None
         if a is not None and b is not None:
             change = abs(b - a) / max(abs(a), scale)

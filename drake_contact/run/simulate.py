@@ -17,7 +17,7 @@ from drake_contact.metrics.analysis import (
     impact_metrics,
     objective1_metrics,
 )
-from drake_contact.metrics.records import RunMetrics
+from drake_contact.metrics.records import RunMetrics, values
 from drake_contact.run.logs import collect_logs
 from drake_contact.scenario import Scenario, Setup, dump_scenario, law_name, resolve
 from drake_contact.stations.station import MakeStation, SetInitialState
@@ -29,7 +29,7 @@ class RunResult:
 
     setup: Setup
     logs: dict
-    metrics: dict
+    metrics: RunMetrics
 
     @property
     def scenario(self) -> Scenario:
@@ -87,19 +87,17 @@ def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResul
     if meshcat is not None and recording:
         meshcat.StopRecording()  # published by ``replay.WriteReplay``, with the force arrow
     logs = collect_logs(station, context, setup)
-    # Built as the schema: a key that is not a ``RunMetrics`` field is a TypeError here.
-    record = RunMetrics(
+    metrics = RunMetrics(
         scenario=scenario.name,
         modulated=scenario.modulation.enabled,
         law=law_name(scenario),
-        **impact_metrics(logs, impact_spec(scenario)),
-        **arm_metrics(logs, scenario.modulation.delta, **arm_limits(station)),
-        **objective1_metrics(logs, setup.law.params, scenario.surface_offset),
+        **values(impact_metrics(logs, impact_spec(scenario))),
+        **values(arm_metrics(logs, scenario.modulation.delta, **arm_limits(station))),
+        **values(objective1_metrics(logs, setup.law.params, scenario.surface_offset)),
         sim_time=float(scenario.duration),
         wall_time=wall,
         realtime_factor=scenario.duration / wall if wall > 0 else None,
     )
-    metrics = dataclasses.asdict(record)
     return RunResult(setup, logs, metrics)
 
 
@@ -134,6 +132,7 @@ def RunModes(setup: Setup) -> dict:
 def write_result(result: RunResult, output_dir: Path) -> None:
     """``metrics.json``, ``logs.npz`` and ``scenario.yaml`` in ``output_dir``."""
     output_dir.mkdir(parents=True, exist_ok=True)
-    (output_dir / "metrics.json").write_text(json.dumps(result.metrics, indent=2) + "\n")
+    metrics = dataclasses.asdict(result.metrics)
+    (output_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
     np.savez_compressed(output_dir / "logs.npz", **result.logs)
     dump_scenario(result.scenario, output_dir / "scenario.yaml")

@@ -13,6 +13,7 @@ points, the plant (Drake's ``MultibodyPlantConfig``), gravity and contact model,
 - ``build``: the law, the nominal DS and the true surface made from the blocks.
 - ``setup``: ``Setup`` and ``resolve``, the one step from a ``Scenario`` to it.
 - ``shapes``, ``fender``: the registered surface shapes and set-up 2's panel.
+- ``paper``: the paper's values of the tasks it reports (a scenario's ``paper`` names its row).
 
 ``load_setup("planar", overrides=["modulation.omega=5"])`` returns a ``Setup``.
 """

@@ -228,6 +228,9 @@ class Scenario:
     tilt_deg: float = 0.0
     duration: float = 8.0  # s, simulated
     seed: int = 0
+    #: The row of the paper's tables this task reproduces (a key of ``scenario.paper.PAPER``): its
+    #: values are the paper column beside ours. None when the paper has no such task.
+    paper: str | None = None
 
     def __eq__(self, other):
         # Drake's config structs compare by identity: two scenarios are equal when they dump the

@@ -8,6 +8,7 @@ from pydrake.systems.analysis import SimulatorConfig
 from drake_contact import checks as _v
 from drake_contact import registry
 from drake_contact.scenario.build import make_law, make_nominal, surface_is_flat, true_surface
+from drake_contact.scenario.paper import PAPER
 from drake_contact.scenario.schema import ContactConfig, Scenario
 
 #: m: how far a task point (contact_point, leave_point, stop_point) may lie from the surface the
@@ -108,6 +109,8 @@ def checked_parts(scenario: Scenario):
     if not (law.surface.distance(start) > 0.0 and true.distance(start) > 0.0):
         _v.fail("initial_position", scenario.initial_position, "a point above the surface")
     _v.positive("duration", scenario.duration)
+    if scenario.paper is not None:
+        _v.choice("paper", scenario.paper, tuple(PAPER))
     if scenario.seed < 0:
         _v.fail("seed", scenario.seed, ">= 0")
     validate_plant(scenario.plant, contact=scenario.contact, gravity=scenario.gravity)

@@ -22,6 +22,7 @@
 # Everything else is `leave` (layout, law, nominal DS, servo): see leave.yaml.
 base: leave
 name: fender
+paper: table1_setup2_scenario1
 description: >-
   Set-up 2 (Section IV): Scenario 1 on a bumpy, crowned fender (rigid mesh) that the law
   approximates by the plane through three noisy motion-capture markers on it; the analysis

@@ -10,6 +10,7 @@
 #
 # Measured numbers (with and without the law): README, section "`leave` and `stop`" and "A contact that is held".
 name: leave
+paper: table1_setup1_scenario1   # the paper's row of this task (scenario/paper.py)
 station: iiwa
 description: >-
   Scenario 1 (Fig. 1a): the iiwa 14 holds its tool normal to a table top, approaches under a coupled

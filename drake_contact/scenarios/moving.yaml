@@ -7,6 +7,7 @@
 # translation's direction at random (same magnitude).
 base: leave
 name: moving
+paper: null   # the paper's tables have no such task
 description: >-
   Scenario 1 on a moving, tilting table top: the law follows the surface's pose every tick and acts
   on the tool's velocity relative to it.

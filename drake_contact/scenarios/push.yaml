@@ -5,6 +5,7 @@
 # the arm is. Campaigns draw the push's direction at random (same magnitude).
 base: leave
 name: push
+paper: null   # the paper's tables have no such task
 description: >-
   Scenario 1 with a push on the tool during the approach; the closed loop recovers and still
   touches once at x^c and leaves at x^l.

@@ -7,6 +7,7 @@
 # 2 mm (the STOPPED latch) by ~12.5 s.
 base: leave
 name: stop
+paper: table1_setup1_scenario2
 description: >-
   Scenario 2 (Fig. 1b): the iiwa 14 holds its tool normal to a table top, approaches under a coupled
   nominal DS, the inelastic law brings the normal velocity to delta before the touch at x^c, and the

@@ -2,6 +2,7 @@
 # starts from the paper's Scenario 2 box (+-0.1 x +-0.3 x +-0.1 m).
 base: table1_leave
 name: table1_stop
+paper: table1_setup1_scenario2
 description: >-
   Table I, Scenario 2 at the paper's scale: starts in a +-0.1 x +-0.3 x +-0.1 m box above a table
   top at z = 0.1 m; touch x^c, slide to the stop point x^s and stay there.

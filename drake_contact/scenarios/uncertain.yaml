@@ -16,6 +16,7 @@
 # Everything else is `leave` (see leave.yaml for the layout, the nominal DS and the servo).
 base: leave
 name: uncertain
+paper: table2
 description: >-
   Table II: Scenario 1 with the table top eta above where the controller believes it; Proposition 4's
   v and omega bring the normal velocity to delta before the highest possible surface.

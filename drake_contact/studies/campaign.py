@@ -31,44 +31,12 @@ from pydrake.common.yaml import yaml_load_typed
 
 from drake_contact import __version__, registry
 from drake_contact import checks as _v
+from drake_contact.metrics.records import TrialDraw, TrialRecord, keys, read_records, scan_records
 from drake_contact.scenario import Scenario, Setup, dump_scenario, scenario_to_dict
 from drake_contact.studies.trials import TrialSpec, run_trial, trial_specs
 
 #: s: how long a Dask scheduler has to answer before the campaign is refused (it starts nothing)
 DASK_CONNECT_TIMEOUT = 5.0
-
-
-def read_records(path: Path) -> list[dict]:
-    """The trial records of ``trials.jsonl`` (a line that is not one is left out: see
-    ``scan_records``, which reports it)."""
-    return [record for _, record in scan_records(path)[0]]
-
-
-def scan_records(path: Path) -> tuple[list[tuple[int, dict]], list[tuple[int, str]]]:
-    """``([(line number, record)], [(line number, text)])``: the trial records of ``trials.jsonl``
-    and the lines that are not one (garbage, a line cut short by a kill), numbered from 1."""
-    if not path.exists():
-        return [], []
-    records, corrupt = [], []
-    for number, line in enumerate(path.read_text().splitlines(), start=1):
-        try:
-            record = json.loads(line)
-        except json.JSONDecodeError:
-            record = None
-        if _is_record(record):
-            records.append((number, record))
-        else:
-            corrupt.append((number, line))
-    return records, corrupt
-
-
-def _is_record(record) -> bool:
-    return (
-        isinstance(record, dict)
-        and isinstance(record.get("trial"), int)
-        and record.get("case") in registry.case_names()
-        and record.get("status") in ("ok", "failed")
-    )
 
 
 def _append(path: Path, record: dict) -> None:
@@ -143,7 +111,7 @@ def RunCampaign(
     dask_address: str | None = None,
     progress: bool = True,
     overrides: tuple[str, ...] | list[str] = (),
-) -> list[dict]:
+) -> list[TrialRecord]:
     """Runs (or completes) a campaign; returns every record of ``trials.jsonl`` in trial order.
 
     ``overrides`` (the ``--set`` texts the scenario was loaded with) are recorded in
@@ -170,7 +138,7 @@ def RunTrials(
     resume: bool = False,
     dask_address: str | None = None,
     progress: bool = True,
-) -> list[dict]:
+) -> list[TrialRecord]:
     """Runs the specs not yet in ``output_dir/trials.jsonl``; returns all its records, in order.
 
     The one path every campaign (``assess``, ``map``) takes: the executor, the append-at-once
@@ -200,7 +168,7 @@ def RunTrials(
     if todo:
         _execute(todo, path, executor, progress, total=len(specs))
     records = read_records(path)
-    records.sort(key=lambda r: (r["trial"], r["case"] != registry.LAW, r["case"]))
+    records.sort(key=lambda r: (r.trial, r.case != registry.LAW, r.case))
     return records
 
 
@@ -247,12 +215,8 @@ def _check_draws(path: Path, records, specs) -> None:
         spec = by_key.get((record["trial"], record["case"]))
         if spec is None:
             continue
-        for field, drawn in (
-            ("seed", list(spec.seed)),
-            ("initial_position", spec.initial_position),
-            ("surface_offset", spec.surface_offset),
-            ("overrides", list(spec.overrides)),
-        ):
+        draws = {"seed": list(spec.seed)} | {k: getattr(spec, k) for k in keys(TrialDraw)}
+        for field, drawn in (draws | {"overrides": list(spec.overrides)}).items():
             if record.get(field) != drawn:
                 _v.fail(
                     f"{path.name} line {number}: trial {record['trial']} {field}",

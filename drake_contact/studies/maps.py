@@ -116,7 +116,7 @@ def summarize_map(setup: Setup, grid, records, baseline, trials_per_cell) -> dic
     from drake_contact.studies.restitution import MeasureRestitution
 
     scenario = setup.scenario
-    by_key = {(r["trial"], r["case"]): r for r in records}
+    by_key = {(r.trial, r.case): r for r in records}
     tool = setup.station.tool_body
     cells = []
     for cell, (d, delta, c) in enumerate(grid.cells()):
@@ -124,15 +124,17 @@ def summarize_map(setup: Setup, grid, records, baseline, trials_per_cell) -> dic
         indices = range(cell * trials_per_cell, (cell + 1) * trials_per_cell)
         for case in (registry.LAW, baseline):
             rs = [by_key.get((i, case)) for i in indices]
-            ok = [r for r in rs if r is not None and r["status"] == "ok"]
+            ok = [r for r in rs if r is not None and r.ok]
             entry[case] = {
                 "trials": len(ok),
-                "failures": sum(r is not None and r["status"] != "ok" for r in rs),
-                "stable_fraction": float(np.mean([r["stable"] for r in ok])) if ok else None,
+                "failures": sum(r is not None and not r.ok for r in rs),
+                "stable_fraction": float(np.mean([r.metrics.stable for r in ok])) if ok else None,
                 # Not touching within the run (a slow creep at a small |delta|) is not a bounce.
-                "touched_fraction": float(np.mean([r["impacts"] > 0 for r in ok])) if ok else None,
+                "touched_fraction": (
+                    float(np.mean([r.metrics.impacts > 0 for r in ok])) if ok else None
+                ),
             }
-            entry[case].update({key: _mean(r[key] for r in ok) for key in MAP_METRICS})
+            entry[case].update({key: _mean(r.value(key) for r in ok) for key in MAP_METRICS})
         speed = (
             entry[baseline]["pre_contact_velocity"]
             or entry[registry.LAW]["pre_transition_velocity"]

@@ -12,7 +12,8 @@ import numpy as np
 from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from drake_contact import registry
-from drake_contact.metrics.records import RunMetrics, TrialDraw, TrialRecord
+from drake_contact.metrics import signals
+from drake_contact.metrics.records import TrialDraw, TrialRecord
 from drake_contact.scenario import Scenario, Setup, apply_overrides, resolve
 
 
@@ -144,11 +145,5 @@ def run_trial(spec: TrialSpec) -> dict:
             error=f"{type(error).__name__}: {error}",
             traceback=traceback.format_exc(limit=5),
         ).as_json()
-    logs = result.logs
-    trace = {
-        "t": logs["t"].tolist(),
-        "height": logs["xn"].tolist(),
-        "vn": logs["vn"].tolist(),
-        "f_normal": logs["f_normal"].tolist(),
-    }
-    return record(status="ok", metrics=RunMetrics(**result.metrics), trace=trace).as_json()
+    trace = {name: result.logs[signal].tolist() for signal, name in signals.trace_names().items()}
+    return record(status="ok", metrics=result.metrics, trace=trace).as_json()
