@@ -7,8 +7,8 @@ no rise or duration threshold decides a result.
 import numpy as np
 import pytest
 
-from drake_contact.analysis import ImpactSpec, contact_intervals, impact_metrics
 from drake_contact.law import Phase
+from drake_contact.metrics.analysis import ImpactSpec, contact_intervals, impact_metrics
 
 H = 0.005  # s, one controller tick
 DT = 0.001  # s, one plant step
@@ -74,41 +74,41 @@ def gap(t0, t1, rise=0.0):
 
 def test_clean_touch():
     m = impact_metrics(synthetic(), SPEC)
-    assert m["impacts"] == 1 and m["stable"] and m["hops"] == 0
-    assert m["hop_max_rise"] is None
-    assert m["pre_contact_velocity"] == pytest.approx(-0.01)
-    assert m["pre_transition_velocity"] == pytest.approx(-0.01)
+    assert m.impacts == 1 and m.stable and m.hops == 0
+    assert m.hop_max_rise is None
+    assert m.pre_contact_velocity == pytest.approx(-0.01)
+    assert m.pre_transition_velocity == pytest.approx(-0.01)
     # Gamma = y <= rho = 0.1 from 10 s before the touch at 0.01 m/s: the run starts inside.
-    assert m["time_to_contact"] == pytest.approx(1.0)
-    assert m["contact_error"] == pytest.approx(0.0, abs=1e-12)
-    assert m["peak_normal_force"] == pytest.approx(F)
-    assert m["slide_contact_fraction"] == 1.0
-    assert m["slide_force_mean"] == m["slide_force_min"] == m["slide_force_max"] == F
+    assert m.time_to_contact == pytest.approx(1.0)
+    assert m.contact_error == pytest.approx(0.0, abs=1e-12)
+    assert m.peak_normal_force == pytest.approx(F)
+    assert m.slide_contact_fraction == 1.0
+    assert m.slide_force_mean == m.slide_force_min == m.slide_force_max == F
     # Force up to t = 2.000 s, the first step without it at 2.001 s, at x^l = 0.
-    assert m["liftoff_point"] == pytest.approx([0.0, 0.01 * DT])
-    assert m["liftoff_error"] == pytest.approx(0.01 * DT)
-    assert m["leave_error"] == m["liftoff_error"]
-    assert m["departure_switch_point"][0] == pytest.approx(0.0)
+    assert m.liftoff_point == pytest.approx([0.0, 0.01 * DT])
+    assert m.liftoff_error == pytest.approx(0.01 * DT)
+    assert m.leave_error == m.liftoff_error
+    assert m.departure_switch_point[0] == pytest.approx(0.0)
 
 
 def test_time_to_contact_counts_from_entering_the_region():
     logs = synthetic()
     logs["gamma"] = np.where(logs["t"] < 0.4, 1.0, logs["gamma"])
-    assert impact_metrics(logs, SPEC)["time_to_contact"] == pytest.approx(0.6)
+    assert impact_metrics(logs, SPEC).time_to_contact == pytest.approx(0.6)
 
 
 def test_one_millisecond_gap_is_a_hop():
     m = impact_metrics(synthetic(edit=gap(1.5, 1.5 + DT)), SPEC)
-    assert m["impacts"] == 2 and m["hops"] == 1 and not m["stable"]
-    assert m["slide_contact_fraction"] == pytest.approx(1 - 1 / 1001)
-    assert m["slide_force_min"] == 0.0  # the gap is in the settled window
-    assert m["liftoff_error"] == pytest.approx(0.01 * DT)  # it still left at x^l
+    assert m.impacts == 2 and m.hops == 1 and not m.stable
+    assert m.slide_contact_fraction == pytest.approx(1 - 1 / 1001)
+    assert m.slide_force_min == 0.0  # the gap is in the settled window
+    assert m.liftoff_error == pytest.approx(0.01 * DT)  # it still left at x^l
 
 
 def test_five_millisecond_gap_with_a_twentieth_of_a_millimetre_rise_is_a_hop():
     m = impact_metrics(synthetic(edit=gap(1.5, 1.505, rise=5e-5)), SPEC)
-    assert m["hops"] == 1 and not m["stable"]
-    assert m["hop_max_rise"] == pytest.approx(5e-5, rel=1e-6)
+    assert m.hops == 1 and not m.stable
+    assert m.hop_max_rise == pytest.approx(5e-5, rel=1e-6)
 
 
 def test_chatter_counts_every_contact():
@@ -118,23 +118,23 @@ def test_chatter_counts_every_contact():
         f[burst] = np.where(np.round((t[burst] - 1.0) / DT) % 2 == 0, F, 0.0)
 
     m = impact_metrics(synthetic(edit=chatter), SPEC)
-    assert m["impacts"] == 11 and m["hops"] == 10 and not m["stable"]
+    assert m.impacts == 11 and m.hops == 10 and not m.stable
 
 
 def test_bounce_is_a_second_impact():
     m = impact_metrics(synthetic(edit=gap(1.2, 1.3, rise=4e-3)), SPEC)
-    assert m["impacts"] == 2 and not m["stable"]
-    assert m["hop_max_rise"] == pytest.approx(4e-3, rel=1e-3)
+    assert m.impacts == 2 and not m.stable
+    assert m.hop_max_rise == pytest.approx(4e-3, rel=1e-3)
 
 
 def test_unloaded_slide_is_an_early_liftoff():
     """The issue's case: force over the first 0.02 s of a 1 s slide, then none, the tool on the
     plane. It lifted off at x = -0.294, 0.294 m short of x^l, and the slide is not stable."""
     m = impact_metrics(synthetic(edit=gap(1.02, 2.0 + DT)), SPEC)
-    assert m["impacts"] == 1 and m["hops"] == 0 and not m["stable"]
-    assert m["liftoff_point"][0] == pytest.approx(-0.3 + 0.3 * 0.02)
-    assert m["liftoff_error"] == pytest.approx(0.294)
-    assert m["slide_force_mean"] is None  # the slide ended before its 0.2 s settling time
+    assert m.impacts == 1 and m.hops == 0 and not m.stable
+    assert m.liftoff_point[0] == pytest.approx(-0.3 + 0.3 * 0.02)
+    assert m.liftoff_error == pytest.approx(0.294)
+    assert m.slide_force_mean is None  # the slide ended before its 0.2 s settling time
 
 
 def test_contact_after_the_departure_switch_is_not_an_impact():
@@ -142,22 +142,22 @@ def test_contact_after_the_departure_switch_is_not_an_impact():
         f[(t > 2.5) & (t < 2.6)] = F
 
     m = impact_metrics(synthetic(edit=again), SPEC)
-    assert m["impacts"] == 1 and m["stable"]
-    assert m["peak_normal_force"] == pytest.approx(F)
+    assert m.impacts == 1 and m.stable
+    assert m.peak_normal_force == pytest.approx(F)
 
 
 def test_no_contact_at_all():
     m = impact_metrics(synthetic(touch_at=10.0, t_end=3.0), SPEC)
-    assert m["impacts"] == 0 and m["hops"] == 0 and not m["stable"]
-    assert m["contact_point"] is None and m["pre_contact_velocity"] is None
-    assert m["contact_error"] is None and m["leave_error"] is None
-    assert m["time_to_contact"] is None and m["slide_contact_fraction"] is None
+    assert m.impacts == 0 and m.hops == 0 and not m.stable
+    assert m.contact_point is None and m.pre_contact_velocity is None
+    assert m.contact_error is None and m.leave_error is None
+    assert m.time_to_contact is None and m.slide_contact_fraction is None
 
 
 def test_contact_to_the_end_of_a_run_without_departure_has_no_liftoff():
     m = impact_metrics(synthetic(depart_at=5.0, t_end=3.0), SPEC)
-    assert m["impacts"] == 1 and m["stable"]
-    assert m["liftoff_point"] is None and m["departure_switch_point"] is None
+    assert m.impacts == 1 and m.stable
+    assert m.liftoff_point is None and m.departure_switch_point is None
 
 
 def test_a_contact_held_past_the_switch_is_stable_and_has_no_liftoff():
@@ -169,9 +169,9 @@ def test_a_contact_held_past_the_switch_is_stable_and_has_no_liftoff():
         y[t >= 1.0] = 0.0
 
     m = impact_metrics(synthetic(edit=pressed), SPEC)
-    assert m["impacts"] == 1 and m["stable"]
-    assert m["liftoff_point"] is None and m["liftoff_error"] is None
-    assert m["departure_switch_point"] is not None
+    assert m.impacts == 1 and m.stable
+    assert m.liftoff_point is None and m.liftoff_error is None
+    assert m.departure_switch_point is not None
 
 
 def test_a_rebound_that_does_not_land_again_is_not_stable():
@@ -184,8 +184,8 @@ def test_a_rebound_that_does_not_land_again_is_not_stable():
     logs = synthetic(edit=rebound)
     logs["phase"][:] = Phase.TRANSITION  # a baseline never switches
     m = impact_metrics(logs, SPEC)
-    assert m["impacts"] == 1 and m["hops"] == 0 and not m["stable"]
-    assert m["liftoff_point"] is not None and m["departure_switch_point"] is None
+    assert m.impacts == 1 and m.hops == 0 and not m.stable
+    assert m.liftoff_point is not None and m.departure_switch_point is None
 
 
 def test_intervals_are_maximal_runs_with_force():
@@ -201,7 +201,7 @@ def test_intervals_are_maximal_runs_with_force():
 
 
 def test_held_force_runs_from_the_settling_time_to_the_switch():
-    from drake_contact.analysis import held_force
+    from drake_contact.metrics.analysis import held_force
 
     tp = np.arange(0.0, 2.0, 0.001)
     f = np.where(tp >= 0.5, 1.0 + 0.1 * np.sin(40 * tp), 0.0)
@@ -211,6 +211,6 @@ def test_held_force_runs_from_the_settling_time_to_the_switch():
     logs = {"t_plant": tp, "f_normal_plant": f, "t": t, "phase": phase}
     held = held_force(logs, settling=0.2)
     window = f[(tp >= 0.5 + 0.2) & (tp < 1.5)]
-    assert held == {"mean": window.mean(), "min": window.min(), "max": window.max()}
-    assert held["min"] > 0.85  # the unloading is outside
+    assert (held.mean, held.min, held.max) == (window.mean(), window.min(), window.max())
+    assert held.min > 0.85  # the unloading is outside
     assert held_force({**logs, "f_normal_plant": np.zeros_like(tp)}) is None

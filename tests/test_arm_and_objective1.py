@@ -6,8 +6,6 @@ import math
 import numpy as np
 import pytest
 
-from drake_contact.analysis import arm_metrics, objective1_metrics
-from drake_contact.assessment import summarize, table_markdown
 from drake_contact.law import (
     ModulationParams,
     eq26_height,
@@ -16,6 +14,10 @@ from drake_contact.law import (
     normal_gain_region1,
     objective1_condition,
 )
+from drake_contact.metrics.analysis import arm_metrics, objective1_metrics
+from drake_contact.metrics.assessment import summarize
+from drake_contact.metrics.records import TrialRecord
+from drake_contact.outputs.tables import table_markdown
 
 #: leave's law with its approach depth (rho 0.2, omega 1.4, v = -delta = 0.01).
 LEAVE = ModulationParams(rho=0.2, sigma=0.01, omega=1.4, v=0.01, delta=-0.01, approach_depth=0.02)
@@ -83,8 +85,8 @@ def test_objective1_metrics_read_the_first_tick_inside():
     logs = {"gamma": np.array([0.3, 0.21, 0.199, 0.15]), "xn": np.array([0.3, 0.21, 0.199, 0.15]),
             "vn": np.array([-0.3, -0.31, -0.3173, -0.2])}  # fmt: skip
     out = objective1_metrics(logs, LEAVE)
-    assert out["entry_state"] == [0.199, -0.3173]
-    assert out["objective1_condition"] is False and out["objective1_margin"] < 0.0
+    assert out.entry_state == [0.199, -0.3173]
+    assert out.objective1_condition is False and out.objective1_margin < 0.0
 
 
 def _arm_logs(n=200, h=0.005, dt=0.001, offset=0.0):
@@ -101,12 +103,12 @@ def _arm_logs(n=200, h=0.005, dt=0.001, offset=0.0):
 
 def test_arm_metrics_tracking_error_and_bound():
     exact = arm_metrics(_arm_logs(), delta=-0.01)
-    assert exact["max_tracking_error"] == pytest.approx(0.0, abs=1e-12)
-    assert exact["tracking_error_bound"] == pytest.approx(0.01 * 0.005 / 2)
-    assert exact["arm_followed"] is True and exact["ik_limited_fraction"] is None
+    assert exact.max_tracking_error == pytest.approx(0.0, abs=1e-12)
+    assert exact.tracking_error_bound == pytest.approx(0.01 * 0.005 / 2)
+    assert exact.arm_followed is True and exact.ik_limited_fraction is None
     off = arm_metrics(_arm_logs(offset=4e-5), delta=-0.01)
-    assert off["max_tracking_error"] == pytest.approx(4e-5, rel=1e-9)
-    assert off["arm_followed"] is False
+    assert off.max_tracking_error == pytest.approx(4e-5, rel=1e-9)
+    assert off.arm_followed is False
 
 
 def test_arm_metrics_count_ticks_at_a_joint_limit():
@@ -117,7 +119,7 @@ def test_arm_metrics_count_ticks_at_a_joint_limit():
     state[60:70, 3] = 0.98  # 98 % of the limit: not at it
     logs["state"] = state
     out = arm_metrics(logs, -0.01, q_lower=[-2, -2], q_upper=[2, 2], v_limit=[1.0, 1.0])
-    assert out["ik_limited_fraction"] == pytest.approx(25 / 100)
+    assert out.ik_limited_fraction == pytest.approx(25 / 100)
 
 
 def test_assessment_flags_a_stable_trial_whose_arm_did_not_follow():
@@ -128,10 +130,12 @@ def test_assessment_flags_a_stable_trial_whose_arm_did_not_follow():
         dict(base, trial=1, stable=True, arm_followed=False, ik_limited_fraction=0.1,
              max_tracking_error=3e-5, objective1_condition=False),
     ]  # fmt: skip
-    summary = summarize(records)
-    assert summary["modulated"]["stable_arm_not_followed"] == 1
-    assert summary["modulated"]["objective1_violations"] == 1
-    table = table_markdown("leave", summary)
+    summary = summarize([TrialRecord.from_json(r) for r in records])
+    assert summary["modulated"].stable_arm_not_followed == 1
+    assert summary["modulated"].objective1_violations == 1
+    from drake_contact.scenario import load_setup
+
+    table = table_markdown(load_setup("leave").scenario, summary)
     assert "2/2 (1 with the arm not following)" in table
     assert "| Entries violating Objective 1's condition (Eq 26) | 1/2 |" in table
 
@@ -163,9 +167,9 @@ def test_time_scaling_scales_the_peaks_by_c_and_c_squared():
 
 
 def test_leave_paper_scenario_derives_and_records_its_gains():
-    from drake_contact.scenario import apply_overrides, load_scenario
+    from drake_contact.scenario import apply_overrides, load_setup
 
-    s = load_scenario("leave_paper")
+    s = load_setup("leave_paper").scenario
     D, K = np.array(s.nominal.D), np.array(s.nominal.K)
     c = D[0, 0] / 40.0
     assert np.allclose(D, 40 * c * np.eye(3)) and np.allclose(np.diag(K), 400 * c * c)
@@ -184,19 +188,19 @@ def test_run_records_arm_and_objective1_metrics(push, holds):
     # Short spans: the entry is at 1.70 s on leave, earlier under a push. A 42 N push enters too fast
     # for Eq 26.
     from drake_contact.run import RunScenario
-    from drake_contact.scenario import load_scenario
+    from drake_contact.scenario import load_setup, resolve
 
-    s = load_scenario("push" if push else "leave")
+    s = load_setup("push" if push else "leave").scenario
     changes = {"duration": 1.8}
     if push:
         changes["push"] = dataclasses.replace(s.push, force=push)
-    m = RunScenario(dataclasses.replace(s, **changes)).metrics
-    assert m["objective1_condition"] is holds
-    assert m["entry_state"][0] == pytest.approx(s.modulation.rho, abs=0.002)  # one tick at 0.3 m/s
-    assert m["ik_limited_fraction"] is not None and m["max_tracking_error"] is not None
+    m = RunScenario(resolve(dataclasses.replace(s, **changes))).metrics
+    assert m.objective1_condition is holds
+    assert m.entry_state[0] == pytest.approx(s.modulation.rho, abs=0.002)  # one tick at 0.3 m/s
+    assert m.ik_limited_fraction is not None and m.max_tracking_error is not None
     if not push:
         # Regression guard: measured 0 ticks limited and 1.2e-5 m, against |delta| h / 2 = 2.5e-5.
-        assert m["ik_limited_fraction"] == 0.0 and m["arm_followed"] is True
+        assert m.ik_limited_fraction == 0.0 and m.arm_followed is True
 
 
 def test_tracking_error_ignores_periods_in_contact():
@@ -208,6 +212,6 @@ def test_tracking_error_ignores_periods_in_contact():
     f = np.zeros(len(logs["t_plant"]))
     f[40 * 5 : 62 * 5] = 1.0  # in contact from tick 40 to past the last blocked command's landing
     logs["f_normal_plant"] = f
-    assert arm_metrics(logs, -0.01)["max_tracking_error"] == pytest.approx(0.0, abs=1e-12)
+    assert arm_metrics(logs, -0.01).max_tracking_error == pytest.approx(0.0, abs=1e-12)
     f[55 * 5 :] = 0.0  # the last five blocked commands land out of contact: counted
-    assert arm_metrics(logs, -0.01)["max_tracking_error"] == pytest.approx(4e-5, rel=1e-9)
+    assert arm_metrics(logs, -0.01).max_tracking_error == pytest.approx(4e-5, rel=1e-9)

@@ -8,7 +8,10 @@ from pydrake.systems.framework import DiagramBuilder
 from drake_contact.law import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
 from drake_contact.law.nominal import LinearSecondOrderDS
 from drake_contact.stations import arm_controller
-from drake_contact.stations.iiwa import JOINTS, NOMINAL_POSTURE, TIP_FRAME
+from drake_contact.stations.arm import TIP_FRAME
+from drake_contact.stations.iiwa import IIWA, NOMINAL_POSTURE
+
+JOINTS = IIWA.joint_actuators
 
 
 def _add_iiwa(plant):
@@ -59,13 +62,12 @@ def test_rejects_a_posture_of_the_wrong_size():
 
 @pytest.mark.parametrize("model", ["iiwa14.sdf", "ur5e.sdf", "contact_tool.sdf", "surface.sdf"])
 def test_a_model_parsed_from_its_text_is_the_model_of_its_file(model):
-    """``common.AddPackageModel`` (the text, ~0.3 ms) and ``Parser.AddModels`` of the file's URL
+    """``resources.AddPackageModel`` (the text, ~0.3 ms) and ``Parser.AddModels`` of the file's URL
     (~40 ms) give the same plant: names, masses, inertias and geometry."""
     from pydrake.geometry import Role
     from pydrake.multibody.tree import BodyIndex
 
-    from drake_contact.resources import MakeParser, model_url
-    from drake_contact.stations.common import AddPackageModel
+    from drake_contact.resources import AddPackageModel, MakeParser, model_url
 
     def build(add):
         builder = DiagramBuilder()

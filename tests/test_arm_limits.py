@@ -6,7 +6,7 @@ from pydrake.math import RigidTransform
 from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import RevoluteJoint, SpatialInertia
 
-from drake_contact.arm_limits import ArmNormalLimits, box_normal_bound, directional_bound
+from drake_contact.studies.arm_limits import ArmNormalLimits, box_normal_bound, directional_bound
 
 
 def planar_arm(lengths, qdot_max, qddot_max):

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 
 from drake_contact.cli import main
-from drake_contact.replay import arrow_length
+from drake_contact.outputs.replay import arrow_length
 
 CHROMIUM = os.environ.get("DRAKE_CONTACT_CHROMIUM", "/usr/bin/chromium")
 #: Without the background-networking flags Chromium's own connections are refused by the sandbox

@@ -11,9 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from drake_contact.assessment import summarize
-from drake_contact.campaign import RunCampaign, draw_trial, read_records
-from drake_contact.scenario import load_scenario, parse_override
+from drake_contact.metrics.assessment import summarize
+from drake_contact.metrics.records import TrialRecord, read_records
+from drake_contact.scenario import load_setup, parse_override
+from drake_contact.studies.campaign import RunCampaign
+from drake_contact.studies.trials import draw_trial, trial_setup, trial_specs
 
 # A short planar span still holds the whole approach and the touch (at ~3.9 s).
 SETS = ["duration=4.3", "initial_position_range=[0.05, 0.04]"]
@@ -21,31 +23,33 @@ SETS = ["duration=4.3", "initial_position_range=[0.05, 0.04]"]
 
 def key_metrics(records):
     drop = {"wall_time", "realtime_factor", "trace"}
-    return {(r["trial"], r["case"]): {k: v for k, v in r.items() if k not in drop} for r in records}
+    return {
+        (r.trial, r.case): {k: v for k, v in r.as_json().items() if k not in drop} for r in records
+    }
 
 
 @pytest.fixture(scope="module")
-def scenario():
-    return load_scenario("planar", overrides=SETS)
+def setup():
+    return load_setup("planar", overrides=SETS)
 
 
 @pytest.fixture(scope="module")
-def one_worker(scenario, tmp_path_factory):
+def one_worker(setup, tmp_path_factory):
     out = tmp_path_factory.mktemp("one")
-    return RunCampaign(scenario, 3, out, seed=5, workers=1, baseline="identity", progress=False)
+    return RunCampaign(setup, 3, out, seed=5, workers=1, baseline="identity", progress=False)
 
 
-def test_draws_depend_only_on_seed_and_index(scenario):
-    a = draw_trial(scenario, 5, 2)
-    assert a == draw_trial(scenario, 5, 2)
-    assert a != draw_trial(scenario, 5, 3) and a != draw_trial(scenario, 6, 2)
-    center, spread = np.array(scenario.initial_position), np.array([0.05, 0.04])
+def test_draws_depend_only_on_seed_and_index(setup):
+    a = draw_trial(setup, 5, 2)
+    assert a == draw_trial(setup, 5, 2)
+    assert a != draw_trial(setup, 5, 3) and a != draw_trial(setup, 6, 2)
+    center, spread = np.array(setup.scenario.initial_position), np.array([0.05, 0.04])
     assert np.all(np.abs(np.array(a[0]) - center) <= spread)
     assert a[2] == ()  # no random push or surface motion in this scenario
 
 
 def test_random_push_directions_keep_the_magnitude():
-    s = load_scenario(
+    s = load_setup(
         "planar",
         overrides=[
             "push={force: [0.0, -3.0, 0.0], start: 0.5, duration: 0.1, random_direction: true}"
@@ -56,47 +60,48 @@ def test_random_push_directions_keep_the_magnitude():
     assert np.std([f[0] for f in forces]) > 0.5  # directions differ
 
 
-def test_one_and_two_workers_give_identical_trials(scenario, one_worker, tmp_path):
-    two = RunCampaign(scenario, 3, tmp_path, seed=5, workers=2, baseline="identity", progress=False)
+def test_one_and_two_workers_give_identical_trials(setup, one_worker, tmp_path):
+    two = RunCampaign(setup, 3, tmp_path, seed=5, workers=2, baseline="identity", progress=False)
     assert key_metrics(two) == key_metrics(one_worker)
-    assert len(one_worker) == 6 and all(r["status"] == "ok" for r in one_worker)
+    assert len(one_worker) == 6 and all(r.ok for r in one_worker)
     # Paired: the baseline ran on the same draws.
     by_trial = {}
     for r in one_worker:
-        by_trial.setdefault(r["trial"], []).append(r["initial_position"])
+        by_trial.setdefault(r.trial, []).append(r.draw.initial_position)
     assert all(a == b for a, b in by_trial.values())
 
 
 def test_summary_matches_a_recomputation(one_worker):
     summary = summarize(one_worker)
     for case in ("modulated", "identity"):
-        rs = [r for r in one_worker if r["case"] == case]
-        vn = np.array([r["pre_contact_velocity"] for r in rs])
-        assert summary[case]["pre_contact_velocity"]["mean"] == pytest.approx(vn.mean())
-        assert summary[case]["pre_contact_velocity"]["std"] == pytest.approx(vn.std())
-        assert summary[case]["stable_fraction"] == np.mean([r["stable"] for r in rs])
-        hops = np.array([r["hops"] for r in rs])
-        assert summary[case]["hops"]["mean"] == pytest.approx(hops.mean())
-        fraction = np.array([r["slide_contact_fraction"] for r in rs])
-        assert summary[case]["slide_contact_fraction"]["max"] == pytest.approx(fraction.max())
-    assert summary["identity"]["stable_fraction"] == 0.0
-    assert summary["identity"]["hops"]["min"] >= 1  # M = I bounces in every trial
+        ms = [r.metrics for r in one_worker if r.case == case]
+        vn = np.array([m.pre_contact_velocity for m in ms])
+        stats = summary[case].stats
+        assert stats["pre_contact_velocity"].mean == pytest.approx(vn.mean())
+        assert stats["pre_contact_velocity"].std == pytest.approx(vn.std())
+        assert summary[case].stable_fraction == np.mean([m.stable for m in ms])
+        hops = np.array([m.hops for m in ms])
+        assert stats["hops"].mean == pytest.approx(hops.mean())
+        fraction = np.array([m.slide_contact_fraction for m in ms])
+        assert stats["slide_contact_fraction"].max == pytest.approx(fraction.max())
+    assert summary["identity"].stable_fraction == 0.0
+    assert summary["identity"].stats["hops"].min >= 1  # M = I bounces in every trial
 
 
 def test_modulated_trials_are_stable(one_worker):
     # The held contact (planar's defaults): one contact interval from the touch to the switch in
     # every trial (under the paper's law none was: the tool lifted off 30.6 mm before x^l).
-    assert summarize(one_worker)["modulated"]["stable_fraction"] == 1.0
+    assert summarize(one_worker)["modulated"].stable_fraction == 1.0
 
 
 def test_a_failing_trial_is_recorded_and_the_campaign_goes_on(tmp_path):
     # Starts drawn up to 0.6 m below y = 0.3 put some inside the surface (seed 1: trial 3), which
     # is rejected when that trial starts: it fails, the others run.
-    bad = load_scenario("planar", overrides=["duration=0.3", "initial_position_range=[0.0, 0.6]"])
+    bad = load_setup("planar", overrides=["duration=0.3", "initial_position_range=[0.0, 0.6]"])
     records = RunCampaign(bad, 6, tmp_path, seed=1, workers=1, progress=False)
-    failed = [r for r in records if r["status"] == "failed"]
+    failed = [r for r in records if not r.ok]
     assert failed and len(failed) < len(records) == 6
-    assert all("initial_position" in r["error"] for r in failed)
+    assert all("initial_position" in r.error for r in failed)
 
 
 def test_killed_campaign_resumes_without_losing_or_repeating(tmp_path):
@@ -116,50 +121,50 @@ def test_killed_campaign_resumes_without_losing_or_repeating(tmp_path):
     done = subprocess.run(args + ["--resume"], env=env, capture_output=True, text=True, timeout=600)
     assert done.returncode == 0, done.stderr[-2000:]
     after = read_records(path)
-    keys = [(r["trial"], r["case"]) for r in after]
+    keys = [(r.trial, r.case) for r in after]
     assert sorted(keys) == [(i, "modulated") for i in range(5)]
-    first = {(r["trial"], r["case"]): r for r in after}
+    first = {(r.trial, r.case): r for r in after}
     for r in before:
-        assert first[(r["trial"], r["case"])] == r  # earlier lines unchanged
+        assert first[(r.trial, r.case)] == r  # earlier lines unchanged
     assert (out / "assessment.json").exists() and (out / "table.md").exists()
 
 
-def test_dask_local_cluster_gives_the_same_trials(scenario, one_worker, tmp_path):
+def test_dask_local_cluster_gives_the_same_trials(setup, one_worker, tmp_path):
     from dask.distributed import LocalCluster
 
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster:
         records = RunCampaign(
-            scenario, 3, tmp_path, seed=5, baseline="identity", dask_address=cluster.scheduler_address,
+            setup, 3, tmp_path, seed=5, baseline="identity", dask_address=cluster.scheduler_address,
             progress=False,
         )  # fmt: skip
     assert key_metrics(records) == key_metrics(one_worker)
 
 
-def test_existing_output_needs_resume(scenario, tmp_path):
+def test_existing_output_needs_resume(setup, tmp_path):
     (tmp_path / "trials.jsonl").write_text(json.dumps({"trial": 0, "case": "modulated"}) + "\n")
     with pytest.raises(ValueError, match=r"^output_dir = .*--resume"):
-        RunCampaign(scenario, 1, tmp_path, progress=False)
+        RunCampaign(setup, 1, tmp_path, progress=False)
 
 
 def test_random_directions_reach_the_trials_scenario():
-    from drake_contact.campaign import trial_scenario, trial_specs
-
     for name, get in (
         ("push", lambda s: s.push.force),
         ("moving", lambda s: s.surface_motion.translation),
     ):
-        base = load_scenario(name)
+        base = load_setup(name)
         specs = trial_specs(base, 3, seed=2, baseline=None)
-        vectors = [np.array(get(trial_scenario(spec))) for spec in specs]
-        assert all(np.linalg.norm(v) == pytest.approx(np.linalg.norm(get(base))) for v in vectors)
+        vectors = [np.array(get(trial_setup(spec).scenario)) for spec in specs]
+        magnitude = np.linalg.norm(get(base.scenario))
+        assert all(np.linalg.norm(v) == pytest.approx(magnitude) for v in vectors)
         assert not np.allclose(vectors[0], vectors[1])
 
 
 def test_plots_of_a_campaign_where_every_trial_failed_are_skipped(tmp_path):
-    from drake_contact.plotting import save_campaign_plots
+    from drake_contact.outputs.campaign_plots import save_campaign_plots
 
-    records = [{"trial": 0, "case": "modulated", "status": "failed", "error": "ValueError: x"}]
-    assert save_campaign_plots(records, load_scenario("planar"), tmp_path) == []
+    record = {"trial": 0, "case": "modulated", "status": "failed", "error": "ValueError: x"}
+    records = [TrialRecord.from_json(record)]
+    assert save_campaign_plots(records, load_setup("planar").scenario, tmp_path) == []
 
 
 # -- integrity: a folder is one campaign ------------------------------------------------------
@@ -252,20 +257,22 @@ def test_a_larger_trials_extends_the_campaign_with_the_same_draws(tiny, folder, 
     assert assess(folder, "--resume", "--trials", "2") == 0
     records = read_records(folder / "trials.jsonl")
     assert (folder / "trials.jsonl").read_text().startswith(first)  # trial 0 untouched
-    scenario = load_scenario("planar", overrides=TINY[1::2])
-    assert [r["initial_position"] for r in records] == [
-        draw_trial(scenario, 0, i)[0] for i in (0, 1)
+    setup = load_setup("planar", overrides=TINY[1::2])
+    assert [r.draw.initial_position for r in records] == [
+        draw_trial(setup, 0, i)[0] for i in (0, 1)
     ]
     capfd.readouterr()
     refused(capfd, assess(folder, "--resume"), "trials = 1 is invalid: allowed >= 2")
 
 
 def test_sensor_noise_is_seeded_by_the_campaign_seed_and_the_trial_index():
-    from drake_contact.campaign import trial_scenario, trial_seed, trial_specs
+    from drake_contact.studies.trials import trial_seed
 
-    scenario = load_scenario("moving")
+    setup = load_setup("moving")
     seeds = {
-        seed: [trial_scenario(s).seed for s in trial_specs(scenario, 3, seed=seed, baseline=None)]
+        seed: [
+            trial_setup(s).scenario.seed for s in trial_specs(setup, 3, seed=seed, baseline=None)
+        ]
         for seed in (0, 9)
     }
     # Before: the noise seed was the trial index, the same in every campaign.

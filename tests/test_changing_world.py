@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from drake_contact.run import RunScenario, without_modulation
-from drake_contact.scenario import load_scenario
+from drake_contact.scenario import load_setup
 
 #: m: Objectives 2 and 3 in the moving surface's frame, as for the static `leave` (measured 0.3 mm
 #: and 1.9 mm on `moving`: the surface slides under the tool by ~0.3 mm per tick near x^l).
@@ -16,14 +16,14 @@ PRE_CONTACT_SPEED = 0.011
 
 @pytest.fixture(scope="module")
 def moving():
-    return RunScenario(load_scenario("moving"))
+    return RunScenario(load_setup("moving"))
 
 
 def test_moving_surface_is_touched_once_and_left_near_xl_in_its_frame(moving):
     m = moving.metrics
-    assert m["impacts"] == 1 and m["stable"]
-    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
-    assert m["contact_error"] <= POSITION_ERROR and m["leave_error"] <= POSITION_ERROR
+    assert m.impacts == 1 and m.stable
+    assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
+    assert m.contact_error <= POSITION_ERROR and m.leave_error <= POSITION_ERROR
     # The surface really moved: by the touch it had risen and tilted.
     pose = moving.logs["surface_pose"]
     assert np.ptp(pose[:, 2]) > 0.02
@@ -33,15 +33,15 @@ def test_moving_surface_is_touched_once_and_left_near_xl_in_its_frame(moving):
 
 def test_moving_surface_bounces_without_the_law():
     # The unmodulated impact at ~1.9 s rebounds and the DS brings the tool back down at ~5.7 s.
-    m = RunScenario(without_modulation(load_scenario("moving", overrides=["duration=6.5"]))).metrics
-    assert m["impacts"] >= 2 and not m["stable"]
+    m = RunScenario(without_modulation(load_setup("moving", overrides=["duration=6.5"]))).metrics
+    assert m.impacts >= 2 and not m.stable
 
 
 def test_a_late_tracker_still_meets_the_objectives():
-    m = RunScenario(load_scenario("moving", overrides=["sensing.delay=0.02"])).metrics
+    m = RunScenario(load_setup("moving", overrides=["sensing.delay=0.02"])).metrics
     # 20 ms late: the surface moves ~0.1 mm in that time (measured contact error 0.6 mm).
-    assert m["impacts"] == 1 and m["stable"]
-    assert m["contact_error"] <= POSITION_ERROR and m["leave_error"] <= POSITION_ERROR
+    assert m.impacts == 1 and m.stable
+    assert m.contact_error <= POSITION_ERROR and m.leave_error <= POSITION_ERROR
 
 
 def test_a_noisy_tracker_still_touches_at_xc():
@@ -49,29 +49,29 @@ def test_a_noisy_tracker_still_touches_at_xc():
     # latch of "either" fires on the noise up to 3 sigma / |vn| ~ 0.2 s before the touch, and the
     # slide toward 2 x^l - x^c then starts in the air: measured contact error 8.9 mm).
     m = RunScenario(
-        load_scenario(
+        load_setup(
             "moving",
             overrides=["sensing.position_noise=0.0005", "modulation.contact_detection=force"],
         )
     ).metrics
     # Objective 1 holds for the touch: it is slow.
-    assert m["impacts"] >= 1
-    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
+    assert m.impacts >= 1
+    assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
     # And Objective 2: the force latch fires 20-30 ms after the touch, at 0.8 |delta|.
-    assert m["contact_error"] <= POSITION_ERROR
+    assert m.contact_error <= POSITION_ERROR
 
 
 def test_pushed_arm_recovers_and_touches_once():
-    push = load_scenario("push")
+    push = load_setup("push")
     result = RunScenario(push)
     m = result.metrics
-    assert m["impacts"] == 1 and m["hops"] == 0
-    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
-    assert m["contact_error"] <= POSITION_ERROR  # measured 1.1 mm
+    assert m.impacts == 1 and m.hops == 0
+    assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
+    assert m.contact_error <= POSITION_ERROR  # measured 1.1 mm
     # The push was felt: right after it the tool is off the unpushed path by > 1 cm/s.
-    calm = RunScenario(load_scenario("leave", overrides=["duration=0.35"]))
+    calm = RunScenario(load_setup("leave", overrides=["duration=0.35"]))
     k = len(calm.logs["t"]) - 1
     dv = np.linalg.norm(result.logs["v_WT"][k] - calm.logs["v_WT"][k])
     assert dv > 0.01
-    if not (m["stable"] and m["leave_error"] <= POSITION_ERROR):
+    if not (m.stable and m.leave_error <= POSITION_ERROR):
         pytest.xfail("issue 10: the unloaded slide lifts off 111 mm before x^l, as on leave")

@@ -9,8 +9,8 @@ import sys
 import numpy as np
 import pytest
 
-from drake_contact.analysis import METRIC_KEYS
 from drake_contact.cli import main
+from drake_contact.metrics.analysis import METRIC_KEYS
 
 
 def cli(*args, cwd=None):
@@ -194,7 +194,7 @@ def test_the_table_holds_at_least_30_bad_inputs():
 def test_an_unreachable_dask_scheduler_is_refused_within_its_timeout(tmp_path, capfd):
     import time
 
-    from drake_contact.campaign import DASK_CONNECT_TIMEOUT
+    from drake_contact.studies.campaign import DASK_CONNECT_TIMEOUT
 
     start = time.monotonic()
     code = main(["assess", "planar", "--dask", "tcp://127.0.0.1:1", "--output-dir", str(tmp_path)])
@@ -205,24 +205,25 @@ def test_an_unreachable_dask_scheduler_is_refused_within_its_timeout(tmp_path, c
 
 
 def test_a_preset_named_by_set_writes_its_values_into_the_scenario():
-    from drake_contact.scenario import CONTACT_PRESETS, load_scenario
+    from drake_contact.scenario import CONTACT_PRESETS, load_setup
 
     # Before: the dumped scenario held the elastic defaults while the damped values ran.
-    contact = load_scenario("planar", overrides=["contact.preset=damped"]).contact
+    contact = load_setup("planar", overrides=["contact.preset=damped"]).scenario.contact
     for key, value in CONTACT_PRESETS["damped"].items():
         assert getattr(contact, key) == value
 
 
 def test_a_layer_naming_a_preset_resets_its_fields(tmp_path):
-    from drake_contact.scenario import apply_overrides, load_scenario
+    from drake_contact.scenario import apply_overrides, load_setup
 
     file = tmp_path / "damped.yaml"
     file.write_text("contact: {preset: damped}\n")
-    contact = load_scenario("planar", scenario_file=file).contact
+    damped = load_setup("planar", scenario_file=file).scenario
+    contact = damped.contact
     assert (contact.hunt_crossley_dissipation, contact.relaxation_time) == (50.0, 0.1)
     # A resolved scenario holds every field; naming another preset replaces them, nothing else.
-    back = apply_overrides(load_scenario("planar", scenario_file=file), ["contact.preset=elastic"])
-    assert back.contact == load_scenario("planar").contact
+    back = apply_overrides(damped, ["contact.preset=elastic"])
+    assert back.contact == load_setup("planar").scenario.contact
 
 
 def test_an_explicit_dissipation_is_simulated_and_the_dumped_scenario_reruns_the_same(tmp_path):

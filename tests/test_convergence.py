@@ -35,7 +35,7 @@ import numpy as np
 import pytest
 
 from drake_contact.run import CheckConvergence
-from drake_contact.scenario import load_scenario
+from drake_contact.scenario import load_setup
 
 #: Relative change (``convergence_report``) allowed per headline metric, and the measured change.
 #: Regression guards (see the module docstring), except ``impacts``.
@@ -87,7 +87,7 @@ GUARDS = {
 
 @pytest.fixture(scope="module")
 def convergence():
-    return CheckConvergence(load_scenario("leave"))
+    return CheckConvergence(load_setup("leave"))
 
 
 def test_every_headline_metric_of_leave_is_within_its_bound(convergence):
@@ -105,9 +105,9 @@ def test_the_unconverged_metrics_change_by_fractions_of_a_millimetre_and_newton(
     # measured (base / refined): peak force 0.705 / 0.936 N, contact error 0.53 / 0.58 mm.
     for result in (base, fine):
         m = result.metrics
-        assert m["impacts"] == 1 and m["hops"] == 0
-        assert m["peak_normal_force"] < 1.0
-        assert m["contact_error"] < 2.5e-3
+        assert m.impacts == 1 and m.hops == 0
+        assert m.peak_normal_force < 1.0
+        assert m.contact_error < 2.5e-3
     # Regression guard: measured change 0.05 mm.
     assert abs(report["contact_error"]["refined"] - report["contact_error"]["base"]) < 1e-3
 
@@ -117,7 +117,7 @@ def test_both_runs_keep_contact_until_xl(convergence):
     # (measured 3.7 / 1.2 mm; under the paper's law 29 mm before x^l at the base step).
     base, fine, _ = convergence
     for result in (base, fine):
-        assert result.metrics["stable"] and result.metrics["leave_error"] < 5e-3
+        assert result.metrics.stable and result.metrics.leave_error < 5e-3
 
 
 def test_leave_point_overshoot_is_one_controller_tick_of_sliding(convergence):

@@ -6,6 +6,15 @@ import math
 import numpy as np
 import pytest
 
+from drake_contact.resources import models_dir
+from drake_contact.scenario import (
+    apply_fender_plane,
+    dump_scenario,
+    load_setup,
+    measured_markers,
+    true_surface,
+    validate_scenario,
+)
 from drake_contact.scenario.fender import (
     FENDER,
     FENDER_MESH,
@@ -16,15 +25,10 @@ from drake_contact.scenario.fender import (
     fender_obj_text,
     plane_through_points,
 )
-from drake_contact.resources import models_dir
-from drake_contact.scenario import (
-    apply_fender_plane,
-    dump_scenario,
-    load_scenario,
-    measured_markers,
-    true_surface,
-    validate_scenario,
-)
+
+
+def load_scenario(*args, **kwargs):
+    return load_setup(*args, **kwargs).scenario
 
 
 def _read_obj(text):
@@ -177,26 +181,26 @@ def test_fender_scenario_rejects_bad_fields(override, field):
 
 
 def test_campaign_trials_measure_the_markers_again():
-    from drake_contact.campaign import trial_scenario, trial_specs
+    from drake_contact.studies.trials import trial_setup, trial_specs
 
-    scenario = load_scenario("fender")
-    specs = trial_specs(scenario, 2, seed=0, baseline="identity")
-    planes = [trial_scenario(spec).surface for spec in specs]
+    specs = trial_specs(load_setup("fender"), 2, seed=0, baseline="identity")
+    trials = [trial_setup(spec).scenario for spec in specs]  # each validated when resolved
+    planes = [trial.surface for trial in trials]
     assert planes[0] == planes[1]  # paired: the law and M = I see the same plane
     assert planes[0] != planes[2]  # another trial, other measurements
-    for spec in specs:
-        validate_scenario(trial_scenario(spec))
+    for trial in trials:
+        validate_scenario(trial)
 
 
 def test_short_run_touches_the_panel_not_the_plane():
-    from drake_contact.analysis import contact_intervals
     from drake_contact.law import Phase
+    from drake_contact.metrics.analysis import contact_intervals
     from drake_contact.run import RunScenario
     from drake_contact.scenario import make_law
 
     # 12 mm above the panel near x^c, moving at delta: the touch comes at 1.49 s (the departure
     # switch at 2.31 s).
-    scenario = load_scenario(
+    setup = load_setup(
         "fender",
         overrides=[
             "initial_position=[0.45,-0.01,0.31]",
@@ -204,7 +208,8 @@ def test_short_run_touches_the_panel_not_the_plane():
             "duration=2.0",
         ],
     )
-    logs = RunScenario(scenario).logs
+    scenario = setup.scenario
+    logs = RunScenario(setup).logs
     intervals = contact_intervals(logs["f_normal_plant"], 1e-12)
     assert intervals, "the tool never touched the fender"
     k = intervals[0][0]
@@ -238,17 +243,21 @@ def test_tip_on_the_panel_makes_a_hydroelastic_contact_surface():
     from pydrake.geometry import HydroelasticContactRepresentation
     from pydrake.systems.framework import DiagramBuilder
 
-    from drake_contact.stations.iiwa import AddIiwaPlant, MakeControlPlant, PlantBlocks, SolveToolIK
+    from drake_contact.stations.arm import AddArmPlant, PlantBlocks, SolveToolIK
+    from drake_contact.stations.iiwa import IIWA, MakeIiwaControlPlant
 
-    scenario = load_scenario("fender")
+    setup = load_setup("fender")
+    scenario = setup.scenario
     builder = DiagramBuilder()
-    plant, scene_graph, arm, _ = AddIiwaPlant(builder, **PlantBlocks(scenario))
+    plant, scene_graph, arm, _ = AddArmPlant(builder, IIWA, **PlantBlocks(setup))
     plant.Finalize()
     diagram = builder.Build()
     context = diagram.CreateDefaultContext()
     # The tip 0.5 mm into the panel at x^c (along z, about its normal there).
     p = np.array(scenario.contact_point) - [0.0, 0.0, 5e-4]
-    q = SolveToolIK(MakeControlPlant(gravity=scenario.gravity), p, scenario.surface.normal)
+    q = SolveToolIK(
+        MakeIiwaControlPlant(gravity=scenario.gravity), IIWA, p, scenario.surface.normal
+    )
     plant.SetPositions(plant.GetMyMutableContextFromRoot(context), arm, q)
     query = scene_graph.get_query_output_port().Eval(scene_graph.GetMyContextFromRoot(context))
     surfaces, points = query.ComputeContactSurfacesWithFallback(

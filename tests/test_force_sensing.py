@@ -8,7 +8,7 @@ from pydrake.systems.primitives import LogVectorOutput, TrajectorySource
 from pydrake.trajectories import PiecewisePolynomial
 
 from drake_contact.run import RunScenario, without_modulation
-from drake_contact.scenario import load_scenario, validate_scenario
+from drake_contact.scenario import load_setup, validate_scenario
 from drake_contact.systems import ForceSensor
 
 H = 0.005  # s, the sensor's period
@@ -64,7 +64,7 @@ def test_force_sensor_noise_has_its_standard_deviation_and_is_seeded():
 )
 def test_bad_force_sensing_is_rejected(override, message):
     with pytest.raises(ValueError, match=message):
-        validate_scenario(load_scenario("planar", overrides=[override]))
+        validate_scenario(load_setup("planar", overrides=[override]).scenario)
 
 
 @pytest.fixture(scope="module")
@@ -72,7 +72,7 @@ def pressed():
     """The planar tool under M = I, started 1 cm above the surface: it hits it and is pushed into
     it by the nominal DS (whose target is below the surface), so the force is large and varies."""
     overrides = ["initial_position=[-0.3, 0.01]", "duration=0.5", "sensing.force_delay=0.01"]
-    return RunScenario(without_modulation(load_scenario("planar", overrides=overrides)))
+    return RunScenario(without_modulation(load_setup("planar", overrides=overrides)))
 
 
 def test_the_ds_reads_the_true_contact_force_through_the_sensor(pressed):
@@ -87,7 +87,7 @@ def test_the_ds_reads_the_true_contact_force_through_the_sensor(pressed):
 @pytest.mark.parametrize("name", ["planar", "leave"])
 def test_the_ds_law_sees_the_sensed_normal_force(name):
     """Both stations: the DS's f_measured is the sensor's reading projected on the law's normal."""
-    from drake_contact.run import MakeStation, SetInitialState
+    from drake_contact.stations.station import MakeStation, SetInitialState
 
     # 2 N of noise to see it in free flight: too much for a force latch (validated), so the
     # position latch.
@@ -96,12 +96,13 @@ def test_the_ds_law_sees_the_sensed_normal_force(name):
         "sensing.force_noise=2.0",
         "modulation.contact_detection=position",
     ]
-    scenario = load_scenario(name, overrides=overrides)
-    diagram = MakeStation(scenario)
+    setup = load_setup(name, overrides=overrides)
+    station = MakeStation(setup)
+    diagram = station.diagram
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
-    SetInitialState(diagram, context, scenario)
-    simulator.AdvanceTo(scenario.duration)
+    SetInitialState(station, context, setup)
+    simulator.AdvanceTo(setup.scenario.duration)
     ds = diagram.GetSubsystemByName("ds")
     sensor = diagram.GetSubsystemByName("force_sensor")
     F = sensor.GetOutputPort("F_W_sensed").Eval(sensor.GetMyContextFromRoot(context))
@@ -127,7 +128,7 @@ def test_logged_command_is_the_law_of_the_sensed_force():
         "sensing.force_noise=0.05",
         "sensing.force_delay=0.005",
     ]
-    result = RunScenario(load_scenario("planar", overrides=overrides))
+    result = RunScenario(load_setup("planar", overrides=overrides))
     logs, scenario = result.logs, result.scenario
     law, nominal = make_law(scenario), make_nominal(scenario)
     assert (logs["phase"] == 2).sum() > 10  # in contact for a while
@@ -153,19 +154,20 @@ def test_the_logged_true_force_is_the_contact_force_of_each_tick(sensing):
     at that instant. An exact sensor (no delay, no noise) reads that force itself."""
     from pydrake.systems.analysis import Simulator
 
-    from drake_contact.run import MakeStation, SetInitialState
+    from drake_contact.stations.station import MakeStation, SetInitialState
     from drake_contact.systems import ToolContactForce
 
     overrides = ["initial_position=[-0.3, 0.01]", "duration=0.3", *sensing]
-    scenario = without_modulation(load_scenario("planar", overrides=overrides))
-    logs = RunScenario(scenario).logs
-    diagram = MakeStation(scenario)
-    plant = diagram.GetSubsystemByName("plant")
-    live = ToolContactForce(plant, plant.GetBodyByName("tool"))
+    setup = without_modulation(load_setup("planar", overrides=overrides))
+    scenario = setup.scenario
+    logs = RunScenario(setup).logs
+    station = MakeStation(setup)
+    plant = station.plant
+    live = ToolContactForce(plant, station.tool_body)
     live_context = live.CreateDefaultContext()
-    simulator = Simulator(diagram)
+    simulator = Simulator(station.diagram)
     context = simulator.get_mutable_context()
-    SetInitialState(diagram, context, scenario)
+    SetInitialState(station, context, setup)
     simulator.Initialize()
     F = []
     for k in range(len(logs["t"])):

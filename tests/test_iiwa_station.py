@@ -7,13 +7,15 @@ real-time factor of ~2.7 on a 2-core machine the whole file takes about 12 s.
 import numpy as np
 import pytest
 
-import drake_contact.run as run_module
-from drake_contact.analysis import contact_intervals
+import drake_contact.run.simulate as run_module
 from drake_contact.law import Phase
+from drake_contact.metrics import signals
+from drake_contact.metrics.analysis import contact_intervals
 from drake_contact.run import RunScenario, without_modulation
-from drake_contact.scenario import load_scenario
-from drake_contact.stations.common import LOGGED
-from drake_contact.stations.iiwa import MakeContactStation
+from drake_contact.scenario import load_setup
+from drake_contact.stations.iiwa import MakeIiwaStation
+
+LOGGED = signals.logged()
 
 #: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s, the 10 % the servo's lag
 #: may cost (measured -0.0015 m/s: below xn ~ v / omega the law creeps in at vn ~ -omega xn).
@@ -49,39 +51,41 @@ controller: {period: 0.005, servo_bandwidth: 100.0}
 def smoke(tmp_path_factory):
     path = tmp_path_factory.mktemp("iiwa") / "smoke.yaml"
     path.write_text(SMOKE_YAML)
-    scenario = load_scenario(scenario_file=path)
-    return scenario, RunScenario(scenario)
+    setup = load_setup(scenario_file=path)
+    return setup, RunScenario(setup)
 
 
 @pytest.fixture(scope="module")
 def leave():
-    return RunScenario(load_scenario("leave"))
+    return RunScenario(load_setup("leave"))
 
 
 @pytest.fixture(scope="module")
 def stop():
-    return RunScenario(load_scenario("stop"))
+    return RunScenario(load_setup("stop"))
 
 
 @pytest.fixture(scope="module")
 def leave_identity():
     # The unmodulated impact happens at 1.85 s; the tool rebounds 75 mm and the underdamped nominal
     # DS brings it down again at 5.68 s.
-    return RunScenario(without_modulation(load_scenario("leave", overrides=["duration=6.5"])))
+    return RunScenario(without_modulation(load_setup("leave", overrides=["duration=6.5"])))
 
 
 def test_station_builds_with_named_ports_and_loggers(smoke):
-    scenario, _ = smoke
-    diagram = MakeContactStation(scenario)
+    setup, _ = smoke
+    station = MakeIiwaStation(setup)
+    diagram = station.diagram
     names = {diagram.get_output_port(i).get_name() for i in range(diagram.num_output_ports())}
     assert set(LOGGED.values()) | {"plant.contact_results", "diff_ik.joint_positions"} <= names
-    for name in LOGGED:
-        assert diagram.HasSubsystemNamed(f"logger.{name}")
+    assert set(station.loggers) == set(LOGGED)
+    for name, logger in station.loggers.items():
+        assert diagram.GetSubsystemByName(f"logger.{name}") is logger
 
 
 def test_logs_have_one_row_per_controller_tick(smoke):
-    scenario, result = smoke
-    h, logs = scenario.controller.period, smoke[1].logs
+    scenario, logs = smoke[0].scenario, smoke[1].logs
+    h = scenario.controller.period
     # t = 0, h, ..., duration - h: the tick at t = duration computes nothing that acts in the run.
     ticks = round(scenario.duration / h)
     assert len(logs["t"]) == ticks
@@ -92,7 +96,7 @@ def test_logs_have_one_row_per_controller_tick(smoke):
 
 
 def test_initial_state_is_the_requested_tool_pose_at_rest(smoke):
-    scenario, result = smoke
+    scenario, result = smoke[0].scenario, smoke[1]
     logs = result.logs
     # The initial-state IK is solved to SNOPT's tolerance (~1e-11 m measured); 1 um is far below
     # anything the law resolves.
@@ -103,7 +107,7 @@ def test_initial_state_is_the_requested_tool_pose_at_rest(smoke):
 def test_tool_velocity_follows_the_integral_of_the_commanded_acceleration(smoke):
     """In free motion the arm realises the DS: v(t_k+1) = v + h a of tick k, the velocity one period
     ahead, not the period's mean (which would realise only half of each tick's acceleration)."""
-    scenario, result = smoke
+    scenario, result = smoke[0].scenario, smoke[1]
     logs, h = result.logs, scenario.controller.period
     assert (logs["f_normal"] == 0.0).all()  # 0.5 s of free motion
     v, x_cmd, a = logs["v_WT"], logs["x_cmd"], logs["a_cmd"]
@@ -120,13 +124,13 @@ def test_tool_velocity_follows_the_integral_of_the_commanded_acceleration(smoke)
 
 def test_leave_touches_once_slowly_at_xc(leave):
     m = leave.metrics
-    assert m["impacts"] == 1 and m["hops"] == 0
-    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
+    assert m.impacts == 1 and m.hops == 0
+    assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
     # The nominal DS enters the transition region fast but below Proposition 1's vn_max = 0.214
     # m/s (rho omega), so Eq 26 holds (measured -0.190 m/s; Table I: 0.24 +- 0.04).
-    assert -0.2144 < m["pre_transition_velocity"] < -0.15
-    assert m["objective1_condition"]
-    assert m["contact_error"] <= POSITION_ERROR
+    assert -0.2144 < m.pre_transition_velocity < -0.15
+    assert m.objective1_condition
+    assert m.contact_error <= POSITION_ERROR
 
 
 def test_leave_keeps_contact_and_lifts_off_at_xl(leave):
@@ -134,15 +138,15 @@ def test_leave_keeps_contact_and_lifts_off_at_xl(leave):
     contact interval from the touch to a physical lift-off at x^l (measured 3.7 mm off, along
     the line: the arm gives way under the preload), carrying the preload all along."""
     m = leave.metrics
-    assert m["stable"] and m["slide_contact_fraction"] == 1.0
-    assert m["leave_error"] <= POSITION_ERROR
+    assert m.stable and m.slide_contact_fraction == 1.0
+    assert m.leave_error <= POSITION_ERROR
     F_d = leave.scenario.modulation.contact_force
     # The force row's droop: F_d m* g / (1 + m* g) < F_d (measured mean 0.438 N for 0.5 N, the
     # unloading after the switch included; 0.47 N held before it).
-    assert 0.8 * F_d <= m["slide_force_mean"] < F_d
+    assert 0.8 * F_d <= m.slide_force_mean < F_d
     # Touch speed in [0.5 |delta|, |delta|] (measured 0.80 |delta|: ideal |delta| D / (D + v/omega)).
     delta = leave.scenario.modulation.delta
-    assert -abs(delta) * (1 + 0.1) <= m["pre_contact_velocity"] <= 0.5 * delta
+    assert -abs(delta) * (1 + 0.1) <= m.pre_contact_velocity <= 0.5 * delta
 
 
 def test_plant_step_force_matches_the_contact_results(leave, leave_identity):
@@ -179,10 +183,10 @@ def test_after_leaving_the_nominal_ds_lifts_the_tool_away(leave):
 
 def test_stop_touches_once_slowly_at_xc_and_stops_at_xs(stop):
     m = stop.metrics
-    assert m["impacts"] >= 1
-    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0
-    assert m["contact_error"] <= POSITION_ERROR
-    assert m["stop_error"] <= POSITION_ERROR  # measured 2.5 mm, across the line
+    assert m.impacts >= 1
+    assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
+    assert m.contact_error <= POSITION_ERROR
+    assert m.stop_error <= POSITION_ERROR  # measured 2.5 mm, across the line
 
 
 @pytest.mark.xfail(
@@ -198,21 +202,21 @@ def test_stop_latches_stopped_at_xs(stop):
 
 def test_stop_keeps_one_contact_to_the_end(stop):
     m = stop.metrics
-    assert m["impacts"] == 1 and m["stable"]
+    assert m.impacts == 1 and m.stable
 
 
 def test_without_modulation_the_tool_bounces_with_a_large_force(leave, leave_identity):
     m, modulated = leave_identity.metrics, leave.metrics
     # Contact is lost after the first touch (measured: 3.8 s off the table, 75 mm up).
-    assert m["impacts"] >= 2 and not m["stable"]
+    assert m.impacts >= 2 and not m.stable
     # The unmodulated tool hits at -0.17 m/s (the modulated at -0.008): 311 N against 0.70 N.
-    assert m["pre_contact_velocity"] < -0.1
-    assert m["peak_normal_force"] > 100.0
-    assert m["peak_normal_force"] > 100 * modulated["peak_normal_force"]
+    assert m.pre_contact_velocity < -0.1
+    assert m.peak_normal_force > 100.0
+    assert m.peak_normal_force > 100 * modulated.peak_normal_force
 
 
 def test_unreachable_start_is_rejected_before_any_simulation(monkeypatch):
-    scenario = load_scenario("leave", overrides=["initial_position=[1.5, 0.0, 0.6]"])
+    setup = load_setup("leave", overrides=["initial_position=[1.5, 0.0, 0.6]"])
     simulated = []
 
     class Simulator(run_module.Simulator):
@@ -226,6 +230,6 @@ def test_unreachable_start_is_rejected_before_any_simulation(monkeypatch):
 
     monkeypatch.setattr(run_module, "Simulator", Simulator)
     with pytest.raises(ValueError, match=r"^initial_position = \[1\.5, 0\. *, 0\.6\]") as error:
-        RunScenario(scenario)
+        RunScenario(setup)
     assert "a point the arm reaches with the tool normal to the surface" in str(error.value)
     assert simulated == []  # rejected while setting the initial state, before Initialize

@@ -19,14 +19,9 @@ from pydrake.systems.analysis import Simulator
 
 from drake_contact.law import CurvedSurface, Phase
 from drake_contact.run import RunScenario, without_modulation
-from drake_contact.scenario import load_scenario, make_surface
-from drake_contact.stations.iiwa import (
-    NOMINAL_POSTURE,
-    TIP_FRAME,
-    MakeContactStation,
-    SetIiwaInitialState,
-    tool_orientation,
-)
+from drake_contact.scenario import load_setup, make_surface
+from drake_contact.stations.arm import TIP_FRAME, SetArmInitialState, tool_orientation
+from drake_contact.stations.iiwa import IIWA, NOMINAL_POSTURE, MakeIiwaStation
 from drake_contact.systems.tool_pose_command import ToolPoseCommand
 
 TILTS = (20.0, 45.0)
@@ -46,13 +41,14 @@ CURVED_CONTACT_ERROR = 2e-3
 def tilted_leave(angle, overrides=()):
     """``leave`` with ``tilt_deg = angle``: the task rotated about the world x axis through the
     surface point (+angle turns the table toward the start, and the slide climbs)."""
-    return load_scenario("leave", overrides=[f"tilt_deg={angle}", *overrides])
+    return load_setup("leave", overrides=[f"tilt_deg={angle}", *overrides])
 
 
-def tool_axis_errors(scenario, logs) -> np.ndarray:
+def tool_axis_errors(setup, logs) -> np.ndarray:
     """Per tick: the angle (rad) between the tool's +z and -n, n the (local) outward normal of the
     surface at the logged tool tip."""
-    plant = MakeContactStation(scenario).GetSubsystemByName("plant")
+    scenario = setup.scenario
+    plant = MakeIiwaStation(setup).plant
     context = plant.CreateDefaultContext()
     tip = plant.GetFrameByName(TIP_FRAME)
     surface = make_surface(scenario.surface)
@@ -85,14 +81,14 @@ def tilted_identity():
 
 @pytest.fixture(scope="module")
 def curved():
-    return {name: RunScenario(load_scenario(name)) for name in CURVED}
+    return {name: RunScenario(load_setup(name)) for name in CURVED}
 
 
 @pytest.fixture(scope="module")
 def curved_identity():
     # The unmodulated impacts happen at ~1.47 s, the first bounce is over by ~1.62 s.
     return {
-        name: RunScenario(without_modulation(load_scenario(name, overrides=["duration=2.5"])))
+        name: RunScenario(without_modulation(load_setup(name, overrides=["duration=2.5"])))
         for name in CURVED
     }
 
@@ -101,7 +97,7 @@ def curved_identity():
 
 
 def test_tool_orientation_points_the_tool_along_minus_any_normal():
-    plant = MakeContactStation(load_scenario("leave")).GetSubsystemByName("plant")
+    plant = MakeIiwaStation(load_setup("leave")).plant
     tip = plant.GetFrameByName(TIP_FRAME)
     context = plant.CreateDefaultContext()
     plant.SetPositions(context, NOMINAL_POSTURE)
@@ -110,7 +106,7 @@ def test_tool_orientation_points_the_tool_along_minus_any_normal():
     normals = [*np.eye(3), -np.eye(3)[0], [0.0, 0.0, -1.0], *rng.normal(size=(50, 3))]
     for normal in normals:
         n = np.asarray(normal) / np.linalg.norm(normal)
-        R = tool_orientation(plant, tip, normal)
+        R = tool_orientation(plant, IIWA, tip, normal)
         np.testing.assert_allclose(R.col(2), -n, atol=1e-12)
         # The smallest turn from the nominal orientation: as large as the tool axis' own turn.
         turn = (R @ R_nominal.inverse()).ToAngleAxis().angle()
@@ -119,14 +115,15 @@ def test_tool_orientation_points_the_tool_along_minus_any_normal():
 
 @pytest.mark.parametrize("angle", TILTS)
 def test_tilted_table_is_welded_along_the_tilted_normal(angle):
-    scenario = tilted_leave(angle)
+    setup = tilted_leave(angle)
+    scenario = setup.scenario
     a = np.radians(angle)
     np.testing.assert_allclose(scenario.surface.normal, [0.0, -np.sin(a), np.cos(a)], atol=1e-12)
     # The task turns with the table: x^c is on it, the start 0.3 m above it.
     surface = make_surface(scenario.surface)
     assert surface.distance(scenario.contact_point) == pytest.approx(0.0, abs=1e-12)
     assert surface.distance(scenario.initial_position) == pytest.approx(0.3, abs=1e-12)
-    plant = MakeContactStation(scenario).GetSubsystemByName("plant")
+    plant = MakeIiwaStation(setup).plant
     X_WS = plant.GetBodyByName("surface").EvalPoseInWorld(plant.CreateDefaultContext())
     np.testing.assert_allclose(X_WS.rotation().col(2), scenario.surface.normal, atol=1e-12)
     np.testing.assert_allclose(X_WS.translation(), scenario.surface.point, atol=1e-12)
@@ -135,11 +132,11 @@ def test_tilted_table_is_welded_along_the_tilted_normal(angle):
 @pytest.mark.parametrize("angle", TILTS)
 def test_tilted_leave_touches_once_slowly_at_xc_and_leaves_at_xl(tilted, angle):
     m = tilted[angle].metrics
-    assert m["impacts"] == 1 and m["stable"]
-    assert -PRE_CONTACT_SPEED <= m["pre_contact_velocity"] <= 0.0  # measured -0.008 m/s
-    assert m["pre_transition_velocity"] < -0.15  # the approach is leave's (measured -0.190 m/s)
-    assert m["contact_error"] <= POSITION_ERROR  # measured 0.2 mm
-    assert m["leave_error"] <= POSITION_ERROR  # measured 0.9-1.0 mm
+    assert m.impacts == 1 and m.stable
+    assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0  # measured -0.008 m/s
+    assert m.pre_transition_velocity < -0.15  # the approach is leave's (measured -0.190 m/s)
+    assert m.contact_error <= POSITION_ERROR  # measured 0.2 mm
+    assert m.leave_error <= POSITION_ERROR  # measured 0.9-1.0 mm
     assert tilted[angle].logs["phase"][-1] == Phase.DEPARTED
 
 
@@ -148,24 +145,25 @@ def test_tool_stays_normal_to_the_tilted_table(tilted, angle):
     result = tilted[angle]
     # The start's IK meets the orientation to 1e-3 rad; DiffIK then holds it: measured 0.0002 deg
     # at most (an unmodulated 300 N impact tips the tool by 0.03 deg).
-    errors = tool_axis_errors(result.scenario, result.logs)
+    errors = tool_axis_errors(result.setup, result.logs)
     assert errors.max() < np.radians(0.05)
 
 
 def test_tilted_leave_without_modulation_bounces(tilted, tilted_identity):
     m, modulated = tilted_identity.metrics, tilted[45.0].metrics
     # Measured (20 deg): 2 impacts, -0.17 m/s and 297 N against the law's -0.008 m/s and 0.70 N.
-    assert m["impacts"] >= 2 and not m["stable"]
-    assert m["pre_contact_velocity"] < -0.1
-    assert m["peak_normal_force"] > 100 * modulated["peak_normal_force"]
+    assert m.impacts >= 2 and not m.stable
+    assert m.pre_contact_velocity < -0.1
+    assert m.peak_normal_force > 100 * modulated.peak_normal_force
 
 
 # -- curved surfaces ----------------------------------------------------------------------------
 
 
 def test_tool_pose_command_aims_the_tool_along_the_local_normal_of_the_commanded_point():
-    scenario = load_scenario("sphere")
-    plant = MakeContactStation(scenario).GetSubsystemByName("plant")
+    setup = load_setup("sphere")
+    scenario = setup.scenario
+    plant = MakeIiwaStation(setup).plant
     tip = plant.GetFrameByName(TIP_FRAME)
     surface = make_surface(scenario.surface)
     R_ref = RotationMatrix.MakeXRotation(np.pi)  # the tool pointing down
@@ -196,10 +194,11 @@ def test_tool_pose_command_aims_the_tool_along_the_local_normal_of_the_commanded
 
 @pytest.mark.parametrize("name", CURVED)
 def test_station_welds_a_rigid_curved_surface_of_the_scenario_radius(name):
-    scenario = load_scenario(name)
-    diagram = MakeContactStation(scenario)
-    plant = diagram.GetSubsystemByName("plant")
-    inspector = diagram.GetSubsystemByName("scene_graph").model_inspector()
+    setup = load_setup(name)
+    scenario = setup.scenario
+    station = MakeIiwaStation(setup)
+    plant = station.plant
+    inspector = station.diagram.GetSubsystemByName("scene_graph").model_inspector()
     body = plant.GetBodyByName("surface")
     (geometry,) = plant.GetCollisionGeometriesForBody(body)
     shape = inspector.GetShape(geometry)
@@ -226,12 +225,13 @@ def test_station_welds_a_rigid_curved_surface_of_the_scenario_radius(name):
 
 @pytest.mark.parametrize("name", CURVED)
 def test_start_is_the_tool_along_the_local_normal_at_rest(name):
-    scenario = load_scenario(name)
-    diagram = MakeContactStation(scenario)
-    simulator = Simulator(diagram)
+    setup = load_setup(name)
+    scenario = setup.scenario
+    station = MakeIiwaStation(setup)
+    simulator = Simulator(station.diagram)
     context = simulator.get_mutable_context()
-    SetIiwaInitialState(diagram, context, scenario)
-    plant = diagram.GetSubsystemByName("plant")
+    SetArmInitialState(station, context, setup)
+    plant = station.plant
     X = plant.GetFrameByName(TIP_FRAME).CalcPoseInWorld(plant.GetMyContextFromRoot(context))
     n = make_surface(scenario.surface).normal_at(scenario.initial_position)
     assert np.arccos(-X.rotation().col(2) @ n) < 1e-3  # the IK's orientation tolerance
@@ -244,16 +244,16 @@ def test_start_is_the_tool_along_the_local_normal_at_rest(name):
 def test_curved_leave_touches_once_slowly_at_xc_and_leaves_at_xl(curved, name):
     result = curved[name]
     m, p = result.metrics, result.scenario.modulation
-    assert m["impacts"] == 1 and m["stable"]
-    assert p.delta - 1e-3 <= m["pre_contact_velocity"] <= 0.0  # measured -0.0079 / -0.0080 m/s
+    assert m.impacts == 1 and m.stable
+    assert p.delta - 1e-3 <= m.pre_contact_velocity <= 0.0  # measured -0.0079 / -0.0080 m/s
     # The entry is fast but below Proposition 1's rho omega = vn_max (measured -0.192 / -0.194),
     # so Eq 26 holds.
-    assert -p.rho * p.omega < m["pre_transition_velocity"] < -0.15
-    assert m["objective1_condition"]
-    assert m["contact_error"] <= CURVED_CONTACT_ERROR  # measured 0.73 mm / 1.14 mm
-    assert m["leave_error"] <= POSITION_ERROR  # at the physical lift-off: measured 1.4 / 1.1 mm
+    assert -p.rho * p.omega < m.pre_transition_velocity < -0.15
+    assert m.objective1_condition
+    assert m.contact_error <= CURVED_CONTACT_ERROR  # measured 0.73 mm / 1.14 mm
+    assert m.leave_error <= POSITION_ERROR  # at the physical lift-off: measured 1.4 / 1.1 mm
     # The touch is a tap and the slide holds 0.5 N: measured 0.68 N at most (M = I: ~300-700 N).
-    assert m["peak_normal_force"] < 1.0
+    assert m.peak_normal_force < 1.0
     assert result.logs["phase"][-1] == Phase.DEPARTED
 
 
@@ -261,7 +261,7 @@ def test_curved_leave_touches_once_slowly_at_xc_and_leaves_at_xl(curved, name):
 def test_tool_follows_the_local_normal_every_tick(curved, name):
     result = curved[name]
     logs = result.logs
-    errors = tool_axis_errors(result.scenario, logs)
+    errors = tool_axis_errors(result.setup, logs)
     # DiffIK is aimed at the normal of the commanded point: the tool axis stays within 0.003 /
     # 0.002 deg of the local normal (measured), so the tool_tip frame is the tip sphere's point
     # nearest the surface to ~1 um (20 mm x 5e-5 rad). Aimed at the measured point's normal
@@ -279,26 +279,27 @@ def test_curved_without_modulation_bounces_with_a_large_force(curved, curved_ide
     m, modulated = curved_identity[name].metrics, curved[name].metrics
     # Measured: 2 impacts on the flank ~0.1 m before x^c at -0.12 (sphere) / -0.11 m/s (cylinder),
     # 180 / 150 N.
-    assert m["impacts"] >= 2 and not m["stable"]
-    assert m["pre_contact_velocity"] < -0.05
-    assert m["peak_normal_force"] > 100.0
-    assert m["peak_normal_force"] > 100 * modulated["peak_normal_force"]
+    assert m.impacts >= 2 and not m.stable
+    assert m.pre_contact_velocity < -0.05
+    assert m.peak_normal_force > 100.0
+    assert m.peak_normal_force > 100 * modulated.peak_normal_force
 
 
 def test_surface_tilt_is_rejected_for_curved_surfaces():
     with pytest.raises(ValueError, match="tilt_deg"):
-        load_scenario("sphere", overrides=["tilt_deg=10"])
+        load_setup("sphere", overrides=["tilt_deg=10"])
 
 
 def test_station_command_and_start_use_the_same_turn():
     """The initial IK and the station's per-tick command hold the tool the same way at the start:
     no jump of the tool's spin at the first tick."""
-    scenario = load_scenario("cylinder")
-    diagram = MakeContactStation(scenario)
-    plant = diagram.GetSubsystemByName("plant")
-    command = diagram.GetSubsystemByName("tool_pose")
+    setup = load_setup("cylinder")
+    scenario = setup.scenario
+    station = MakeIiwaStation(setup)
+    plant = station.plant
+    command = station.controller.tool_pose
     assert command.surface is not None
     n = make_surface(scenario.surface).normal_at(scenario.initial_position)
-    R_start = tool_orientation(plant, plant.GetFrameByName(TIP_FRAME), n)
+    R_start = tool_orientation(plant, IIWA, plant.GetFrameByName(TIP_FRAME), n)
     R_command = command.orientation_at(np.asarray(scenario.initial_position))
     np.testing.assert_allclose(R_command.matrix(), R_start.matrix(), atol=1e-12)

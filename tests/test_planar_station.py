@@ -3,45 +3,55 @@
 import numpy as np
 import pytest
 
+from drake_contact.metrics import signals
+from drake_contact.metrics.records import reproduced
 from drake_contact.run import RunScenario, without_modulation
-from drake_contact.scenario import load_scenario, make_law, make_nominal
-from drake_contact.stations.common import LOGGED
+from drake_contact.scenario import load_setup, make_law, make_nominal
 from drake_contact.stations.planar import MakePlanarStation
 
 
 @pytest.fixture(scope="module")
-def scenario():
-    return load_scenario("planar")
+def setup():
+    return load_setup("planar")
 
 
 @pytest.fixture(scope="module")
-def modulated(scenario):
-    return RunScenario(scenario)
+def scenario(setup):
+    return setup.scenario
 
 
 @pytest.fixture(scope="module")
-def identity(scenario):
-    return RunScenario(without_modulation(scenario))
+def modulated(setup):
+    return RunScenario(setup)
 
 
-def test_station_exports_named_ports(scenario):
-    diagram = MakePlanarStation(scenario)
+@pytest.fixture(scope="module")
+def identity(setup):
+    return RunScenario(without_modulation(setup))
+
+
+def test_station_exports_named_ports(setup):
+    station = MakePlanarStation(setup)
+    diagram = station.diagram
     names = {diagram.get_output_port(i).get_name() for i in range(diagram.num_output_ports())}
-    assert set(LOGGED.values()) <= names
-    for name in LOGGED:
-        assert diagram.HasSubsystemNamed(f"logger.{name}")
+    logged = signals.logged()
+    assert set(logged.values()) <= names
+    # One logger a logged signal, each the station's handle on the Diagram's named system.
+    assert set(station.loggers) == set(logged)
+    for name, logger in station.loggers.items():
+        assert diagram.GetSubsystemByName(f"logger.{name}") is logger
 
 
 def test_modulated_touches_once_slowly_at_the_contact_point(modulated, scenario):
     m = modulated.metrics
-    assert m["impacts"] == 1 and m["hops"] == 0
+    assert m.impacts == 1 and m.hops == 0
     # Theorem 2: delta <= vn <= 0 at impact, at the plant step before the touch. The servo lags the
     # DS by about one period, which here costs nothing measurable (measured -0.0169 m/s for
     # delta = -0.02 m/s): no margin is allowed.
-    assert scenario.modulation.delta <= m["pre_contact_velocity"] <= 0.0
+    assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
     # Objective 2 as a regression guard, measured 0.08 mm at the plant step (`drake-contact run
     # planar`, metrics.json).
-    assert m["contact_error"] <= 1e-3
+    assert m.contact_error <= 1e-3
 
 
 @pytest.mark.xfail(
@@ -52,8 +62,8 @@ def test_modulated_touches_once_slowly_at_the_contact_point(modulated, scenario)
 )
 def test_modulated_keeps_contact_until_it_leaves_at_the_leave_point(modulated):
     m = modulated.metrics
-    assert m["stable"]
-    assert m["leave_error"] <= 0.02  # Objective 3.a at the physical lift-off
+    assert m.stable
+    assert m.leave_error <= 0.02  # Objective 3.a at the physical lift-off
 
 
 def test_plant_step_force_matches_the_contact_results(modulated, identity, scenario):
@@ -75,20 +85,19 @@ def test_plant_step_force_matches_the_contact_results(modulated, identity, scena
 
 def test_identity_bounces_with_a_large_force(modulated, identity):
     m = identity.metrics
-    assert m["impacts"] >= 2 and not m["stable"]
+    assert m.impacts >= 2 and not m.stable
     # The unmodulated tool arrives at ~0.6 m/s; the modulated at < 0.01 m/s.
-    assert m["peak_normal_force"] > 50 * modulated.metrics["peak_normal_force"]
-    assert abs(m["pre_contact_velocity"]) > 20 * abs(modulated.metrics["pre_contact_velocity"])
+    assert m.peak_normal_force > 50 * modulated.metrics.peak_normal_force
+    assert abs(m.pre_contact_velocity) > 20 * abs(modulated.metrics.pre_contact_velocity)
 
 
 def test_logged_command_obeys_the_law(scenario):
     """Row k of the DS's logs is what tick k computed from the state it measured. With
     ``use_sampled_output_ports: false`` that state is the one logged at t_k (with Drake's default
     the controllers measure x(t_k + time_step), which no tick logger samples)."""
-    scenario = load_scenario(
-        "planar", overrides=["plant.use_sampled_output_ports=false", "duration=3.0"]
-    )
-    logs = RunScenario(scenario).logs
+    setup = load_setup("planar", overrides=["plant.use_sampled_output_ports=false", "duration=3.0"])
+    scenario = setup.scenario
+    logs = RunScenario(setup).logs
     assert (logs["phase"] > 0).any()  # the transition region is reached: the law is exercised
     law, f = make_law(scenario), make_nominal(scenario)
     F = np.array([f(x, v) for x, v in zip(logs["p_WT"], logs["v_WT"], strict=True)])
@@ -116,27 +125,27 @@ def test_servo_tracks_the_commanded_acceleration_in_free_motion(modulated, scena
     np.testing.assert_allclose(logs["v_WT"][k], v_integral, rtol=0.15)
 
 
-def test_same_scenario_same_numbers(modulated, scenario):
-    again = RunScenario(scenario)
-    for key, value in modulated.metrics.items():
-        if key not in ("wall_time", "realtime_factor"):
-            assert again.metrics[key] == value, key
+def test_same_scenario_same_numbers(modulated, setup):
+    again = RunScenario(setup)
+    for key in reproduced():
+        assert getattr(again.metrics, key) == getattr(modulated.metrics, key), key
     np.testing.assert_array_equal(again.logs["p_WT"], modulated.logs["p_WT"])
 
 
 @pytest.mark.parametrize("tilt", [20.0, 45.0])
 def test_tilted_surface_reaches_its_objectives(tilt):
-    scenario = load_scenario("planar", overrides=[f"tilt_deg={tilt}"])
+    setup = load_setup("planar", overrides=[f"tilt_deg={tilt}"])
+    scenario = setup.scenario
     n = np.asarray(scenario.surface.normal)
     assert n @ [0.0, 1.0] == pytest.approx(np.cos(np.radians(tilt)))
-    m = RunScenario(scenario).metrics
-    assert m["impacts"] == 1 and m["hops"] == 0
+    m = RunScenario(setup).metrics
+    assert m.impacts == 1 and m.hops == 0
     # The tool point is the sphere's point nearest the plane, so the law sees the tilted contact.
-    assert scenario.modulation.delta <= m["pre_contact_velocity"] <= 0.0
+    assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
     # Regression guard, measured contact 0.40 / 0.08 mm at 20 / 45 deg at the plant step
     # (`drake-contact run planar --set tilt_deg=20`).
-    assert m["contact_error"] <= 1e-3
-    if not (m["stable"] and m["leave_error"] <= 1e-3):
+    assert m.contact_error <= 1e-3
+    if not (m.stable and m.leave_error <= 1e-3):
         pytest.xfail(
             "the physical lift-off is not at x^l: after the switch Fig. 2's nominal DS (its target "
             "below the surface, ERRATA item 5) keeps the tool pressed on the tilted plane"
@@ -144,28 +153,29 @@ def test_tilted_surface_reaches_its_objectives(tilt):
 
 
 def test_speed_cap_baseline_touches_slower_than_identity_but_misses_the_contact_point(
-    modulated, identity, scenario
+    modulated, identity, setup, scenario
 ):
-    slow = RunScenario(without_modulation(scenario, "slowdown")).metrics
-    assert slow["law"] == "slowdown"
+    slow = RunScenario(without_modulation(setup, "slowdown")).metrics
+    assert slow.law == "slowdown"
     # Braking the speed alone helps the impact ...
-    assert abs(identity.metrics["pre_contact_velocity"]) > 3 * abs(slow["pre_contact_velocity"])
+    assert abs(identity.metrics.pre_contact_velocity) > 3 * abs(slow.pre_contact_velocity)
     # ... but without the law's direction control it neither meets delta nor x^c.
-    assert abs(slow["pre_contact_velocity"]) > abs(scenario.modulation.delta)
-    assert slow["contact_error"] > 10 * modulated.metrics["contact_error"]
+    assert abs(slow.pre_contact_velocity) > abs(scenario.modulation.delta)
+    assert slow.contact_error > 10 * modulated.metrics.contact_error
 
 
 def test_curved_surface_touches_once_and_identity_chatters():
-    scenario = load_scenario("planar_circle")
-    m = RunScenario(scenario).metrics
-    assert m["impacts"] == 1 and m["hops"] == 0
-    assert scenario.modulation.delta <= m["pre_contact_velocity"] <= 0.0
+    setup = load_setup("planar_circle")
+    scenario = setup.scenario
+    m = RunScenario(setup).metrics
+    assert m.impacts == 1 and m.hops == 0
+    assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
     # x^c on the circle (the tangential attractor is a straight-line pull, the surface curves away
     # under it). Regression guard, measured contact 1.7 mm at the plant step (`drake-contact run
     # planar_circle`; 3.0 mm under the paper's law).
-    assert m["contact_error"] <= 3.5e-3
-    identity = RunScenario(without_modulation(scenario)).metrics
+    assert m.contact_error <= 3.5e-3
+    identity = RunScenario(without_modulation(setup)).metrics
     # It chatters: more than one contact interval (the fact); measured 7 down the side of the circle.
-    assert identity["impacts"] >= 3  # regression guard
-    if not (m["stable"] and m["leave_error"] <= 3.5e-3):
+    assert identity.impacts >= 3  # regression guard
+    if not (m.stable and m.leave_error <= 3.5e-3):
         pytest.xfail("the tool lifts off 92 mm before x^l (measured at the plant step)")

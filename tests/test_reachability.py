@@ -7,21 +7,26 @@ import numpy as np
 import pytest
 from pydrake.math import RotationMatrix
 
-from drake_contact.campaign import draw_trial
 from drake_contact.law import Phase
-from drake_contact.reachability import (
+from drake_contact.scenario import load_setup, resolve
+from drake_contact.studies.reach import (
     ReachabilityMap,
     TaskChecker,
     draw_start,
     ideal_path,
     with_placement,
 )
-from drake_contact.scenario import load_scenario
+from drake_contact.studies.trials import draw_trial
+
+
+def varied(setup, **changes):
+    """``setup``'s scenario with ``changes``, resolved (a Setup of its own)."""
+    return resolve(dataclasses.replace(setup.scenario, **changes))
 
 
 @pytest.fixture(scope="module")
 def leave():
-    return load_scenario("leave")
+    return load_setup("leave")
 
 
 @pytest.fixture(scope="module")
@@ -31,13 +36,14 @@ def checker(leave):
 
 @pytest.fixture(scope="module")
 def nominal_check(checker, leave):
-    return checker.check(leave.initial_position)
+    return checker.check(leave.scenario.initial_position)
 
 
 def test_ideal_path_does_the_whole_task(leave):
-    path = ideal_path(leave, leave.initial_position)
-    n, p0, rho = np.array([0.0, 0.0, 1.0]), np.array(leave.surface.point), leave.modulation.rho
-    np.testing.assert_array_equal(path.x[0], leave.initial_position)
+    s = leave.scenario
+    path = ideal_path(leave, s.initial_position)
+    n, p0, rho = np.array([0.0, 0.0, 1.0]), np.array(s.surface.point), s.modulation.rho
+    np.testing.assert_array_equal(path.x[0], s.initial_position)
     np.testing.assert_array_equal(path.v[0], np.zeros(3))
     assert path.complete
     # The phases only move forward and the path touches, slides and departs.
@@ -45,10 +51,10 @@ def test_ideal_path_does_the_whole_task(leave):
     assert {Phase.CONTACT, Phase.DEPARTED} <= set(path.phase.tolist())
     xn = (path.x - p0) @ n
     assert np.min(xn) == pytest.approx(0.0, abs=1e-12)
-    assert xn[-1] >= rho or np.linalg.norm(path.v[-1]) <= leave.modulation.stop_speed
+    assert xn[-1] >= rho or np.linalg.norm(path.v[-1]) <= s.modulation.stop_speed
     # Samples are a path length of step apart: a chord is no longer than its arc (+ one tick).
     chord = np.linalg.norm(np.diff(path.x, axis=0), axis=1)
-    tick = leave.controller.period * np.max(np.linalg.norm(path.v, axis=1))
+    tick = s.controller.period * np.max(np.linalg.norm(path.v, axis=1))
     assert np.all(chord <= 0.02 + tick + 1e-12)
 
 
@@ -69,7 +75,7 @@ def test_postures_put_the_tool_on_the_path_normal_to_the_surface(checker, nomina
 
 def test_joint_steps_are_within_the_speed_limits(checker, leave, nominal_check):
     """Recomputed from the postures and the path's timing: each step fits in its dt."""
-    path = ideal_path(leave, leave.initial_position)
+    path = ideal_path(leave, leave.scenario.initial_position)
     dq = np.abs(np.diff(nominal_check.postures, axis=0)) / checker.qdot_max
     dt = np.diff(path.t)
     assert np.all(dq.max(axis=1) <= dt + 1e-12)
@@ -82,7 +88,7 @@ def test_an_unreachable_start_fails_at_the_start(checker):
 
 
 def test_a_box_dipping_into_the_transition_region_is_named(leave):
-    deep = dataclasses.replace(leave, initial_position_range=[0.0, 0.0, 0.2])
+    deep = varied(leave, initial_position_range=[0.0, 0.0, 0.2])
     with pytest.raises(ValueError, match="initial_position_range"):
         ReachabilityMap(deep, (1, 1, 1))
 
@@ -90,7 +96,7 @@ def test_a_box_dipping_into_the_transition_region_is_named(leave):
 @pytest.fixture(scope="module")
 def strip(leave):
     """Starts along x at the nominal start's y and z, from inside to outside the arm's reach."""
-    return dataclasses.replace(
+    return varied(
         leave, initial_position=[0.75, -0.35, 0.6], initial_position_range=[0.45, 0.0, 0.0]
     )
 
@@ -105,7 +111,8 @@ def test_map_share_is_the_feasible_fraction(strip, checker):
 
 
 def test_draw_start_is_deterministic_feasible_and_in_the_box(strip, checker):
-    centre, half = np.array(strip.initial_position), np.array(strip.initial_position_range)
+    s = strip.scenario
+    centre, half = np.array(s.initial_position), np.array(s.initial_position_range)
     for index in range(1):
         start, draws = draw_start(strip, 5, index, checker=checker)
         again, draws_again = draw_start(strip, 5, index, checker=checker)
@@ -117,13 +124,14 @@ def test_draw_start_is_deterministic_feasible_and_in_the_box(strip, checker):
 
 
 def test_with_placement_moves_the_task_together(leave):
+    s = leave.scenario
     moved = with_placement(
-        leave, table_height=0.1, task_x=0.5, centre=[0.47, 0.0, 0.4], half_widths=[0.2, 0.4, 0.1]
+        s, table_height=0.1, task_x=0.5, centre=[0.47, 0.0, 0.4], half_widths=[0.2, 0.4, 0.1]
     )
     assert moved.surface.point[2] == 0.1
     assert moved.contact_point == [0.5, 0.0, 0.1] and moved.leave_point == [0.5, 0.25, 0.1]
     # The nominal target keeps its height above x^c.
-    rise = leave.nominal.target[2] - leave.contact_point[2]
+    rise = s.nominal.target[2] - s.contact_point[2]
     assert moved.nominal.target[2] - moved.contact_point[2] == pytest.approx(rise)
 
 
@@ -134,7 +142,7 @@ def test_cli_writes_the_map_and_the_derived_limits(tmp_path, capsys):
 
     assert main(["reach", "leave", "--grid", "1,1,1", "--output-dir", str(tmp_path)]) == 0
     result = json.loads((tmp_path / "reach.json").read_text())
-    assert result["points"] == [load_scenario("leave").initial_position]
+    assert result["points"] == [load_setup("leave").scenario.initial_position]
     assert result["share"] == 1.0 and result["feasible"] == [True]
     held = result["limits"]["held"]
     assert held["rho"] == pytest.approx(3 * held["vn_max"] ** 2 / held["an_max"])
@@ -148,7 +156,7 @@ def test_cli_writes_the_map_and_the_derived_limits(tmp_path, capsys):
 def test_a_feasible_draw_campaign_uses_draw_start(strip, checker):
     # initial_position_draw: feasible makes campaign.draw_trial return draw_start's start (the
     # same generator, redrawn until the whole task is feasible), other draws unchanged.
-    feasible = dataclasses.replace(strip, initial_position_draw="feasible")
+    feasible = varied(strip, initial_position_draw="feasible")
     for index in range(2):
         start, offset, overrides = draw_trial(feasible, 5, index, checker)
         assert start == draw_start(feasible, 5, index, checker=checker)[0]
@@ -162,7 +170,7 @@ def test_proposition1_limits_give_rho_and_omega_and_are_recorded():
     from drake_contact.law import proposition1
     from drake_contact.scenario import apply_overrides
 
-    s = load_scenario("leave")
+    s = load_setup("leave").scenario
     vn_max, an_max = s.modulation.normal_limits
     assert (s.modulation.rho, s.modulation.omega) == pytest.approx(
         (3 * vn_max**2 / an_max, an_max / (3 * vn_max))
@@ -173,4 +181,4 @@ def test_proposition1_limits_give_rho_and_omega_and_are_recorded():
     # Proposition 1's rho omega is vn_max: the fastest entry Eq 26 can bring to delta.
     assert s.modulation.rho * s.modulation.omega == pytest.approx(vn_max)
     with pytest.raises(ValueError, match="modulation.normal_limits"):
-        load_scenario("leave", overrides=["modulation.normal_limits=[-0.2, 1.0]"])
+        load_setup("leave", overrides=["modulation.normal_limits=[-0.2, 1.0]"])

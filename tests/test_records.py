@@ -1,21 +1,27 @@
-"""One schema for a run's metrics (``drake_contact.records``): every list of metric names in the
-package is derived from ``RunMetrics`` / ``TrialDraw``, and what a run writes is that schema."""
+"""One schema for a run's metrics and logs (``metrics.records``, ``metrics.signals``): every list of
+metric or log names in the package is derived from ``RunMetrics`` / ``TrialDraw`` / ``RunLogs``,
+and what a run writes is that schema."""
 
 import dataclasses
 import json
 
 import pytest
 
-from drake_contact import analysis, assessment, benchmarks, records, run, stability_map
-from drake_contact.records import RunMetrics, TrialDraw
-from drake_contact.scenario import load_scenario
+from drake_contact import run
+from drake_contact.bench import station as bench_station
+from drake_contact.metrics import analysis, assessment, records, signals
+from drake_contact.metrics.records import RunMetrics, TrialDraw, TrialRecord
+from drake_contact.outputs import report
+from drake_contact.run import simulate
+from drake_contact.scenario import load_setup
+from drake_contact.studies import maps
 
 FIELDS = [f.name for f in dataclasses.fields(RunMetrics)]
 ALL = dataclasses.fields(TrialDraw) + dataclasses.fields(RunMetrics)
 
 
-def _where(key, value):
-    return [f.name for f in ALL if f.metadata[key] == value]
+def _where(key, value, negate=False):
+    return [f.name for f in ALL if (f.metadata[key] == value) != negate]
 
 
 def test_derived_lists_are_the_fields():
@@ -28,10 +34,29 @@ def test_derived_lists_are_the_fields():
     convergence = {f.name: f.metadata["convergence"] for f in dataclasses.fields(RunMetrics)}
     assert run.CONVERGENCE_METRICS == {k: v for k, v in convergence.items() if v is not None}
     assert all(v > 0 for v in run.CONVERGENCE_METRICS.values())
-    assert list(stability_map.MAP_METRICS) == [
+    assert list(maps.MAP_METRICS) == [
         f.name for f in dataclasses.fields(RunMetrics) if f.metadata["in_map"]
     ]
-    assert set(benchmarks.STATION_CHECKS) <= set(FIELDS)
+    assert set(bench_station.STATION_CHECKS) <= set(FIELDS)
+    assert list(report.TRIAL_COLUMNS) == _where("column", None, negate=True)
+    assert set(report.REPLAY_CHECKED) == set(FIELDS) - {"wall_time", "realtime_factor"}
+    # What each measuring step returns is its part of the schema, field for field.
+    for part, source in (
+        (records.ImpactMetrics, "impact"),
+        (records.ArmMetrics, "arm"),
+        (records.Objective1Metrics, "objective1"),
+    ):
+        assert records.keys(part) == records.keys(RunMetrics, source)
+
+
+def test_the_log_names_are_the_signals_fields():
+    names = [f.name for f in dataclasses.fields(signals.RunLogs)]
+    assert set(signals.logged()) | set(signals.derived()) <= set(names)
+    assert set(signals.latched()) <= set(signals.logged())
+    assert [f"{n}_plant" for n in signals.plant_step()] == [
+        n for n in names if n.endswith("_plant") and n != "t_plant"
+    ]
+    assert list(signals.trace_names().values()) == ["t", "height", "vn", "f_normal"]
 
 
 def test_table_rows_are_summarised_fields_in_row_order():
@@ -50,22 +75,24 @@ def test_table_rows_are_summarised_fields_in_row_order():
 
 def test_a_run_writes_the_schema(tmp_path):
     """A short planar run (the baseline touches at 0.19 s): ``metrics.json`` holds exactly the
-    fields, in order, and each measuring step returns exactly its own fields."""
-    scenario = dataclasses.replace(run.without_modulation(load_scenario("planar")), duration=1.0)
-    result = run.RunScenario(scenario)
+    fields, in order, each measuring step returns its own part, and ``logs.npz`` holds exactly
+    the signals of ``RunLogs``, in order."""
+    setup = run.without_modulation(load_setup("planar", overrides=["duration=1.0"]))
+    result = run.RunScenario(setup)
+    assert isinstance(result.metrics, RunMetrics)
     run.write_result(result, tmp_path)
     written = json.loads((tmp_path / "metrics.json").read_text())
     assert list(written) == FIELDS
-    assert dataclasses.asdict(RunMetrics(**written)) == written
-    assert written["impacts"] >= 1 and written["contact_point"] is not None
+    assert dataclasses.asdict(result.metrics) == written
+    assert result.metrics.impacts >= 1 and result.metrics.contact_point is not None
     logs = result.logs
-    impact = analysis.impact_metrics(logs, run.impact_spec(scenario))
-    assert tuple(impact) == records.keys(RunMetrics, "impact")
-    delta = scenario.modulation.delta
-    arm = analysis.arm_metrics(logs, delta)
-    assert set(arm) == set(records.keys(RunMetrics, "arm"))
+    assert list(logs) == [f.name for f in dataclasses.fields(signals.RunLogs)]
+    impact = analysis.impact_metrics(logs, simulate.impact_spec(setup.scenario))
+    assert isinstance(impact, records.ImpactMetrics) and impact.impacts == result.metrics.impacts
+    arm = analysis.arm_metrics(logs, setup.scenario.modulation.delta)
+    assert isinstance(arm, records.ArmMetrics)
     objective1 = analysis.objective1_metrics(logs, result.setup.law.params)
-    assert set(objective1) == set(records.keys(RunMetrics, "objective1"))
+    assert isinstance(objective1, records.Objective1Metrics)
 
 
 def test_trial_record_layout():
@@ -77,6 +104,12 @@ def test_trial_record_layout():
     line = ok.as_json()
     assert list(line) == [*head, *dataclasses.asdict(draw), "status", *FIELDS, "trace"]
     assert line["impacts"] == 2 and line["initial_position"] == [0.1, 0.2]
+    # Read back from the JSON line, the same record; its fields by name.
+    again = TrialRecord.from_json(json.loads(json.dumps(line)))
+    assert again == ok and again.as_json() == line
+    assert again.value("impacts") == 2 and again.value("surface_offset") == 0.0
+    with pytest.raises(KeyError, match="unknown"):
+        again.value("impact")
     failed = records.TrialRecord(**head, draw=draw, status="failed", error="E: x", traceback="tb")
     assert list(failed.as_json()) == [
         *head,

@@ -7,8 +7,12 @@ from pydrake.math import RigidTransform
 
 from drake_contact import registry
 from drake_contact.cli import build_parser
-from drake_contact.scenario import load_scenario, make_law, make_nominal, validate_scenario
+from drake_contact.scenario import load_setup, make_law, make_nominal, validate_scenario
 from drake_contact.systems import ModulatedDS
+
+
+def load_scenario(*args, **kwargs):
+    return load_setup(*args, **kwargs).scenario
 
 
 def half_acceleration(f, xdot, fade, params):
@@ -90,23 +94,21 @@ def test_a_registered_station_is_validated_and_dispatched(tmp_path):
 
     def make(setup, meshcat=None):
         built.append(setup.scenario.station)
-        return planar.make_station(
-            load_scenario("planar", overrides=[f"duration={setup.scenario.duration}"]),
-            meshcat=meshcat,
-        )
+        return planar.make_station(setup, meshcat=meshcat)
 
     entry = registry.StationEntry(
-        name="planar_copy", dim=2, make_station=make,
-        set_initial_state=planar.set_initial_state, tool_body=planar.tool_body,
+        name="planar_copy", dim=2, make_station=make, set_initial_state=planar.set_initial_state,
+        tool_body=planar.tool_body, make_control_plant=planar.make_control_plant,
     )  # fmt: skip
     registry.register_station(entry)
     try:
-        from drake_contact.run import MakeStation
+        from drake_contact.stations.station import MakeStation
 
-        scenario = load_scenario("planar", overrides=["station=planar_copy"])
-        validate_scenario(scenario)
-        MakeStation(scenario)
+        setup = load_setup("planar", overrides=["station=planar_copy"])
+        assert setup.station is entry
+        station = MakeStation(setup)
         assert built == ["planar_copy"]
+        assert station.diagram.get_name() == "planar_copy_station[planar]"
         # Its dimension is checked from its entry: a 3-D surface is refused on a 2-D station.
         with pytest.raises(ValueError, match=r"surface\.normal.*2 numbers"):
             load_scenario("sphere", overrides=["station=planar_copy"])
@@ -118,7 +120,7 @@ def test_a_registered_curved_shape_gives_the_arm_stations_their_rigid_body():
     from pydrake.multibody.plant import AddMultibodyPlantSceneGraph
     from pydrake.systems.framework import DiagramBuilder
 
-    from drake_contact.stations.iiwa import AddCurvedSurfaceBody
+    from drake_contact.stations.surfaces import AddCurvedSurfaceBody
 
     sphere = registry.surface_shape("sphere")
     calls = []

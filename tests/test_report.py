@@ -1,18 +1,19 @@
 """``report.html``: a pure function of a campaign folder's files, self-contained, listing failures."""
 
 import base64
+import dataclasses
 import json
 import re
 import shutil
 
 import pytest
 
-from drake_contact.assessment import write_assessment
-from drake_contact.campaign import RunCampaign
 from drake_contact.cli import main
-from drake_contact.plotting import save_campaign_plots
-from drake_contact.report import WriteTrialReplays, report_html, worst_trials, write_report
-from drake_contact.scenario import load_scenario
+from drake_contact.outputs.campaign_plots import save_campaign_plots
+from drake_contact.outputs.report import WriteTrialReplays, report_html, worst_trials, write_report
+from drake_contact.outputs.tables import write_assessment
+from drake_contact.scenario import load_setup
+from drake_contact.studies.campaign import RunCampaign
 
 
 @pytest.fixture(scope="module")
@@ -20,10 +21,10 @@ def campaign(tmp_path_factory):
     # Starts drawn up to 0.6 m below y = 0.3 put some inside the surface (seed 1: trial 3): those
     # trials fail when they start, the others run 0.3 s.
     out = tmp_path_factory.mktemp("campaign")
-    bad = load_scenario("planar", overrides=["duration=0.3", "initial_position_range=[0.0, 0.6]"])
+    bad = load_setup("planar", overrides=["duration=0.3", "initial_position_range=[0.0, 0.6]"])
     records = RunCampaign(bad, 6, out, seed=1, workers=1, baseline="identity", progress=False)
-    write_assessment(records, bad.name, out, bad.modulation.delta)
-    save_campaign_plots(records, bad, out)
+    write_assessment(records, bad.scenario, out)
+    save_campaign_plots(records, bad.scenario, out)
     return out, records
 
 
@@ -46,27 +47,28 @@ def test_report_is_a_function_of_the_folder(campaign, tmp_path):
 def test_failed_trials_are_listed_with_their_errors(campaign):
     out, records = campaign
     page = report_html(out)
-    failed = [r for r in records if r["status"] == "failed"]
+    failed = [r for r in records if not r.ok]
     assert failed and f"Failed trials ({len(failed)})" in page
     for r in failed:
-        assert f"trial {r['trial']} ({r['case']}): " in page
-        assert r["error"].split(":")[0] in page
+        assert f"trial {r.trial} ({r.case}): " in page
+        assert r.error.split(":")[0] in page
 
 
 def test_worst_trials_come_first_and_their_replays_are_the_recorded_trials(campaign, tmp_path):
     out, records = campaign
     worst = worst_trials(records, 3)
-    ok = [r for r in records if r["case"] == "modulated" and r["status"] == "ok"]
+    ok = [r for r in records if r.case == "modulated" and r.ok]
     assert len(worst) == min(3, len(ok))
-    assert [r["stable"] for r in worst] == sorted(r["stable"] for r in worst)
+    assert [r.metrics.stable for r in worst] == sorted(r.metrics.stable for r in worst)
     folder = tmp_path / "replayed"
     shutil.copytree(out, folder)
     # The rerun must reproduce the record's metrics, else WriteTrialReplays raises.
     (path,) = WriteTrialReplays(folder, records, 1)
-    assert path.name == f"trial_{worst[0]['trial']:03d}_modulated.html"
+    assert path.name == f"trial_{worst[0].trial:03d}_modulated.html"
     assert f'href="replays/{path.name}"' in report_html(folder)
     # A record that is not this scenario's trial is refused.
-    tampered = [dict(r, peak_normal_force=123.0) if r is worst[0] else r for r in records]
+    wrong = dataclasses.replace(worst[0].metrics, peak_normal_force=123.0)
+    tampered = [dataclasses.replace(r, metrics=wrong) if r is worst[0] else r for r in records]
     with pytest.raises(RuntimeError, match="reran with different"):
         WriteTrialReplays(folder, tampered, 1)
     assert json.loads((folder / "campaign.json").read_text())["trials"] == 6

@@ -2,8 +2,8 @@
 
 import pytest
 
-from drake_contact.restitution import MeasureRestitution
 from drake_contact.scenario import ContactConfig, default_plant_config
+from drake_contact.studies.restitution import MeasureRestitution
 
 
 def cor(speed=0.5, time_step=1e-3, **contact):

@@ -8,17 +8,23 @@ from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
-from drake_contact import scenario as scenario_module
 from drake_contact.run import RunScenario
 from drake_contact.scenario import (
     Scenario,
     Setup,
     apply_overrides,
-    load_scenario,
+    build,
+    derive,
     load_setup,
     resolve,
     scenario_names,
+    validate,
 )
+from drake_contact.scenario import setup as setup_step
+
+
+def load_scenario(*args, **kwargs) -> Scenario:
+    return load_setup(*args, **kwargs).scenario
 
 
 def test_the_plant_and_simulator_blocks_are_drakes_own_structs():
@@ -81,10 +87,12 @@ def test_a_bad_field_of_the_new_layout_is_named(override, named):
         load_scenario("planar", overrides=[override])
 
 
-def test_resolve_gives_a_frozen_setup_of_a_copy_and_returns_a_setup_as_it_is():
+def test_resolve_gives_a_frozen_setup_of_a_copy_and_refuses_a_setup():
     scenario = load_scenario("uncertain")
     setup = resolve(scenario)
-    assert isinstance(setup, Setup) and resolve(setup) is setup
+    assert isinstance(setup, Setup)
+    with pytest.raises(TypeError, match="allowed a Scenario"):
+        resolve(setup)  # a setup is resolved once, at the edge
     assert setup.scenario == scenario and setup.scenario is not scenario
     with pytest.raises(dataclasses.FrozenInstanceError):
         setup.law = None
@@ -115,8 +123,12 @@ def test_a_run_of_a_setup_builds_no_law_surface_nor_validation_of_its_own(monkey
     def refuse(*args, **kwargs):
         raise AssertionError("built again during the run")
 
-    for name in ("make_law", "make_surface", "make_nominal", "_checked", "derive_parameters"):
-        monkeypatch.setattr(scenario_module, name, refuse)
+    for module, name in (
+        (build, "make_law"), (build, "make_surface"), (build, "make_nominal"),
+        (validate, "checked_parts"), (setup_step, "checked_parts"),
+        (derive, "derive_parameters"), (setup_step, "derive_parameters"),
+    ):  # fmt: skip
+        monkeypatch.setattr(module, name, refuse)
     result = RunScenario(setup)
     assert result.setup is setup and result.scenario is setup.scenario
     assert result.logs["t"][-1] == pytest.approx(0.195)
@@ -125,12 +137,13 @@ def test_a_run_of_a_setup_builds_no_law_surface_nor_validation_of_its_own(monkey
 def test_a_campaign_trial_keeps_the_nominal_the_campaign_derived():
     """``nominal.form: paper`` is fitted from the scenario's start; a trial, which starts
     elsewhere, runs the campaign's D and K (resolving it does not fit them again)."""
-    from drake_contact.campaign import trial_scenario, trial_specs
+    from drake_contact.studies.trials import trial_setup, trial_specs
 
-    campaign = load_scenario("leave_paper")
-    spec = trial_specs(campaign, trials=2, seed=0, baseline=None)[1]
+    campaign_setup = load_setup("leave_paper")
+    campaign = campaign_setup.scenario
+    spec = trial_specs(campaign_setup, trials=2, seed=0, baseline=None)[1]
     assert list(spec.initial_position) != campaign.initial_position
-    trial = resolve(trial_scenario(spec)).scenario
+    trial = trial_setup(spec).scenario
     assert trial.nominal.D == campaign.nominal.D and trial.nominal.K == campaign.nominal.K
     refit = resolve(dataclasses.replace(campaign, initial_position=list(spec.initial_position)))
     assert refit.scenario.nominal.D != campaign.nominal.D  # what a re-fit would have run
@@ -156,7 +169,7 @@ def test_a_key_of_the_old_layout_names_where_it_moved(tmp_path, old, new):
 
 
 def test_a_run_applies_the_scenarios_simulator_config(monkeypatch):
-    from drake_contact import run as run_module
+    from drake_contact.run import simulate as run_module
 
     made = []
 
@@ -168,7 +181,7 @@ def test_a_run_applies_the_scenarios_simulator_config(monkeypatch):
     monkeypatch.setattr(run_module, "Simulator", Simulator)
     overrides = ["duration=0.05", "simulator.max_step_size=0.02", "simulator.accuracy=0.01"]
     overrides.append("simulator.target_realtime_rate=1000.0")  # no slow-down of a 50 ms run
-    RunScenario(load_scenario("planar", overrides=overrides))
+    RunScenario(load_setup("planar", overrides=overrides))
     (simulator,) = made
     assert simulator.get_target_realtime_rate() == 1000.0
     integrator = simulator.get_integrator()

@@ -4,16 +4,16 @@ import json
 
 import pytest
 
-from drake_contact.scenario import load_scenario
-from drake_contact.stability_map import MapGrid, RunStabilityMap
+from drake_contact.scenario import load_setup
+from drake_contact.studies.maps import MapGrid, RunStabilityMap
 
 
 @pytest.fixture(scope="module")
 def small_map(tmp_path_factory):
     out = tmp_path_factory.mktemp("map")
-    scenario = load_scenario("planar", overrides=["duration=4.3"])
+    setup = load_setup("planar", overrides=["duration=4.3"])
     grid = MapGrid(dissipation=[0.0, 20.0], delta=[-0.02], time_scale=[1.0])
-    return RunStabilityMap(scenario, grid, out, workers=2, progress=False), out
+    return RunStabilityMap(setup, grid, out, workers=2, progress=False), out
 
 
 def test_map_json_has_every_cell_and_both_laws(small_map):

@@ -176,13 +176,14 @@ def test_a_shared_state_context_gives_each_system_the_state_it_reads():
     """``FrameKinematics`` and ``ToolPoseCommand`` sharing one ``StateContext`` output, for any
     order of evaluation over different states, exactly what each computes in a context of its
     own: the shared context skips a write only when the state is the one it holds."""
-    from drake_contact.scenario import load_scenario
-    from drake_contact.stations.iiwa import TIP_FRAME, MakeControlPlant
+    from drake_contact.scenario import load_setup
+    from drake_contact.stations.arm import TIP_FRAME
+    from drake_contact.stations.iiwa import MakeIiwaControlPlant
     from drake_contact.systems.frame_state import FrameKinematics
     from drake_contact.systems.state_context import StateContext
     from drake_contact.systems.tool_pose_command import ToolPoseCommand
 
-    plant = MakeControlPlant(gravity=load_scenario("leave").gravity)
+    plant = MakeIiwaControlPlant(gravity=load_setup("leave").scenario.gravity)
     tip = plant.GetFrameByName(TIP_FRAME)
     R = tip.CalcPoseInWorld(plant.CreateDefaultContext()).rotation()
     shared = StateContext(plant)
@@ -221,8 +222,8 @@ def test_the_iiwa_loop_runs_three_python_systems():
     force sensor, which sums the tool's contact force itself; the rest is C++."""
     from pydrake.systems.framework import Diagram
 
-    from drake_contact.run import MakeStation
-    from drake_contact.scenario import load_scenario
+    from drake_contact.scenario import load_setup
+    from drake_contact.stations.station import MakeStation
 
     def python_systems(diagram, prefix=""):
         for system in diagram.GetSystems():
@@ -232,12 +233,12 @@ def test_the_iiwa_loop_runs_three_python_systems():
             elif type(system).__module__.startswith("drake_contact"):
                 yield name
 
-    diagram = MakeStation(load_scenario("leave"))
+    diagram = MakeStation(load_setup("leave")).diagram
     assert sorted(python_systems(diagram)) == ["ds", "force_sensor", "tool_pose"]
 
 
 def test_the_stacked_least_squares_wrench_is_lstsq_of_each_step():
-    from drake_contact.run import _least_squares_wrenches
+    from drake_contact.run.logs import _least_squares_wrenches
 
     rng = np.random.default_rng(2)
     J = rng.normal(size=(50, 6, 7))

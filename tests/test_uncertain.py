@@ -5,11 +5,11 @@ import pytest
 
 from drake_contact.law import proposition4
 from drake_contact.run import RunScenario
-from drake_contact.scenario import load_scenario
+from drake_contact.scenario import load_setup
 
 
 def test_uncertain_derives_v_and_omega_from_eq16():
-    s = load_scenario("uncertain")
+    s = load_setup("uncertain").scenario
     v, omega = proposition4(s.modulation.rho, -0.162, s.modulation.delta, 0.15)
     assert (s.modulation.v, s.modulation.omega) == pytest.approx((v, omega))
     assert omega == pytest.approx((-0.01 + 0.162) / (0.2 - 0.15))
@@ -17,16 +17,16 @@ def test_uncertain_derives_v_and_omega_from_eq16():
 
 @pytest.fixture(scope="module")
 def near_eta_bar():
-    return RunScenario(load_scenario("uncertain", overrides=["surface_offset=0.14", "duration=4"]))
+    return RunScenario(load_setup("uncertain", overrides=["surface_offset=0.14", "duration=4"]))
 
 
 def test_surface_near_eta_bar_is_touched_once_within_delta(near_eta_bar):
     eta, result = 0.14, near_eta_bar
     m = result.metrics
-    assert m["impacts"] == 1 and m["stable"]
+    assert m.impacts == 1 and m.stable
     # Eq. 16 puts vn = delta at xn = eta_bar = 0.15, above this surface: the touch is within the band
     # (measured -0.0099 m/s); 1 mm/s of servo lag allowed, as for `leave`.
-    assert -0.011 <= m["pre_contact_velocity"] <= 0.0
+    assert -0.011 <= m.pre_contact_velocity <= 0.0
     # It touched the true surface, eta above the believed one (compliant tip: < 1 mm into it).
     touch = np.argmax(result.logs["f_normal"] > 1e-4)
     assert result.logs["xn"][touch] == pytest.approx(eta, abs=1e-3)
@@ -49,7 +49,7 @@ def test_force_latch_enters_contact_at_the_touch_of_the_true_surface(near_eta_ba
     assert 0.0 <= latched - touch <= 0.05
     assert logs["xn"][np.argmax(phase >= 2)] == pytest.approx(0.14, abs=1e-3)
     position = RunScenario(
-        load_scenario(
+        load_setup(
             "uncertain",
             overrides=[
                 "surface_offset=0.14",
@@ -58,16 +58,16 @@ def test_force_latch_enters_contact_at_the_touch_of_the_true_surface(near_eta_ba
             ],
         )
     )
-    assert position.metrics["impacts"] == 1 and position.metrics["leave_point"] is None
+    assert position.metrics.impacts == 1 and position.metrics.leave_point is None
     assert position.logs["phase"].max() < 2
 
 
 def test_surface_below_the_believed_one_is_approached_slowly():
     eta = -0.02
     result = RunScenario(
-        load_scenario("uncertain", overrides=[f"surface_offset={eta}", "duration=12"])
+        load_setup("uncertain", overrides=[f"surface_offset={eta}", "duration=12"])
     )
-    assert result.metrics["impacts"] == 0
+    assert result.metrics.impacts == 0
     # Below eta_bar the tool creeps at about |delta|: after 12 s it is still above the believed
     # plane, |eta| above the true surface. (With the force latch and the 20 mm approach depth it
     # touches later, eta = -0.019 m at 19.3 s; a table deeper than the depth, eta = -0.03 m, is

@@ -123,14 +123,14 @@ def test_parameter_helpers_reject_their_premises():
     ],
 )
 def test_scenario_rejects_bad_extension_fields(override, name, allowed):
-    from drake_contact.scenario import load_scenario
+    from drake_contact.scenario import load_setup
 
     with pytest.raises(ValueError, match=rf"^{name} = .*allowed {allowed}"):
-        load_scenario("planar", overrides=[override])
+        load_setup("planar", overrides=[override])
 
 
 def test_make_law_passes_the_extension_fields():
-    from drake_contact.scenario import load_scenario, make_law
+    from drake_contact.scenario import load_setup, make_law
 
     overrides = [
         "modulation.approach_depth=0.004",
@@ -138,21 +138,21 @@ def test_make_law_passes_the_extension_fields():
         "modulation.force_gain=0.02",
         "modulation.force_damping=12.0",
     ]
-    p = make_law(load_scenario("planar", overrides=overrides)).params
+    p = make_law(load_setup("planar", overrides=overrides).scenario).params
     fields = (p.approach_depth, p.contact_force, p.force_gain, p.force_damping)
     assert fields == (0.004, 3.5, 0.02, 12.0)
     overrides = ["modulation.contact_detection=either", "modulation.contact_detection_force=0.3"]
-    p = make_law(load_scenario("planar", overrides=overrides)).params
+    p = make_law(load_setup("planar", overrides=overrides).scenario).params
     assert (p.contact_detection, p.contact_detection_force) == ("either", 0.3)
 
 
 def test_force_latch_level_must_clear_the_sensor_noise():
     """Below 5 sigma of the force sensor's noise the force latch would fire in the air."""
-    from drake_contact.scenario import load_scenario
+    from drake_contact.scenario import load_setup
 
     ok = ["modulation.contact_detection=force", "sensing.force_noise=0.02"]
-    assert load_scenario("planar", overrides=ok).modulation.contact_detection_force == 0.1
+    assert load_setup("planar", overrides=ok).scenario.modulation.contact_detection_force == 0.1
     with pytest.raises(ValueError, match=r"^modulation.contact_detection_force = 0.1 .*>= 5 sens"):
-        load_scenario("planar", overrides=[ok[0], "sensing.force_noise=0.03"])
+        load_setup("planar", overrides=[ok[0], "sensing.force_noise=0.03"])
     # The paper's position latch does not read the sensor: any noise is allowed.
-    load_scenario("planar", overrides=["sensing.force_noise=0.03"])
+    load_setup("planar", overrides=["sensing.force_noise=0.03"])

@@ -36,7 +36,6 @@ from drake_contact.scenario.derive import (
 from drake_contact.scenario.load import (
     apply_overrides,
     dump_scenario,
-    load_scenario,
     load_setup,
     parse_override,
     scenario_names,
@@ -86,7 +85,6 @@ __all__ = [
     "derive_parameters",
     "dump_scenario",
     "law_name",
-    "load_scenario",
     "load_setup",
     "make_law",
     "make_nominal",

@@ -243,7 +243,3 @@ def _merge(base: dict, extra: dict) -> None:
 def dump_scenario(scenario: Scenario, path: Path) -> None:
     path.write_text(yaml_dump_typed(scenario))
 
-
-def load_scenario(name=None, scenario_file=None, overrides=()) -> Scenario:
-    """TRANSITIONAL: ``load_setup(...).scenario``."""
-    return load_setup(name, scenario_file, overrides).scenario
