@@ -172,7 +172,15 @@ def load_setup(
         extra = _read_yaml(path.read_text(), f"--scenario-file = {str(path)!r}")
         _preset_layer(data, extra)
         _merge(data, extra)
-    base = copy.deepcopy(data)
+    _set_overrides(data, overrides, check_each=True)
+    return resolve(_from_data(data, f"scenario {name or scenario_file}"))
+
+
+def _set_overrides(data: dict, overrides, check_each: bool = False) -> None:
+    """Sets the dotted ``KEY=VALUE`` ``overrides`` in ``data``, a layer naming a contact preset
+    resetting that preset's fields first (``_preset_layer``). ``check_each``: each override is
+    type-checked alone, on ``data`` as it was, so a bad one is named."""
+    base = copy.deepcopy(data) if check_each else None
     layer = {}
     for text in overrides:
         _set_dotted(layer, *parse_override(text))
@@ -180,25 +188,18 @@ def load_setup(
     for text in overrides:
         key, value = parse_override(text)
         _set_dotted(data, key, value)
-        # Type-check each override alone, so a bad one is named.
-        alone = copy.deepcopy(base)
-        _set_dotted(alone, key, value)
-        parts = key.split(".")
-        field_type = _fields_of(_schema_at(parts[:-1]))[parts[-1]]
-        _from_data(alone, f"--set {key} = {value!r} (a {_type_name(field_type)})")
-    return resolve(_from_data(data, f"scenario {name or scenario_file}"))
+        if check_each:
+            alone = copy.deepcopy(base)
+            _set_dotted(alone, key, value)
+            parts = key.split(".")
+            field_type = _fields_of(_schema_at(parts[:-1]))[parts[-1]]
+            _from_data(alone, f"--set {key} = {value!r} (a {_type_name(field_type)})")
 
 
 def apply_overrides(scenario: Scenario, overrides) -> Scenario:
     """``scenario`` with dotted ``KEY=VALUE`` overrides applied, derived fields refreshed."""
     data = scenario_to_dict(scenario)
-    layer = {}
-    for text in overrides:
-        _set_dotted(layer, *parse_override(text))
-    _preset_layer(data, layer)
-    for text in overrides:
-        key, value = parse_override(text)
-        _set_dotted(data, key, value)
+    _set_overrides(data, overrides)
     return derive_parameters(_from_data(data, f"scenario {scenario.name}"))
 
 
@@ -242,4 +243,3 @@ def _merge(base: dict, extra: dict) -> None:
 
 def dump_scenario(scenario: Scenario, path: Path) -> None:
     path.write_text(yaml_dump_typed(scenario))
-
