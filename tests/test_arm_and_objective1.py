@@ -14,6 +14,7 @@ from drake_contact.law import (
     normal_gain_region1,
     objective1_condition,
 )
+from drake_contact.law.integration import rk4_step
 from drake_contact.metrics.analysis import arm_metrics, objective1_metrics
 from drake_contact.metrics.assessment import summarize
 from drake_contact.metrics.records import TrialRecord
@@ -29,15 +30,11 @@ def test_eq26_is_the_height_where_eq22_reaches_delta():
                                       (0.1, -0.05, 3.0, 0.005, -0.02)]:  # fmt: skip
         x, vn, dt = xn0, vn0, 1e-4
 
-        def acc(vn, omega=omega, v=v, delta=delta):
-            return normal_gain_region1(0.0, vn, omega, v, delta)
+        def acc(x, vn, omega=omega, v=v, delta=delta):
+            return normal_gain_region1(x, vn, omega, v, delta)
 
         while vn < delta:  # RK4 of (x, vn)' = (vn, Eq 22)
-            k1, k2 = acc(vn), acc(vn + 0.5 * dt * acc(vn))
-            k3 = acc(vn + 0.5 * dt * k2)
-            k4 = acc(vn + dt * k3)
-            x_next = x + dt * vn + dt * dt / 6.0 * (k1 + k2 + k3)
-            vn_next = vn + dt / 6.0 * (k1 + 2 * k2 + 2 * k3 + k4)
+            x_next, vn_next = rk4_step(acc, x, vn, dt)
             if vn_next >= delta:  # the crossing, interpolated within the step
                 x += (x_next - x) * (delta - vn) / (vn_next - vn)
                 break

@@ -17,6 +17,7 @@ from drake_contact.law import (
     proposition1,
     proposition4,
 )
+from drake_contact.law.integration import rk4_step
 
 RNG_SEED = 20180101
 
@@ -159,12 +160,7 @@ def integrate(law, x0, v0, f_of, t_end, dt, phase=Phase.TRANSITION, stop=None):
     ts, xs, vs = [0.0], [x.copy()], [v.copy()]
     t = 0.0
     while t < t_end - 1e-12:
-        k1x, k1v = v, acc(x, v)
-        k2x, k2v = v + 0.5 * dt * k1v, acc(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v)
-        k3x, k3v = v + 0.5 * dt * k2v, acc(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v)
-        k4x, k4v = v + dt * k3v, acc(x + dt * k3x, v + dt * k3v)
-        x = x + dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
-        v = v + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        x, v = rk4_step(acc, x, v, dt)
         t += dt
         ts.append(t)
         xs.append(x.copy())
@@ -541,12 +537,7 @@ def spring_contact_run(law, k, xn0, vn0, t_end, dt=1e-3):
     x, v = np.array([-0.2, 0.0, xn0]), np.array([0.05, 0.0, vn0])
     ts, xs, vs = [0.0], [x], [v]
     for i in range(int(round(t_end / dt))):
-        k1x, k1v = v, acc(x, v)
-        k2x, k2v = v + 0.5 * dt * k1v, acc(x + 0.5 * dt * k1x, v + 0.5 * dt * k1v)
-        k3x, k3v = v + 0.5 * dt * k2v, acc(x + 0.5 * dt * k2x, v + 0.5 * dt * k2v)
-        k4x, k4v = v + dt * k3v, acc(x + dt * k3x, v + dt * k3v)
-        x = x + dt / 6 * (k1x + 2 * k2x + 2 * k3x + k4x)
-        v = v + dt / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+        x, v = rk4_step(acc, x, v, dt)
         ts.append((i + 1) * dt)
         xs.append(x)
         vs.append(v)
