@@ -1,6 +1,6 @@
 """The schema of a run's logs (``logs.npz``), declared once (plain Python).
 
-``RunLogs`` names every signal a run logs, in the order ``run.collect_logs`` writes them; its
+``RunLogs`` names every signal a run logs, in the order ``run.logs.collect_logs`` writes them; its
 fields' ``metadata`` say the unit, the rate (a row per controller ``tick`` or per ``plant`` step),
 and where a signal comes from: ``port``, the station's exported port a logger samples every tick
 (``latched``: a state the tick wrote, logged one period late and put back on its tick's row);

@@ -85,7 +85,7 @@ def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResul
     simulator.AdvanceTo(scenario.duration)
     wall = time.perf_counter() - start
     if meshcat is not None and recording:
-        meshcat.StopRecording()  # published by ``replay.WriteReplay``, with the force arrow
+        meshcat.StopRecording()  # published by ``outputs.replay.WriteReplay``, with the force arrow
     logs = collect_logs(station, context, setup)
     metrics = RunMetrics(
         scenario=scenario.name,

@@ -64,7 +64,7 @@ def make_nominal(scenario: Scenario) -> LinearSecondOrderDS:
 
 
 def true_surface(scenario: Scenario, law_surface=None):
-    """The physical surface: the fender's (``fender.FenderSurface``), or the law's moved by
+    """The physical surface: the fender's (``scenario.fender.FenderSurface``), or the law's moved by
     ``surface_offset`` along its normal (``law_surface`` itself, when given, for no offset)."""
     if scenario.fender is not None:
         from drake_contact.scenario.fender import FenderSurface

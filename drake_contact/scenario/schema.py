@@ -30,7 +30,7 @@ class ModulationConfig:
     eta_bar: float | None = None
     entry_velocity: float | None = None
     #: [vn_max (m/s), an_max (m/s^2)]: the arm's normal velocity and acceleration limits over the
-    #: task (``drake-contact reach``, ``arm_limits.ArmNormalLimits``). When set, rho and omega are
+    #: task (``drake-contact reach``, ``studies.arm_limits.ArmNormalLimits``). When set, rho and omega are
     #: derived from them by Proposition 1 (ERRATA item 1) at load, and the dump shows both.
     normal_limits: list[float] | None = None
     stop_tolerance: float = 2e-3  # m
@@ -207,7 +207,7 @@ class Scenario:
     #: m: campaigns draw initial positions uniformly in initial_position +- this (per axis).
     initial_position_range: list[float] | None = None
     #: campaigns: "box" draws starts uniformly in the box; "feasible" redraws a start until the
-    #: whole task is feasible from it (``reachability.draw_start``; iiwa scenarios on a plane).
+    #: whole task is feasible from it (``studies.reach.draw_start``; a station that supports reach, on a plane).
     initial_position_draw: str = "box"
     #: m: where the true surface is, along the normal, from the plane the law believes in
     #: (Proposition 4's eta; 0 = known surface). The law always uses ``surface``.

@@ -100,7 +100,7 @@ def AddMeshcat(builder, plant, scene_graph, meshcat) -> None:
 
     MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
     # The contact patch only: its linear force arrow is 30 m long at an unmodulated impact and
-    # invisible at the law's hold; ``replay.AddForceArrow`` draws the force on a log scale.
+    # invisible at the law's hold; ``outputs.replay.AddForceArrow`` draws the force on a log scale.
     params = ContactVisualizerParams(force_threshold=1e12, moment_threshold=1e12)
     ContactVisualizer.AddToBuilder(builder, plant, meshcat, params)
 

@@ -39,7 +39,7 @@ def draw_trial(
     """Trial ``index``'s draws, a function of (seed, index) alone: its initial position, surface
     offset, and overrides for a push or a surface motion whose direction is random.
 
-    With ``initial_position_draw: feasible`` the start is ``reachability.draw_start``'s (redrawn
+    With ``initial_position_draw: feasible`` the start is ``studies.reach.draw_start``'s (redrawn
     until the whole task is feasible; ``checker`` is its ``TaskChecker``, built once per campaign);
     the other draws come from the same generator after the box's first draw, as before."""
     scenario = setup.scenario

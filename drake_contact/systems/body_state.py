@@ -42,7 +42,7 @@ class BodyState(LeafSystem):
 
     def flat_pose_and_velocity(self, x) -> tuple[np.ndarray, np.ndarray]:
         """``X_WB_flat`` and ``V_WB`` for the plant state ``x``, without a context of this system
-        (``run.plant_step_logs`` calls it on every logged plant step)."""
+        (``run.logs.plant_step_logs`` calls it on every logged plant step)."""
         self._plant.SetPositionsAndVelocities(self._plant_context, x)
         X = self._body.EvalPoseInWorld(self._plant_context)
         V = self._body.EvalSpatialVelocityInWorld(self._plant_context).get_coeffs()

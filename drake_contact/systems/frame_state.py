@@ -47,7 +47,7 @@ class FrameKinematics(LeafSystem):
 
     def kinematics(self, x) -> np.ndarray:
         """``x_WF`` for the plant state ``x``: what ``x_WF`` outputs, without a context of this
-        system (``run.plant_step_logs`` calls it on every logged plant step)."""
+        system (``run.logs.plant_step_logs`` calls it on every logged plant step)."""
         ctx = self._state_context.at(x)
         p = self._frame.CalcPoseInWorld(ctx).translation()
         if self._whole:
