@@ -45,7 +45,13 @@ exclude_patterns = [
 # A results page is built only once every result it shows has been generated
 # (``python docs/make_results.py``); the results index lists the others as not generated yet.
 # A built page that includes a missing file fails the build (-W).
-exclude_patterns += [f"results/{page}.md" for page in make_results.missing_pages()]
+exclude_patterns += [f"results/{page}.*" for page in make_results.missing_pages()]
+# ... and results/index.md's toctree skips it: a reference to an excluded page is not a warning
+# (a page that does not exist still is).
+suppress_warnings = ["toc.excluded"]
+for _page in make_results.pages():
+    if not (DOCS / "results" / f"{_page}.md").is_file():
+        raise FileNotFoundError(f"docs/results/{_page}.md: make_results.RESULTS names this page")
 
 myst_enable_extensions = ["dollarmath", "amsmath", "colon_fence", "deflist"]
 myst_heading_anchors = 3

@@ -70,8 +70,14 @@ RESULTS: list[Result] = [
     campaign("table1_leave", "table1", "table1_leave"),
     campaign("table1_stop", "table1", "table1_stop"),
     campaign("fender", "table1", "fender", workers=1),
-    Result("reach_table1_leave", "table1", ("reach", "table1_leave"), ("reach.json", "reach.png"),
-           stdout=True, cost="minutes"),  # fmt: skip
+    Result(
+        "reach_table1_leave",
+        "table1",
+        ("reach", "table1_leave"),
+        ("reach.json", "reach.png"),
+        stdout=True,
+        cost="minutes",
+    ),
     # Table II: the uncertain surface, both signs of eta.
     campaign("uncertain", "table2", "uncertain", extra=("versus_surface_offset.png",)),
     # Fig. 2: the paper's 2-D example.
@@ -80,7 +86,9 @@ RESULTS: list[Result] = [
     # A contact that is held: the defaults against M = I and against the paper's law.
     Result("held_leave", "held", ("run", "leave", "--compare"), RUN_COMPARE),
     Result("held_stop", "held", ("run", "stop", "--compare"), RUN_COMPARE),
-    Result("held_leave_paper_law", "held", ("run", "leave", *PAPER_LAW), ("metrics.json", "normal.png")),
+    Result(
+        "held_leave_paper_law", "held", ("run", "leave", *PAPER_LAW), ("metrics.json", "normal.png")
+    ),
     # A changing world.
     Result("moving", "changing-world", ("run", "moving", "--compare"), RUN_COMPARE),
     Result("push", "changing-world", ("run", "push", "--compare"), RUN_COMPARE),
@@ -88,16 +96,38 @@ RESULTS: list[Result] = [
     Result("sphere", "curved", ("run", "sphere", "--compare"), RUN_COMPARE),
     Result("cylinder", "curved", ("run", "cylinder", "--compare"), RUN_COMPARE),
     # Stability map.
-    Result("stability_map", "stability-map", ("map", "planar", "--workers", "2"), MAP, cost="minutes"),
+    Result(
+        "stability_map", "stability-map", ("map", "planar", "--workers", "2"), MAP, cost="minutes"
+    ),
     # Convergence: the plant step halved and the contact mesh refined.
-    Result("convergence", "convergence", ("run", "leave", "--check-convergence"),
-           ("convergence.json", "metrics.json"), stdout=True, cost="minutes"),  # fmt: skip
+    Result(
+        "convergence",
+        "convergence",
+        ("run", "leave", "--check-convergence"),
+        ("convergence.json", "metrics.json"),
+        stdout=True,
+        cost="minutes",
+    ),
     # Benchmarks (speed on this machine; the load average is in bench.json).
-    Result("bench_law", "benchmarks", ("bench", "law"), ("bench.json",), stdout=True, cost="minutes"),
-    Result("bench_station", "benchmarks", ("bench", "station", "--repeats", "3"), ("bench.json",),
-           stdout=True, cost="minutes"),  # fmt: skip
-    Result("bench_campaign", "benchmarks", ("bench", "campaign"), ("bench.json",), stdout=True,
-           cost="hours"),  # fmt: skip
+    Result(
+        "bench_law", "benchmarks", ("bench", "law"), ("bench.json",), stdout=True, cost="minutes"
+    ),
+    Result(
+        "bench_station",
+        "benchmarks",
+        ("bench", "station", "--repeats", "3"),
+        ("bench.json",),
+        stdout=True,
+        cost="minutes",
+    ),
+    Result(
+        "bench_campaign",
+        "benchmarks",
+        ("bench", "campaign"),
+        ("bench.json",),
+        stdout=True,
+        cost="hours",
+    ),
 ]
 
 
@@ -105,7 +135,9 @@ def by_name(name: str) -> Result:
     for result in RESULTS:
         if result.name == name:
             return result
-    raise SystemExit(f"make_results: no result {name!r}: one of {', '.join(r.name for r in RESULTS)}")
+    raise SystemExit(
+        f"make_results: no result {name!r}: one of {', '.join(r.name for r in RESULTS)}"
+    )
 
 
 def is_generated(result: Result, root: Path = RESULTS_DIR) -> bool:
@@ -131,11 +163,15 @@ def _versions() -> str:
     import drake_contact
 
     def git(*args):
-        return subprocess.run(["git", *args], cwd=DOCS, capture_output=True, text=True, check=True).stdout
+        return subprocess.run(
+            ["git", *args], cwd=DOCS, capture_output=True, text=True, check=True
+        ).stdout
 
     try:
         # Dirty: a change to the code, not to the results this script writes.
-        changed = git("status", "--porcelain", "--untracked-files=no", "--", "..", ":(exclude)results")
+        changed = git(
+            "status", "--porcelain", "--untracked-files=no", "--", "..", ":(exclude)results"
+        )
         commit = git("rev-parse", "--short", "HEAD").strip() + ("-dirty" if changed.strip() else "")
     except (OSError, subprocess.CalledProcessError):
         commit = "unknown"

@@ -11,11 +11,10 @@ from __future__ import annotations
 import argparse
 import os
 
-from docutils import nodes
-from sphinx.util.docutils import SphinxDirective
-
 from dataclass_fields import import_path
+from docutils import nodes
 from results import _table
+from sphinx.util.docutils import SphinxDirective
 
 
 def _subparser(parser: argparse.ArgumentParser, verb: str) -> argparse.ArgumentParser:
@@ -53,7 +52,13 @@ class ScenarioList(SphinxDirective):
         rows = []
         for name in import_path(config.scenario_names)():
             scenario = load(name)
-            rows.append([nodes.literal(name, name), scenario.station, " ".join(scenario.description.split())])
+            rows.append(
+                [
+                    nodes.literal(name, name),
+                    scenario.station,
+                    " ".join(scenario.description.split()),
+                ]
+            )
         return [_table(["name", "station", "description"], rows, classes=["scenario-list"])]
 
 

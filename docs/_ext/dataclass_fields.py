@@ -123,7 +123,11 @@ def is_drake_struct(t) -> bool:
 
 def block_class(t):
     """The dataclass or Drake struct of a field's type (``X`` or ``X | None``), else None."""
-    candidates = typing.get_args(t) if isinstance(t, types.UnionType) or typing.get_origin(t) is typing.Union else (t,)
+    candidates = (
+        typing.get_args(t)
+        if isinstance(t, types.UnionType) or typing.get_origin(t) is typing.Union
+        else (t,)
+    )
     for c in candidates:
         if (isinstance(c, type) and dataclasses.is_dataclass(c)) or is_drake_struct(c):
             return c
@@ -217,7 +221,11 @@ class DataclassFields(SphinxDirective):
         out, pending = [], [(prefix, cls, None)]
         while pending:
             key, block, value = pending.pop(0)
-            rows = dataclass_rows(block) if dataclasses.is_dataclass(block) else drake_rows(block, value)
+            rows = (
+                dataclass_rows(block)
+                if dataclasses.is_dataclass(block)
+                else drake_rows(block, value)
+            )
             if key != prefix or out:
                 out += self.heading(key, block)
             out.append(self.table(key, rows))
@@ -256,8 +264,11 @@ class DataclassFields(SphinxDirective):
 
     def table(self, key: str, rows: list[Row]) -> nodes.table:
         defaults = "no-defaults" not in self.options
-        headers = ("Field", "Type", "Default", "Unit", "Meaning") if defaults else (
-            "Field", "Type", "Unit", "Meaning")
+        headers = (
+            ("Field", "Type", "Default", "Unit", "Meaning")
+            if defaults
+            else ("Field", "Type", "Unit", "Meaning")
+        )
         table = nodes.table(classes=["dataclass-fields"])
         group = nodes.tgroup(cols=len(headers))
         table += group

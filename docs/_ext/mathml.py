@@ -26,7 +26,9 @@ def visit_math(self, node):
 def visit_displaymath(self, node):
     latex = node.astext()
     if node.get("number"):
-        self.body.append(f'<div class="math-wrapper" id="{node["ids"][0]}">' if node["ids"] else "<div>")
+        self.body.append(
+            f'<div class="math-wrapper" id="{node["ids"][0]}">' if node["ids"] else "<div>"
+        )
         self.body.append(f'<span class="eqno">({node["number"]})</span>')
     else:
         self.body.append('<div class="math-wrapper">')

@@ -36,7 +36,9 @@ def parse(text: str) -> dict:
         raise ValueError("expected a mapping with name, input_ports and output_ports")
     unknown = set(data) - {"name", "input_ports", "output_ports"}
     if unknown:
-        raise ValueError(f"unknown key(s) {sorted(unknown)}: allowed name, input_ports, output_ports")
+        raise ValueError(
+            f"unknown key(s) {sorted(unknown)}: allowed name, input_ports, output_ports"
+        )
     if not isinstance(data.get("name"), str) or not data["name"]:
         raise ValueError("name: a system name is required")
     for key in ("input_ports", "output_ports"):

@@ -19,12 +19,11 @@ import json
 import math
 from pathlib import Path
 
+from dataclass_fields import import_path
 from docutils import nodes
 from docutils.parsers.rst import directives
 from sphinx import addnodes
 from sphinx.util.docutils import SphinxDirective
-
-from dataclass_fields import import_path
 
 
 def _format(value, unit: str = "") -> str:
@@ -58,7 +57,9 @@ def _table(headers, rows, classes=()) -> nodes.table:
         row = nodes.row()
         for cell in cells:
             entry = nodes.entry()
-            entry += nodes.paragraph("", "", cell if isinstance(cell, nodes.Node) else nodes.Text(cell))
+            entry += nodes.paragraph(
+                "", "", cell if isinstance(cell, nodes.Node) else nodes.Text(cell)
+            )
             row += entry
         parent += row
     group += head
@@ -92,13 +93,17 @@ class MetricsTable(SphinxDirective):
         if "headers" in self.options:
             headers = [h.strip() for h in self.options["headers"].split(",")]
             if len(headers) != len(columns):
-                raise self.error(f"metrics-table: {len(headers)} headers for {len(columns)} columns")
+                raise self.error(
+                    f"metrics-table: {len(headers)} headers for {len(columns)} columns"
+                )
             columns = [(h, m) for h, (_, m) in zip(headers, columns, strict=True)]
         if "keys" in self.options:
             keys = self.options["keys"].split()
             unknown = [k for k in keys if k not in fields]
             if unknown:
-                raise self.error(f"metrics-table: unknown metric(s) {unknown} of {config.metrics_schema}")
+                raise self.error(
+                    f"metrics-table: unknown metric(s) {unknown} of {config.metrics_schema}"
+                )
         else:
             labelled = [f for f in fields.values() if f.metadata.get("label")]
             keys = [f.name for f in sorted(labelled, key=lambda f: f.metadata.get("row") or 0)]
@@ -131,10 +136,15 @@ class ResultsStatus(SphinxDirective):
                 ref += nodes.inline("", result.page)
                 page = ref
             else:
-                page = nodes.Text(f"{result.page} (not generated yet)" if not generated
-                                  else f"{result.page} (waits for the page's other results)")
+                page = nodes.Text(
+                    f"{result.page} (not generated yet)"
+                    if not generated
+                    else f"{result.page} (waits for the page's other results)"
+                )
             command = "drake-contact " + " ".join(result.argv)
-            rows.append([nodes.literal(result.name, result.name), nodes.literal(command, command), page])
+            rows.append(
+                [nodes.literal(result.name, result.name), nodes.literal(command, command), page]
+            )
         return [_table(["result", "command", "page"], rows, classes=["results-status"])]
 
 
