@@ -151,7 +151,8 @@ def dataclass_rows(cls) -> list[Row]:
         # Field metadata, where the class keeps its units there (``records.metric``).
         unit = f.metadata.get("unit") or unit
         if not meaning and f.metadata.get("label"):
-            meaning = re.sub(r"\s*\[[^]]*\]$", "", f.metadata["label"]).replace("\\|", "|")
+            meaning = re.sub(r"\s*\[[^]]*\]$", "", f.metadata["label"])
+            meaning = re.sub(r",\s*\\\|[^|]*\\\|$", "", meaning)  # Table I's magnitude
         default = default_of(f)
         block = block_class(hints.get(f.name, f.type))
         if not meaning and block is not None:
