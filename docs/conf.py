@@ -32,6 +32,7 @@ extensions = [
     "cli_docs",  # docs/_ext: ``drake-contact VERB --help`` and the named scenarios, generated
     "mathml",  # docs/_ext: equations as MathML at build time (no MathJax, no network)
     "drake_docstrings",  # docs/_ext: the package's Drake-ish RST docstrings, without warnings
+    "stale_refs",  # docs/_ext: a page's unresolved reference to the package is a warning
 ]
 html_math_renderer = "mathml"
 
