@@ -62,7 +62,10 @@ nb_merge_streams = True
 # --- API reference -------------------------------------------------------------------------
 autosummary_generate = True
 autosummary_imported_members = False
-autodoc_default_options = {"members": True, "show-inheritance": True}
+# A package's page documents what its own modules define, not what it re-exports (its __all__):
+# ``drake_contact.law.ModulationParams`` is documented once, as ``drake_contact.law.params``'s, so
+# an annotation naming it has one target (autosummary's tables ignore __all__ alike).
+autodoc_default_options = {"members": True, "show-inheritance": True, "ignore-module-all": True}
 autodoc_member_order = "bysource"
 autodoc_typehints = "description"
 # Drake-ish docstrings: ``double backticks`` are literals, not cross references.
@@ -75,11 +78,11 @@ napoleon_use_rtype = False
 nitpicky = False
 
 # --- Extensions' settings (dotted paths, so a module that moves changes one line) ----------
-metrics_schema = "drake_contact.records.RunMetrics"
+metrics_schema = "drake_contact.metrics.records.RunMetrics"
 metrics_case_label = "drake_contact.registry.case_label"
 cli_parser = "drake_contact.cli.build_parser"
 scenario_names = "drake_contact.scenario.scenario_names"
-scenario_loader = "drake_contact.scenario.load_scenario"
+scenario_loader = "drake_contact.scenario.load_setup"
 
 # --- HTML ----------------------------------------------------------------------------------
 html_theme = "furo"

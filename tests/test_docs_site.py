@@ -94,6 +94,11 @@ def test_docs_site_in_chromium(browser, site):  # noqa: F811
     outputs = block.locator("td.pydrake-system-outputs").inner_text()
     assert "p_WT" in inputs and "F_T_W" in inputs and "a_cmd" in outputs and "last_x_cmd" in outputs
     assert block.locator("td.pydrake-system-inputs .optional").count() == 3  # X_WS, V_WS, F_T_W
+    # Every package's modules have their pages, the namespace packages' (no __init__.py) included.
+    generated = site / "api" / "generated"
+    for module in ("law.theory", "scenario.schema", "metrics.records", "studies.campaign",
+                   "outputs.report", "bench.law", "stations.ur5e"):  # fmt: skip
+        assert (generated / f"drake_contact.{module}.html").is_file(), module
 
     # A results page: its images (the plots a command wrote) load, its table is there.
     make_results = _make_results()

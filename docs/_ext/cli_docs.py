@@ -3,7 +3,7 @@
 ``cli-help VERB``: ``drake-contact VERB --help`` as a literal block (from ``conf.cli_parser``, a
 dotted path to the function building the ``argparse`` parser). ``scenario-list``: the named
 scenarios (``conf.scenario_names``) with their station and description (``conf.scenario_loader``
-loads one by name).
+loads one by name as a ``Setup``; its ``scenario`` is read).
 """
 
 from __future__ import annotations
@@ -51,7 +51,7 @@ class ScenarioList(SphinxDirective):
         load = import_path(config.scenario_loader)
         rows = []
         for name in import_path(config.scenario_names)():
-            scenario = load(name)
+            scenario = load(name).scenario
             rows.append(
                 [
                     nodes.literal(name, name),
@@ -65,7 +65,7 @@ class ScenarioList(SphinxDirective):
 def setup(app):
     app.add_config_value("cli_parser", "drake_contact.cli.build_parser", "env")
     app.add_config_value("scenario_names", "drake_contact.scenario.scenario_names", "env")
-    app.add_config_value("scenario_loader", "drake_contact.scenario.load_scenario", "env")
+    app.add_config_value("scenario_loader", "drake_contact.scenario.load_setup", "env")
     app.add_directive("cli-help", CliHelp)
     app.add_directive("scenario-list", ScenarioList)
     return {"parallel_read_safe": True, "parallel_write_safe": True}

@@ -3,7 +3,7 @@ meaning), generated from the class itself, so nothing is typed twice.
 
 In a MyST page::
 
-    ```{dataclass-fields} drake_contact.scenario.Scenario
+    ```{dataclass-fields} drake_contact.scenario.schema.Scenario
     :recursive:
     ```
 
@@ -148,7 +148,7 @@ def dataclass_rows(cls) -> list[Row]:
     rows = []
     for f in dataclasses.fields(cls):
         unit, meaning = split_unit(comments.get(f.name, ""))
-        # Field metadata, where the class keeps its units there (``records.metric``).
+        # Field metadata, where the class keeps its units there (``metrics.records.metric``).
         unit = f.metadata.get("unit") or unit
         if not meaning and f.metadata.get("label"):
             meaning = re.sub(r"\s*\[[^]]*\]$", "", f.metadata["label"])

@@ -149,7 +149,7 @@ class ResultsStatus(SphinxDirective):
 
 
 def setup(app):
-    app.add_config_value("metrics_schema", "drake_contact.records.RunMetrics", "env")
+    app.add_config_value("metrics_schema", "drake_contact.metrics.records.RunMetrics", "env")
     app.add_config_value("metrics_case_label", "drake_contact.registry.case_label", "env")
     app.add_directive("metrics-table", MetricsTable)
     app.add_directive("results-status", ResultsStatus)
