@@ -401,6 +401,14 @@ def main(argv: list[str] | None = None) -> int:
         message = error.args[0] if isinstance(error, KeyError) and error.args else str(error)
         print(f"drake-contact: error: {' '.join(message.split())}", file=sys.stderr)
         return 2
+    except RuntimeError as error:
+        # A campaign's workers that cannot run (not the user's input). Its module is looked up,
+        # not imported: the CLI starts without Drake.
+        campaign = sys.modules.get("drake_contact.studies.campaign")
+        if campaign is None or not isinstance(error, campaign.WorkerError):
+            raise
+        print(f"drake-contact: error: {error}", file=sys.stderr)
+        return 1
 
 
 if __name__ == "__main__":

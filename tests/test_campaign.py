@@ -140,6 +140,157 @@ def test_dask_local_cluster_gives_the_same_trials(setup, one_worker, tmp_path):
     assert key_metrics(records) == key_metrics(one_worker)
 
 
+# -- a worker that dies mid-trial --------------------------------------------------------------
+
+#: A 1 s planar trial (no touch yet): complete records, about a second each.
+SHORT = ["duration=1.0", "initial_position_range=[0.05, 0.04]"]
+
+
+def kill_then_run(marker_dir, deaths, spec):
+    """A campaign's trial function (run in a worker): trial i of ``deaths`` kills its own worker
+    process (SIGKILL) on its first ``deaths[i]`` runs, counted in a file of ``marker_dir``; then
+    it, and every other trial, runs as ``run_trial``."""
+    from drake_contact.studies.trials import run_trial
+
+    if spec.index in deaths:
+        runs = Path(marker_dir) / f"{spec.index}.runs"
+        with open(runs, "a") as f:
+            f.write("run\n")
+        if len(runs.read_text().splitlines()) <= deaths[spec.index]:
+            os.kill(os.getpid(), signal.SIGKILL)
+    return run_trial(spec)
+
+
+def killing(monkeypatch, marker_dir, deaths):
+    """Makes the campaigns' workers run ``kill_then_run`` with ``deaths`` ({trial: how many of
+    its runs die}); returns ``runs(trial)``, how many times that trial was started."""
+    import functools
+
+    from drake_contact.studies import campaign
+
+    trial = functools.partial(kill_then_run, str(marker_dir), deaths)
+    monkeypatch.setattr(campaign, "run_trial", trial)
+    return lambda index: (marker_dir / f"{index}.runs").read_text().count("run")
+
+
+@pytest.fixture(scope="module")
+def short():
+    """The short setup and its 3 trials' records made here, in this process: what any worker,
+    first or fresh, must give."""
+    from drake_contact.studies.trials import run_trial
+
+    setup = load_setup("planar", overrides=SHORT)
+    specs = trial_specs(setup, 3, seed=4, baseline=None)
+    return setup, key_metrics([TrialRecord.from_json(run_trial(s)) for s in specs])
+
+
+def warnings(err: str, ours_only: bool = False) -> list[str]:
+    """The campaign's warning lines of ``err``; none of it a traceback (unless ``ours_only``: a
+    Dask cluster in this process logs its own)."""
+    assert ours_only or "Traceback" not in err, err
+    return [line for line in err.splitlines() if line.startswith("drake-contact: warning:")]
+
+
+def test_a_killed_workers_trial_runs_again_with_the_same_numbers(
+    short, tmp_path, monkeypatch, capfd
+):
+    setup, expected = short
+    runs = killing(monkeypatch, tmp_path, {1: 1})
+    records = RunCampaign(setup, 3, tmp_path / "out", seed=4, workers=2, progress=False)
+    # Before: BrokenProcessPool ended the campaign. Now every trial is done, and the killed one,
+    # run again on a fresh worker, has exactly the numbers it has in this process.
+    assert runs(1) == 2
+    assert all(r.ok for r in records) and key_metrics(records) == expected
+    lines = warnings(capfd.readouterr().err)
+    assert len(lines) == 1 and "SIGKILL" in lines[0] and "trial 1 (modulated)" in lines[0], lines
+
+
+def test_a_trial_whose_worker_dies_again_is_recorded_failed_and_assess_goes_on(
+    short, tmp_path, monkeypatch, capfd
+):
+    from drake_contact.cli import main
+
+    _, expected = short
+    runs = killing(monkeypatch, tmp_path, {1: 5})
+    out = tmp_path / "out"
+    sets = [a for s in SHORT for a in ("--set", s)]
+    args = ["assess", "planar", "--trials", "3", "--seed", "4", "--workers", "2", *sets]
+    code = main([*args, "--output-dir", str(out)])
+    captured = capfd.readouterr()
+    assert runs(1) == 2  # run again once, not more
+    records = {(r.trial, r.case): r for r in read_records(out / "trials.jsonl")}
+    dead = records.pop((1, "modulated"))
+    assert not dead.ok and dead.error.startswith("WorkerDied:") and "SIGKILL" in dead.error
+    assert key_metrics(records.values()) == {k: v for k, v in expected.items() if k[0] != 1}
+    # As for a trial that raises: exit 0, the failure counted in the summary.
+    assert code == 0 and "N=3 failures=1" in captured.out
+    lines = warnings(captured.err)
+    assert len(lines) == 2 and lines[1].startswith(
+        "drake-contact: warning: trial 1 (modulated) failed"
+    )
+
+
+def die_at_start(queue):
+    """A local pool's worker initializer that kills its own process: a worker that never runs."""
+    os.kill(os.getpid(), signal.SIGKILL)
+
+
+def test_workers_that_die_before_any_trial_stop_the_campaign_in_one_line(
+    tmp_path, monkeypatch, capfd
+):
+    from drake_contact.cli import main
+    from drake_contact.studies import campaign
+
+    monkeypatch.setattr(campaign, "_report_starts_to", die_at_start)
+    out = tmp_path / "out"
+    sets = [a for s in SHORT for a in ("--set", s)]
+    code = main(
+        ["assess", "planar", "--trials", "2", "--workers", "2", *sets, "--output-dir", str(out)]
+    )
+    err = capfd.readouterr().err
+    # No trial started, so none is charged or recorded; the pools are not remade for ever.
+    assert code == 1 and read_records(out / "trials.jsonl") == []
+    lines = [x for x in err.splitlines() if x.startswith("drake-contact:")]  # not the bar's
+    assert "Traceback" not in err and len(lines) == 1, err
+    assert lines[0].startswith("drake-contact: error: local worker processes died 3 times")
+    assert "before starting any trial" in lines[0] and "SIGKILL" in lines[0]
+
+
+def test_dask_runs_a_killed_workers_trial_again_then_records_it_failed(
+    short, tmp_path, monkeypatch, capfd
+):
+    import dask
+    from dask.distributed import LocalCluster
+
+    setup, expected = short
+    (tmp_path / "once").mkdir()
+    (tmp_path / "always").mkdir()
+    # The scheduler runs a task whose worker died again on another worker, here once
+    # (allowed-failures 1; Dask's default is 3). It charges every task its dying worker held,
+    # queued or running: one death per campaign below, so that no other trial is charged twice.
+    with (
+        dask.config.set({"distributed.scheduler.allowed-failures": 1}),
+        LocalCluster(n_workers=2, threads_per_worker=1, processes=True) as cluster,
+    ):
+        address = cluster.scheduler_address
+        runs = killing(monkeypatch, tmp_path / "once", {0: 1})
+        records = RunCampaign(
+            setup, 3, tmp_path / "a", seed=4, dask_address=address, progress=False
+        )
+        assert runs(0) == 2
+        assert all(r.ok for r in records) and key_metrics(records) == expected
+        # The scheduler's rerun is not seen here.
+        assert warnings(capfd.readouterr().err, ours_only=True) == []
+        runs = killing(monkeypatch, tmp_path / "always", {0: 5})
+        (dead,) = RunCampaign(
+            setup, 1, tmp_path / "b", seed=4, dask_address=address, progress=False
+        )
+    assert runs(0) == 2
+    assert not dead.ok and dead.error.startswith("WorkerDied: 2 Dask workers died"), dead.error
+    lines = warnings(capfd.readouterr().err, ours_only=True)
+    assert len(lines) == 1 and "trial 0 (modulated) failed" in lines[0], lines
+
+
 def test_existing_output_needs_resume(setup, tmp_path):
     (tmp_path / "trials.jsonl").write_text(json.dumps({"trial": 0, "case": "modulated"}) + "\n")
     with pytest.raises(ValueError, match=r"^output_dir = .*--resume"):

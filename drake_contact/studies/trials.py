@@ -129,14 +129,7 @@ def run_trial(spec: TrialSpec) -> dict:
     (a failure is a record too)."""
     from drake_contact.run import RunScenario
 
-    record = functools.partial(
-        TrialRecord,
-        trial=spec.index,
-        case=spec.case,
-        overrides=list(spec.overrides),
-        seed=spec.seed,
-        draw=TrialDraw(initial_position=spec.initial_position, surface_offset=spec.surface_offset),
-    )
+    record = _record(spec)
     try:
         result = RunScenario(trial_setup(spec))
     except Exception as error:  # noqa: BLE001 - a failed trial is data, not a crash
@@ -147,3 +140,21 @@ def run_trial(spec: TrialSpec) -> dict:
         ).as_json()
     trace = {name: result.logs[signal].tolist() for signal, name in signals.trace_names().items()}
     return record(status="ok", metrics=result.metrics, trace=trace).as_json()
+
+
+def _record(spec: TrialSpec):
+    """``TrialRecord`` with trial ``spec``'s fields filled in."""
+    return functools.partial(
+        TrialRecord,
+        trial=spec.index,
+        case=spec.case,
+        overrides=list(spec.overrides),
+        seed=spec.seed,
+        draw=TrialDraw(initial_position=spec.initial_position, surface_offset=spec.surface_offset),
+    )
+
+
+def failed_record(spec: TrialSpec, error: str) -> dict:
+    """The record (``TrialRecord.as_json``) of trial ``spec`` failed with ``error`` outside the
+    trial's own code (its worker died): no traceback of the trial's."""
+    return _record(spec)(status="failed", error=error).as_json()
