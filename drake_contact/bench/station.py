@@ -85,6 +85,34 @@ def _plant_replay(setup, rig, set_state, sim_time: float, simulator_config):
     return MakePlantReplay(setup, times, desired, actuation), x_final
 
 
+def check_arm(setup, scenario_name: str) -> None:
+    """Refuses, in one line naming ``--scenario``, a scenario whose station has no arm (no
+    yardstick to build)."""
+    from drake_contact import checks as _v
+
+    if setup.station.arm is None:
+        arms = [n for n in registry.station_names() if registry.station(n).arm is not None]
+        _v.fail(
+            "--scenario", scenario_name, "a scenario of station " + " or ".join(map(repr, arms))
+        )
+
+
+def time_yardstick(setup, sim_time: float = STATION_SIM_TIME, repeats: int = 3) -> dict:
+    """(c) alone: the all-C++ yardstick loop of ``bench_station`` (``stations.bench.
+    MakeCxxYardstick``) from the same rest state, best of ``repeats`` runs of ``sim_time`` s
+    (``timing``'s dict: ``realtime_factor`` is RTF(c), what ``bench campaign`` measures a campaign
+    against)."""
+    from drake_contact.stations import bench
+
+    yardstick = bench.MakeCxxYardstick(setup)
+    state = _rest(yardstick, bench.rest_posture(yardstick.plant, setup))
+    samples = [
+        timed_advance(yardstick.diagram, state, sim_time, setup.scenario.simulator)[:2]
+        for _ in range(repeats)
+    ]
+    return timing(samples, sim_time)
+
+
 def bench_station(
     scenario_name: str = "leave",
     overrides=(),
@@ -106,7 +134,6 @@ def bench_station(
     """
     import dataclasses
 
-    from drake_contact import checks as _v
     from drake_contact.run import RunScenario, collect_logs, without_modulation
     from drake_contact.scenario import load_setup, resolve, scenario_to_dict
     from drake_contact.stations import bench
@@ -114,11 +141,7 @@ def bench_station(
 
     setup = load_setup(scenario_name, overrides=list(overrides))
     scenario = setup.scenario
-    if setup.station.arm is None:
-        arms = [n for n in registry.station_names() if registry.station(n).arm is not None]
-        _v.fail(
-            "--scenario", scenario_name, "a scenario of station " + " or ".join(map(repr, arms))
-        )
+    check_arm(setup, scenario_name)
     plant_alone, q0, tool_body = bench.MakePlantAlone(setup)
     plant_free, q_free, _ = bench.MakePlantAlone(setup, in_contact=False)
     yardstick = bench.MakeCxxYardstick(setup)
