@@ -98,10 +98,10 @@ def check_arm(setup, scenario_name: str) -> None:
 
 
 def time_yardstick(setup, sim_time: float = STATION_SIM_TIME, repeats: int = 3) -> dict:
-    """(c) alone: the all-C++ yardstick loop of ``bench_station`` (``stations.bench.
-    MakeCxxYardstick``) from the same rest state, best of ``repeats`` runs of ``sim_time`` s
-    (``timing``'s dict: ``realtime_factor`` is RTF(c), what ``bench campaign`` measures a campaign
-    against)."""
+    """(c) alone: the all-C++ yardstick loop of ``bench_station``
+    (``stations.bench.MakeCxxYardstick``) from the same rest state, best of ``repeats`` runs of
+    ``sim_time`` s (``timing``'s dict: ``realtime_factor`` is RTF(c), what ``bench campaign``
+    measures a campaign against)."""
     from drake_contact.stations import bench
 
     yardstick = bench.MakeCxxYardstick(setup)
