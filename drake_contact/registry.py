@@ -59,7 +59,9 @@ class StationEntry:
     what its controller's DiffIK and feed-forward see). ``arm`` is the ``stations.arm.ArmModel``
     of an arm station (None for the planar tool): its IK and joints, for ``bench station``.
     ``supports_fender``: it can hold the fender of set-up 2; ``supports_reach``: ``drake-contact
-    reach`` and feasible start draws can check its tasks."""
+    reach`` and feasible start draws can check its tasks. ``press_curve(contact) ->
+    law.PressCurve`` is its tool's normal force against penetration with a scenario's ``contact``
+    block (``stations.plant.ToolPressCurve``): what the force row's gains are sized with."""
 
     name: str
     dim: int
@@ -70,6 +72,7 @@ class StationEntry:
     arm: Any = None
     supports_fender: bool = False
     supports_reach: bool = False
+    press_curve: Callable[..., Any] | None = None
     description: str = ""
 
 

@@ -105,6 +105,7 @@ from drake_contact.law.equations import (
     normal_gain_force,
     normal_gain_one,
     normal_gain_region1,
+    slide_attractor,
 )
 from drake_contact.law.law import F_ZERO, ContactTransitionLaw, LawEvaluation, Tick
 from drake_contact.law.nominal import LinearSecondOrderDS, NominalDS
@@ -117,12 +118,18 @@ from drake_contact.law.surfaces import (
 )
 from drake_contact.law.theory import (
     Objective1Check,
+    PressCurve,
+    entry_omega,
     eq26_height,
+    force_row_gains,
     ideal_touch,
     objective1_condition,
     proposition1,
     proposition4,
     theorem1_omega_ok,
+    time_to_delta,
+    touch_time_bound,
+    unload_time,
 )
 
 __all__ = [
@@ -135,10 +142,13 @@ __all__ = [
     "NominalDS",
     "Objective1Check",
     "Phase",
+    "PressCurve",
     "PlaneSurface",
     "Task",
     "Tick",
+    "entry_omega",
     "eq26_height",
+    "force_row_gains",
     "fade_factor",
     "ideal_touch",
     "leave_bump",
@@ -153,5 +163,9 @@ __all__ = [
     "orthonormal_basis",
     "proposition1",
     "proposition4",
+    "slide_attractor",
     "theorem1_omega_ok",
+    "time_to_delta",
+    "touch_time_bound",
+    "unload_time",
 ]

@@ -23,14 +23,16 @@ def normal_gain_band(xn, vn, omega, v, delta):
     return (omega * omega * xn + v * omega) * (vn / delta) - omega * omega * xn
 
 
-def normal_gain(xn, vn, params: ModulationParams) -> np.ndarray:
+def normal_gain(xn, vn, params: ModulationParams, omega=None) -> np.ndarray:
     """``h(xn, vn) = q1^T xddot`` of the fully active law: Eq 17 (elastic) or Eqs 22-24 (inelastic).
 
     For arrays; ``normal_gain_one`` is the same choice of equation for one state in plain floats.
+    ``omega`` (a scalar or one per state) replaces ``params.omega`` (Proposition 4's at an entry).
     """
     xn = np.asarray(xn, dtype=float)
     vn = np.asarray(vn, dtype=float)
-    w, v, delta = params.omega, params.v, params.delta
+    w = params.omega if omega is None else np.asarray(omega, dtype=float)
+    v, delta = params.v, params.delta
     critically_damped = normal_gain_critically_damped(xn, vn, w)
     if params.elastic:
         return critically_damped
@@ -42,9 +44,9 @@ def normal_gain(xn, vn, params: ModulationParams) -> np.ndarray:
     return np.where(vn < delta, below, np.where(vn <= 0.0, band, critically_damped))
 
 
-def normal_gain_one(xn: float, vn: float, params: ModulationParams) -> float:
+def normal_gain_one(xn: float, vn: float, params: ModulationParams, omega=None) -> float:
     """``normal_gain`` at one state (floats): the same equations, chosen by ``if``."""
-    w, delta = params.omega, params.delta
+    w, delta = (params.omega if omega is None else omega), params.delta
     if params.elastic or vn > 0.0:
         return normal_gain_critically_damped(xn, vn, w)
     if vn < delta:
@@ -54,13 +56,36 @@ def normal_gain_one(xn: float, vn: float, params: ModulationParams) -> float:
     return -w * w * xn
 
 
-def normal_gain_force(vn, f_measured, params: ModulationParams):
-    """The force row (beyond the paper): ``force_gain (F_m - F_d) - force_damping vn``.
+def normal_gain_force(vn, f_measured, params: ModulationParams, f_rate=0.0, target=None):
+    """The force row (beyond the paper): ``g ((F_m - F_ref) + tau dF_m/dt) - c vn``.
 
     Floats or arrays. ``F_m`` is the measured normal contact force (N, positive pushing the tool
-    out) and ``F_d = contact_force``; see ``drake_contact.law``'s docstring for its steady state and stability.
+    out), ``f_rate`` its rate (N/s), ``F_ref = target`` (default ``contact_force``; a departing
+    tool unloads toward ``-contact_force``), ``g, c, tau = force_gain, force_damping,
+    force_rate_time``; see ``drake_contact.law``'s docstring for its steady state and stability.
     """
-    return params.force_gain * (f_measured - params.contact_force) - params.force_damping * vn
+    ref = params.contact_force if target is None else target
+    p = params
+    return p.force_gain * (f_measured - ref + p.force_rate_time * f_rate) - p.force_damping * vn
+
+
+def slide_attractor(x, xdot, x_star, q1, omega, slide_speed):
+    """Eq 6's ``w = -2 omega xdot - omega^2 (x - x*)``, its tangential pull capped at a speed.
+
+    Written ``w = -2 omega (xdot - u)`` with ``u = -(omega / 2) (x - x*)``, the velocity it relaxes
+    to; with ``slide_speed`` (m/s) the part of ``u`` across the normal ``q1`` is scaled down to at
+    most that speed (so far from x* the tool slides at ``slide_speed``, near it Eq 6 is unchanged).
+    Arrays of N states ((N, d) each, ``q1`` (N, d)); ``slide_speed`` None is Eq 6.
+    """
+    x, xdot, x_star, q1 = (np.asarray(a, dtype=float) for a in (x, xdot, x_star, q1))
+    u = -0.5 * omega * (x - x_star)
+    if slide_speed is not None:
+        un = np.einsum("ni,ni->n", u, q1)
+        ut = u - un[:, None] * q1
+        speed = np.linalg.norm(ut, axis=-1)
+        scale = np.where(speed > slide_speed, slide_speed / np.where(speed > 0, speed, 1.0), 1.0)
+        u = un[:, None] * q1 + scale[:, None] * ut
+    return -2.0 * omega * (xdot - u)
 
 
 def fade_factor(gamma, params: ModulationParams) -> np.ndarray:

@@ -19,9 +19,11 @@ from drake_contact.law.equations import (
     normal_gain,
     normal_gain_force,
     normal_gain_one,
+    slide_attractor,
 )
 from drake_contact.law.params import ModulationParams, Phase, Task
 from drake_contact.law.surfaces import PlaneSurface
+from drake_contact.law.theory import entry_omega
 
 #: Below this norm of f (m/s^2) the nominal acceleration is treated as zero (see ``drake_contact.law``'s docstring).
 F_ZERO = 1e-12
@@ -39,6 +41,8 @@ class LawEvaluation:
     vn: np.ndarray  # q1^T xdot, m/s
     fade: np.ndarray  # s in [0, 1]: 1 inside the transition region, 0 = unmodulated
     x_star: np.ndarray  # the tangential attractor in use
+    omega: np.ndarray  # the approach's omega in force (1/s)
+    holds_force: np.ndarray  # the force row acts (contact, or a departing tool still loaded)
 
 
 class Tick(NamedTuple):
@@ -50,6 +54,14 @@ class Tick(NamedTuple):
     fade: float  # s of Eq 3 (0 once DEPARTED)
     xn: float  # distance to the surface, m
     vn: float  # normal velocity, m/s
+    #: 1/s: the approach's omega in force (Proposition 4's of the last entry with eta_bar set)
+    omega: float = 0.0
+    #: (d,) or None: the surface found at the touch relative to the believed one (law frame, m;
+    #: ``anchor_at_touch``): the law acts at ``x - offset``.
+    offset: tuple | None = None
+    #: True while the force row acts (CONTACT, STOPPED, or DEPARTED still loaded): the measured
+    #: contact force is then the law's to hold, and a controller may feed it forward.
+    holds_force: bool = False
 
 
 _F64 = np.dtype(np.float64)
@@ -242,27 +254,45 @@ class ContactTransitionLaw:
 
     # -- the law ---------------------------------------------------------------------------------
 
-    def _normal_row(self, xn, vn, phases, f_measured) -> np.ndarray:
+    def _unloading(self, phases, f_measured) -> np.ndarray:
+        """N states: DEPARTED while the measured force still holds the tool (>= the latch's
+        level): the force row then unloads it (``drake_contact.law``'s docstring)."""
+        p = self.params
+        departed = phases == Phase.DEPARTED
+        if p.contact_force <= 0.0 or f_measured is None or not np.any(departed):
+            return np.zeros(np.shape(phases), dtype=bool)
+        fm = np.broadcast_to(np.asarray(f_measured, dtype=float), np.shape(phases))
+        return departed & (fm >= p.contact_detection_force)
+
+    def _normal_row(self, xn, vn, phases, f_measured, f_rate=0.0, omega=None) -> np.ndarray:
         """The normal gain h of N states: the approach (with approach_depth), the contact's
-        position law (with contact_depth) or, with contact_force > 0, its force row."""
+        position law (with contact_depth) or, with contact_force > 0, its force row (toward
+        ``-contact_force`` for a departing tool still loaded)."""
         p = self.params
         in_contact = (phases == Phase.CONTACT) | (phases == Phase.STOPPED)
-        h = normal_gain(xn + np.where(in_contact, p.contact_depth, p.approach_depth), vn, p)
-        if p.contact_force > 0.0 and np.any(in_contact):
+        depth = np.where(in_contact, p.contact_depth, p.approach_depth)
+        h = normal_gain(xn + depth, vn, p, omega)
+        unloading = self._unloading(phases, f_measured)
+        if p.contact_force > 0.0 and np.any(in_contact | unloading):
             fm = self._measured(f_measured, "contact_force", p.contact_force)
             fm = np.broadcast_to(np.asarray(fm, dtype=float), np.shape(xn))
-            h = np.where(in_contact, normal_gain_force(vn, fm, p), h)
+            h = np.where(in_contact, normal_gain_force(vn, fm, p, f_rate), h)
+            h = np.where(unloading, normal_gain_force(vn, fm, p, f_rate, -p.contact_force), h)
         return h
 
-    def _normal_row_one(self, xn: float, vn: float, phase: int, f_measured) -> float:
-        """``_normal_row`` of one state (floats)."""
+    def _normal_row_one(
+        self, xn: float, vn: float, phase: int, f_measured, f_rate=0.0, omega=None
+    ) -> float:
+        """``_normal_row`` of one state (floats); phase 3 means a departing tool still loaded."""
         p = self.params
         if phase == 2 or phase == 4:  # CONTACT, STOPPED
             if p.contact_force > 0.0:
                 fm = float(self._measured(f_measured, "contact_force", p.contact_force))
-                return normal_gain_force(vn, fm, p)
+                return normal_gain_force(vn, fm, p, f_rate)
             return normal_gain_one(xn + p.contact_depth, vn, p)
-        return normal_gain_one(xn + p.approach_depth, vn, p)
+        if phase == 3:  # DEPARTED, still loaded: unload
+            return normal_gain_force(vn, float(f_measured), p, f_rate, -p.contact_force)
+        return normal_gain_one(xn + p.approach_depth, vn, p, omega)
 
     def _measured(self, f_measured, option: str, value):
         if f_measured is None:
@@ -277,7 +307,9 @@ class ContactTransitionLaw:
             _v.fail("f_measured", f_measured, "finite forces (N)")
         return fm
 
-    def evaluate(self, x, xdot, f, phase=Phase.FREE, *, f_measured=None) -> LawEvaluation:
+    def evaluate(
+        self, x, xdot, f, phase=Phase.FREE, *, f_measured=None, f_rate=0.0, omega=None
+    ) -> LawEvaluation:
         """``M`` and ``M f`` at one state or N states, for the given phase(s).
 
         Args:
@@ -287,6 +319,8 @@ class ContactTransitionLaw:
             phase: a ``Phase`` (or N of them); it selects x* and DEPARTED switches the law off.
             f_measured: the measured normal contact force (N, positive pushing the tool out), a
                 scalar or (N,); required in CONTACT and STOPPED when ``contact_force > 0``.
+            f_rate: its rate (N/s), for the force row's ``force_rate_time``.
+            omega: the approach's omega in force (a scalar or (N,)); default ``params.omega``.
         """
         single = np.ndim(x) == 1
         X, V, F = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (x, xdot, f))
@@ -304,11 +338,23 @@ class ContactTransitionLaw:
         x_star = self._x_star[phases]
         # On a curved surface the normal turns under a moving tool: d vn/dt = q1^T xddot + rate.
         # Commanding q1^T xddot = h - rate makes the distance itself obey Eqs 17 / 22-24.
-        h = self._normal_row(xn, vn, phases, f_measured) - self.surface.normal_rate(X, V)
+        w = np.broadcast_to(
+            np.asarray(p.omega if omega is None else omega, dtype=float), X.shape[:1]
+        )
+        h = self._normal_row(xn, vn, phases, f_measured, f_rate, w)
+        h = h - self.surface.normal_rate(X, V)
+        unloading = self._unloading(phases, f_measured)
         s = fade_factor(gamma, p)
-        s = np.where(phases == Phase.DEPARTED, 0.0, s)
+        s = np.where((phases == Phase.DEPARTED) & ~unloading, 0.0, s)
+        holds = np.zeros(X.shape[:1], dtype=bool)
+        if p.contact_force > 0.0:
+            holds = (phases == Phase.CONTACT) | (phases == Phase.STOPPED) | unloading
         if p.tangential == "attractor":
             W = -2.0 * p.omega * V - p.omega**2 * (X - x_star)  # Eq 6: g_i = q_i^T W
+            sliding = phases >= Phase.CONTACT
+            if p.slide_speed is not None and np.any(sliding):
+                capped = slide_attractor(X, V, x_star, q1, p.omega, p.slide_speed)
+                W = np.where(sliding[:, None], capped, W)
         else:
             W = F  # Eq 7: the nominal DS's own tangential components
         Wn = np.einsum("ni,ni->n", W, q1)
@@ -331,23 +377,60 @@ class ContactTransitionLaw:
         Lam = eye + s[:, None, None] * (Lam - eye)
         M = Q @ Lam @ np.swapaxes(Q, 1, 2)
 
-        out = LawEvaluation(a, M, Lam, gamma, xn, vn, s, x_star)
+        out = LawEvaluation(a, M, Lam, gamma, xn, vn, s, x_star, w.copy(), holds)
         if single:
             out = LawEvaluation(*(np.asarray(getattr(out, k))[0] for k in out.__dataclass_fields__))
         return out
 
-    def step(self, phase, x, xdot, f, *, f_measured=None) -> tuple[np.ndarray, LawEvaluation]:
-        """One controller tick: update the phase from the state, then evaluate the law in it."""
-        new = self.next_phase(phase, x, xdot, f_measured)
-        return new, self.evaluate(x, xdot, f, new, f_measured=f_measured)
+    def step(
+        self, phase, x, xdot, f, *, f_measured=None, f_rate=0.0, omega=None
+    ) -> tuple[np.ndarray, LawEvaluation]:
+        """One controller tick: update the phase from the state, then evaluate the law in it.
 
-    def tick(self, phase, x, xdot, f, f_measured=None, R=None, t=None) -> Tick:
+        ``omega`` is the approach's omega in force before the tick (default ``params.omega``); a
+        state still FREE before the tick takes ``entry_omega`` of its own state (Proposition 4
+        with ``eta_bar``), as ``tick`` does. The evaluation's ``omega`` is the one after.
+        """
+        new = self.next_phase(phase, x, xdot, f_measured)
+        X, V = np.atleast_2d(np.asarray(x, float)), np.atleast_2d(np.asarray(xdot, float))
+        old = np.broadcast_to(np.asarray(phase, dtype=np.int64), X.shape[:1])
+        w = np.broadcast_to(
+            np.asarray(self.params.omega if omega is None else omega, float), X.shape[:1]
+        ).copy()
+        if self.params.eta_bar is not None and np.any(old == Phase.FREE):
+            xn, Q = self.surface.local_frame(X)
+            vn = np.einsum("ni,ni->n", V, Q[:, :, 0])
+            for i in np.flatnonzero(old == Phase.FREE):
+                w[i] = entry_omega(float(xn[i]), float(vn[i]), self.params)
+        if np.ndim(x) == 1:
+            w = w[0]
+        return new, self.evaluate(x, xdot, f, new, f_measured=f_measured, f_rate=f_rate, omega=w)
+
+    def tick(
+        self,
+        phase,
+        x,
+        xdot,
+        f,
+        f_measured=None,
+        R=None,
+        t=None,
+        *,
+        f_rate=0.0,
+        omega=None,
+        offset=None,
+    ) -> Tick:
         """``step`` for one state, fast (plain floats): the new phase, then the law in it.
 
         ``x, xdot, f`` (d,) as in ``evaluate``. For a surface moved rigidly by ``x -> R x + t``
         since the law was built (as ``moved(R, t)``), pass ``R`` (d, d) and ``t`` (d,): the
         state is taken into the law's frame, and the acceleration back, which gives ``moved(R,
         t).step(...)`` without building a new law (the law is equivariant under rigid motions).
+
+        The law's other state, what the last tick returned: ``omega`` (``Tick.omega``: the
+        approach's omega in force; a tool still FREE takes ``entry_omega`` of its state, so the
+        entry latches it) and ``offset`` (``Tick.offset``, ``anchor_at_touch``: the law acts at
+        ``x - offset``, set at the contact latch). ``f_rate`` is the measured force's rate (N/s).
         """
         d = self.dim
         x = _floats("x", x, d)
@@ -363,22 +446,47 @@ class ContactTransitionLaw:
             if rotated:
                 # x_law = R^T (x - t), and R^T of the velocity and of f (row vectors times R).
                 x, xdot, f = np.array([x, xdot, f]).dot(R).tolist()  # .dot: less overhead than @
+        if offset is not None:
+            x = list(map(sub, x, offset))
+        p = self.params
         xn, q, vn, rate = self.surface.frame_one(x, xdot)
         gamma = self._gamma_one(x, xn)
-        new = self._next_phase_one(int(phase), x, xdot, xn, gamma, f_measured)
-        if new == 3:  # DEPARTED: Lambda = I
+        old = int(phase)
+        new = self._next_phase_one(old, x, xdot, xn, gamma, f_measured)
+        if old == 0 and p.eta_bar is not None:  # FREE: the entry's omega, latched by the entry
+            omega = entry_omega(xn, vn, p)
+        elif omega is None:
+            omega = p.omega
+        if p.anchor_at_touch and old <= 1 and new == 2:
+            # The touch found the surface xn along q1: the law moves onto it from this tick on.
+            shift = [xn * qi for qi in q]
+            offset = shift if offset is None else list(map(sum, zip(offset, shift, strict=True)))
+            x = list(map(sub, x, shift))
+            xn, q, vn, rate = self.surface.frame_one(x, xdot)
+            gamma = self._gamma_one(x, xn)
+        unloading = (
+            new == 3
+            and p.contact_force > 0.0
+            and f_measured is not None
+            and f_measured >= p.contact_detection_force
+        )
+        holds = p.contact_force > 0.0 and (new == 2 or new == 4 or unloading)
+        if new == 3 and not unloading:  # DEPARTED: Lambda = I
             a, s = f, 0.0
         else:
-            p = self.params
             s = math.exp(min(0.0, (p.rho - gamma) / p.sigma))
-            h = self._normal_row_one(xn, vn, new, f_measured) - rate
+            h = self._normal_row_one(xn, vn, new, f_measured, f_rate, omega) - rate
             if p.tangential == "attractor":
-                w2, ww = 2.0 * p.omega, p.omega * p.omega
                 xs = self._x_star_floats[new]
-                w = [-w2 * vi - ww * (xi - si) for vi, xi, si in zip(xdot, x, xs, strict=True)]
+                if p.slide_speed is not None and new >= 2:
+                    w = slide_attractor([x], [xdot], [xs], [q], p.omega, p.slide_speed)[0].tolist()
+                else:
+                    w2, ww = 2.0 * p.omega, p.omega * p.omega
+                    w = [-w2 * vi - ww * (xi - si) for vi, xi, si in zip(xdot, x, xs, strict=True)]
             else:
                 w = f
             wn = sum(map(mul, w, q))
             a = [fi + s * ((h - wn) * qi + wi - fi) for fi, qi, wi in zip(f, q, w, strict=True)]
         acc = np.array(a)
-        return Tick(new, R.dot(acc) if rotated else acc, gamma, s, xn, vn)
+        offset = None if offset is None else tuple(offset)
+        return Tick(new, R.dot(acc) if rotated else acc, gamma, s, xn, vn, omega, offset, holds)

@@ -49,28 +49,42 @@ class ModulationParams:
     #: N, >= 0 (beyond the paper): in CONTACT and STOPPED the normal row tracks this normal force
     #: from the measured one, ``f_measured`` (0 is the paper's position law; see ``drake_contact.law``'s docstring).
     contact_force: float = 0.0
-    #: m/s^2 per N, > 0, and 1/s, > 0: the force row's gain g and damping c. On a contact of
-    #: stiffness k the force loop is s^2 + c s + g k, critically damped at g k = c^2 / 4. The
-    #: defaults make it critical with roots at -15 1/s (20 % of a force step left after 0.2 s) for
-    #: k = 2.5e4 N/m: the stations' compliant tip (a sphere, E = 1e7 Pa) carries F = pi E d^2 at a
-    #: penetration d, so k = 2 sqrt(pi E F) = 2.5e4 N/m at 5 N. Softer (lighter) contacts are
-    #: overdamped, stiffer ones underdamped; all are stable.
+    #: m/s^2 per N, > 0: the force row's gain g; 1/s, >= 0: its damping c of the absolute normal
+    #: velocity; s, >= 0: its rate time tau of the measured force (the force row is
+    #: ``g ((F_m - F_d) + tau dF_m/dt) - c vn``, ``drake_contact.law``'s docstring). On a contact
+    #: of stiffness k it is the loop ``s^2 + (g tau k + c) s + g k``: the rate term damps the
+    #: tool's motion relative to the surface, so a surface that falls away or rises is followed
+    #: without a steady force error, which a damping ``c`` of the absolute velocity would leave.
     force_gain: float = 9e-3
     force_damping: float = 30.0
+    force_rate_time: float = 0.0
     #: s, >= 0 (beyond the paper): the latched departure switches when the tool's position
     #: ``departure_lead`` s ahead (``x + lead xdot``) reaches x^l, so that a preloaded tool, which
     #: takes that long to unload and lift off after the switch, lifts off physically at x^l.
     departure_lead: float = 0.0
+    #: m/s, > 0, or None (beyond the paper): in contact the tangential attractor (Eq 6) slides
+    #: no faster than this (None: Eq 6 as the paper writes it).
+    slide_speed: float | None = None
+    #: m, >= 0, or None: Proposition 4 at every entry. When the tool enters the transition region
+    #: faster than delta, omega is Eq 16's ``(delta - vn0) / (xn0 - eta_bar)`` of that entry state,
+    #: so vn reaches delta eta_bar above the believed surface, and it holds until the next entry
+    #: (None: omega is fixed, Theorem 2). Requires ``v = -delta``.
+    eta_bar: float | None = None
+    #: m/s^2, > 0, or None: the arm's normal acceleration limit; Eq 16's omega is capped so the
+    #: deceleration it asks at the entry, ``omega |vn0 - (delta + v)|``, stays within it.
+    entry_acceleration_limit: float | None = None
+    #: Beyond the paper: at the contact latch the law moves its surface and task (and the DS its
+    #: nominal's target) by the tool's height above the believed surface there, onto the surface
+    #: the touch found (false: the believed surface throughout, the paper).
+    anchor_at_touch: bool = False
     #: How CONTACT latches: "position" (the paper) when xn <= contact_tolerance on the law's
     #: surface; "force" (beyond the paper) when the measured normal force ``f_measured`` reaches
     #: ``contact_detection_force``, i.e. on the TRUE surface wherever the believed one lies;
     #: "either": whichever comes first. "force" and "either" require ``f_measured`` every tick.
     contact_detection: str = "position"
-    #: N, > 0: the force level of the "force" latch. 0.1 N: a noiseless reading is exactly 0 off
-    #: contact (no round-off to exceed), so any level > 0 latches only on a real touch; 0.1 N is
-    #: ~56 um into a smooth sphere of the stations' tip (F = pi E d^2, E = 1e7 Pa; its coarse tet
-    #: mesh is softer: the latch comes 22-30 ms after the touch at ~|delta|), is below every preload
-    #: (F_d = 0.5 N) and is 5 sigma of a sensor noise sigma = 0.02 N (a false latch in ~3.5e6 ticks).
+    #: N, > 0: the force level of the "force" latch, and the level below which a departing tool
+    #: counts as unloaded. A noiseless reading is exactly 0 off contact, so any level > 0 latches
+    #: only on a real touch; it sits below every preload and well above a sensor's noise.
     contact_detection_force: float = 0.1
 
     def __post_init__(self):
@@ -84,8 +98,25 @@ class ModulationParams:
         _v.nonnegative("modulation.approach_depth", self.approach_depth)
         _v.nonnegative("modulation.contact_force", self.contact_force)
         _v.positive("modulation.force_gain", self.force_gain)
-        _v.positive("modulation.force_damping", self.force_damping)
+        _v.nonnegative("modulation.force_damping", self.force_damping)
+        _v.nonnegative("modulation.force_rate_time", self.force_rate_time)
         _v.nonnegative("modulation.departure_lead", self.departure_lead)
+        if self.slide_speed is not None:
+            _v.positive("modulation.slide_speed", self.slide_speed)
+        if self.entry_acceleration_limit is not None:
+            _v.positive("modulation.entry_acceleration_limit", self.entry_acceleration_limit)
+        if self.eta_bar is not None:
+            _v.nonnegative("modulation.eta_bar", self.eta_bar)
+            if not self.eta_bar < self.rho:
+                _v.fail("modulation.eta_bar", self.eta_bar, f"< rho = {self.rho} (Proposition 4)")
+            if self.delta >= 0.0 or abs(self.v + self.delta) > 1e-12 * abs(self.delta):
+                _v.fail(
+                    "modulation.v",
+                    self.v,
+                    f"-delta = {-self.delta} with modulation.eta_bar set (Eq 16), and delta < 0",
+                )
+        if not isinstance(self.anchor_at_touch, bool | np.bool_):
+            _v.fail("modulation.anchor_at_touch", self.anchor_at_touch, "true or false")
         _v.choice(
             "modulation.contact_detection", self.contact_detection, ("position", "force", "either")
         )

@@ -4,10 +4,13 @@ Eq 26 and Objective 1's condition of an entry state, and the ideal touch of the 
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 from typing import NamedTuple
 
+import numpy as np
+
 from drake_contact import checks as _v
-from drake_contact.law.equations import normal_gain_one
+from drake_contact.law.equations import normal_gain_force, normal_gain_one
 from drake_contact.law.integration import rk4_step
 from drake_contact.law.params import ModulationParams
 
@@ -44,6 +47,143 @@ def proposition4(xn0: float, vn0: float, delta: float, eta_bar: float) -> tuple[
     return -delta, (delta - vn0) / (xn0 - eta_bar)
 
 
+def entry_omega(xn0: float, vn0: float, params: ModulationParams) -> float:
+    """The approach's omega for an entry at ``(xn0, vn0)`` (heights above the believed surface).
+
+    With ``eta_bar`` set and an entry faster than delta above ``eta_bar``: Proposition 4's Eq 16,
+    ``(delta - vn0) / (xn0 - eta_bar)`` (v = -delta), so Eq 22 brings vn to delta at
+    ``xn = eta_bar`` whatever the entry speed; capped by ``entry_acceleration_limit``, the arm's
+    normal acceleration: the deceleration Eq 22 asks at the entry is ``omega |vn0 - (delta + v)|``.
+    Otherwise ``params.omega`` (an entry already slower than delta needs no Eq 22).
+    """
+    p = params
+    if p.eta_bar is None or not vn0 < p.delta or not xn0 > p.eta_bar:
+        return p.omega
+    omega = (p.delta - vn0) / (xn0 - p.eta_bar)
+    if p.entry_acceleration_limit is not None:
+        omega = min(omega, p.entry_acceleration_limit / abs(vn0 - (p.delta + p.v)))
+    return omega
+
+
+def time_to_delta(xn0: float, vn0: float, omega: float, v: float, delta: float) -> float:
+    """``t*`` of Eq 25b: how long Eq 22 takes from ``vn0 < delta`` to ``vn = delta`` (s)."""
+    return math.log((v + delta - vn0) / v) / omega
+
+
+def touch_time_bound(
+    xn0: float, vn0: float, eta: float, params: ModulationParams, omega: float | None = None
+) -> float:
+    """The least time (s) from an entry at ``(xn0, vn0)`` to the touch of a surface at ``eta``.
+
+    Eq 22 takes ``t*`` (Eq 25b) to bring vn to delta at Eq 26's height; below it Objective 1
+    allows no normal speed beyond ``|delta|``, so the rest, down to ``eta``, takes at least
+    ``(height - eta) / |delta|``: ``t* + (height - eta) / |delta|`` (a surface above that height is
+    met during Eq 22, no sooner than its own ``t``: the bound is then the time Eq 25 takes to
+    reach it). ``omega`` defaults to ``entry_omega`` of the entry.
+    """
+    p = params
+    w = entry_omega(xn0, vn0, p) if omega is None else omega
+    if not vn0 < p.delta:
+        return max(0.0, xn0 - eta) / abs(p.delta)
+    height = eq26_height(xn0, vn0, w, p.v, p.delta)
+    t_star = time_to_delta(xn0, vn0, w, p.v, p.delta)
+    if eta <= height:
+        return t_star + (height - eta) / abs(p.delta)
+    # Eq 25: xn(t) = xn0 + (delta + v) t + (vn0 - delta - v) (1 - e^-wt) / w; solve xn(t) = eta.
+    lo, hi = 0.0, t_star
+    for _ in range(80):
+        mid = 0.5 * (lo + hi)
+        xn = xn0 + (p.delta + p.v) * mid + (vn0 - p.delta - p.v) * (1 - math.exp(-w * mid)) / w
+        lo, hi = (mid, hi) if xn > eta else (lo, mid)
+    return hi
+
+
+@dataclass(frozen=True)
+class PressCurve:
+    """A tool's normal contact force against its penetration into a rigid plane, sampled:
+    ``depths`` (m, increasing from 0) and ``forces`` (N, non-decreasing), piecewise linear
+    between the samples (``stations.plant.ToolPressCurve`` measures one)."""
+
+    depths: tuple
+    forces: tuple
+
+    def force(self, depth: float) -> float:
+        """The contact force (N) at a penetration ``depth`` (m)."""
+        return float(np.interp(depth, self.depths, self.forces, left=0.0))
+
+    def depth(self, force: float) -> float:
+        """The penetration (m) that carries ``force`` (N), within the sampled range."""
+        F = _v.positive("force", force)
+        if F > self.forces[-1]:
+            _v.fail(
+                "modulation.contact_force", F, f"<= {self.forces[-1]:.4g} N (the press curve's)"
+            )
+        return float(np.interp(F, self.forces, self.depths))
+
+    def stiffness(self, force: float) -> float:
+        """``dF/dd`` (N/m) at the penetration that carries ``force``: the slope of the segment
+        there (central over its neighbours)."""
+        d = self.depth(force)
+        i = int(np.clip(np.searchsorted(self.depths, d), 1, len(self.depths) - 1))
+        lo, hi = max(i - 1, 0), min(i + 1, len(self.depths) - 1)
+        return float((self.forces[hi] - self.forces[lo]) / (self.depths[hi] - self.depths[lo]))
+
+
+def force_row_gains(
+    bandwidth: float, damping_ratio: float, stiffness: float
+) -> tuple[float, float]:
+    """``(force_gain, force_rate_time)`` that give the force loop ``s^2 + 2 zeta w s + w^2`` on a
+    contact of ``stiffness`` k (N/m): ``g = w^2 / k`` and ``tau = 2 zeta / w`` (the loop of the
+    force row on an acceleration-tracking tool, with ``force_damping`` small beside ``g tau k``)."""
+    w = _v.positive("modulation.force_bandwidth", bandwidth)
+    zeta = _v.positive("modulation.force_damping_ratio", damping_ratio)
+    k = _v.positive("contact stiffness", stiffness)
+    return w * w / k, 2.0 * zeta / w
+
+
+def unload_time(
+    press: PressCurve,
+    params: ModulationParams,
+    period: float,
+    delay: float,
+    dt: float = 1e-5,
+    t_max: float = 1.0,
+) -> float:
+    """How long (s) a departing tool held at ``contact_force`` takes to lift off: the force row
+    unloading toward ``-contact_force`` until the contact force is zero.
+
+    The model of the closed loop: the tool follows the commanded normal acceleration exactly, the
+    command computed at each tick (every ``period`` s) from the force sampled there (and its rate
+    over the tick) and applied ``delay`` s later for a period; the contact force is
+    ``press.force(d)`` (N) at a penetration d (m), the tool's measured press curve, and the tool
+    starts at rest at the penetration that carries ``contact_force``. This is the
+    ``departure_lead`` that makes a preloaded tool lift off physically at x^l.
+    """
+    p = params
+    F_d = _v.positive("modulation.contact_force", p.contact_force)
+    h, dp = _v.positive("period", period), _v.nonnegative("delay", delay)
+    press_force = press.force
+    depth, vel, t = press.depth(F_d), 0.0, 0.0
+    ticks = int(round(h / dt))
+    lag = int(round(dp / dt))
+    pending, applied, F_prev = [], 0.0, F_d
+    for i in range(int(round(t_max / dt))):
+        F = press_force(depth) if depth > 0.0 else 0.0
+        if F <= 0.0 and i > 0:
+            return t
+        if i % ticks == 0:
+            rate = (F - F_prev) / h
+            F_prev = F
+            a = normal_gain_force(vel, F, p, rate, target=-F_d)
+            pending.append((i + lag, a))
+        while pending and pending[0][0] <= i:
+            applied = pending.pop(0)[1]
+        vel += applied * dt  # vel: the tool's normal velocity (out of the surface positive)
+        depth -= vel * dt
+        t += dt
+    return math.inf
+
+
 def theorem1_omega_ok(xn0: float, vn0: float, omega: float) -> bool:
     """Condition (5): ``|vn0| / xn0 <= omega`` (no overshoot of the critically damped approach)."""
     return abs(vn0) / xn0 <= omega
@@ -71,7 +211,8 @@ def ideal_touch(
     """``(t_touch, vn_touch)``: when and how fast the ideal pre-contact normal dynamics touch.
 
     RK4 of ``xn'' = h(xn + approach_depth, vn)`` (the law fully active, Gamma <= rho, on a plane
-    and tracked exactly) from ``(xn0, vn0)`` until ``xn = 0``, interpolated within the step.
+    and tracked exactly, with the omega this entry latches: ``entry_omega``) from ``(xn0, vn0)``
+    until ``xn = 0``, interpolated within the step.
     Returns ``(inf, nan)`` when it does not touch within ``t_max`` s (e.g. ``v / |delta| >= 2`` at
     ``approach_depth = 0``, ERRATA item 11). For choosing ``approach_depth`` over a spread of entries.
     """
@@ -80,9 +221,10 @@ def ideal_touch(
     dt = _v.positive("dt", dt)
     t_max = _v.positive("t_max", t_max)
     shift = params.approach_depth
+    omega = entry_omega(xn, vn, params)
 
     def acc(x, v):
-        return normal_gain_one(x + shift, v, params)
+        return normal_gain_one(x + shift, v, params, omega)
 
     t = 0.0
     while t < t_max:
@@ -106,7 +248,7 @@ class Objective1Check(NamedTuple):
 
 
 def objective1_condition(
-    xn0: float, vn0: float, params: ModulationParams, eta: float = 0.0
+    xn0: float, vn0: float, params: ModulationParams, eta: float = 0.0, omega: float | None = None
 ) -> Objective1Check:
     """Does the entry state ``(xn0, vn0)`` (at Gamma = rho, heights above the believed plane) keep
     Objective 1, ``delta <= vn <= 0`` at the touch of the true surface ``xn = eta``?
@@ -120,7 +262,8 @@ def objective1_condition(
     there), so it too needs nothing. A surface at or below ``-approach_depth`` is never touched
     (vn* -> 0 at that plane): Objective 1 holds vacuously, ``holds`` is True. The elastic law
     (Eq 4) needs condition (5), ``|vn0| / xn0 <= omega`` (Theorem 1, a known surface: eta is not
-    used), reported with a None margin.
+    used), reported with a None margin. ``omega`` is the one in force after the entry (default
+    ``entry_omega`` of it: Proposition 4's with ``eta_bar``, else ``params.omega``).
     """
     xn0 = _v.finite_scalar("xn0", xn0)
     vn0 = _v.finite_scalar("vn0", vn0)
@@ -133,5 +276,6 @@ def objective1_condition(
         return Objective1Check(True, None, 3)
     if vn0 >= p.delta:
         return Objective1Check(True, None, 2)
-    margin = eq26_height(xn0, vn0, p.omega, p.v, p.delta) - eta
+    w = entry_omega(xn0, vn0, p) if omega is None else omega
+    margin = eq26_height(xn0, vn0, w, p.v, p.delta) - eta
     return Objective1Check(bool(margin > 0.0), margin, 1)

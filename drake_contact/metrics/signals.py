@@ -49,6 +49,8 @@ class RunLogs:
     x_cmd: object = signal(unit="[m, m/s]", port="ds.x_cmd", latched=True)
     phase: object = signal(port="ds.phase", latched=True)
     gamma: object = signal(unit="m", port="ds.gamma", latched=True)
+    #: the approach's omega in force (Proposition 4's of the last entry with eta_bar)
+    omega: object = signal(unit="1/s", port="ds.omega", latched=True)
     #: the sensor's true sample of the tool's contact force
     F_T_W: object = signal(unit="N", port="tool.F_T_W", latched=True)
     F_T_W_sensed: object = signal(

@@ -27,6 +27,8 @@ def collect_logs(station, context, setup) -> dict:
     logs.update(_derived_logs(station, logs["state"], signals.derived()))
     logs["phase"] = logs["phase"][:, 0]
     logs["gamma"] = logs["gamma"][:, 0]
+    if "omega" in logs:
+        logs["omega"] = logs["omega"][:, 0]
     add_surface_kinematics(logs, setup.surface)
     logs.update(plant_step_logs(station, context, setup))
     return logs

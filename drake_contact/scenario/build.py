@@ -50,7 +50,12 @@ def make_law(scenario: Scenario) -> ContactTransitionLaw:
         contact_force=m.contact_force,
         force_gain=m.force_gain,
         force_damping=m.force_damping,
+        force_rate_time=m.force_rate_time,
         departure_lead=m.departure_lead,
+        slide_speed=m.slide_speed,
+        eta_bar=m.eta_bar,
+        entry_acceleration_limit=m.entry_acceleration_limit,
+        anchor_at_touch=m.anchor_at_touch,
         contact_detection=m.contact_detection,
         contact_detection_force=m.contact_detection_force,
     )

@@ -1,13 +1,13 @@
 """Derived fields, filled once before validation (``resolve``): the contact preset's values, the
 fender's plane through its measured markers, the tilt, Proposition 1's rho and omega from the arm's
-normal limits, the paper's nominal DS fitted to the arm, Proposition 4's v and omega."""
+normal limits, the paper's nominal DS fitted to the arm, the force row sized on the tool."""
 
 import dataclasses
 
 import numpy as np
 
 from drake_contact import checks as _v
-from drake_contact.law import proposition1, proposition4
+from drake_contact.law import proposition1
 from drake_contact.law.nominal import fitted_time_scale, paper_gains
 from drake_contact.scenario.build import make_surface, surface_is_flat
 from drake_contact.scenario.fender import plane_through_points
@@ -90,8 +90,8 @@ def apply_tilt(scenario: Scenario) -> Scenario:
 
 def derive_parameters(scenario: Scenario) -> Scenario:
     """Applies ``tilt_deg`` and the contact preset (``resolve_contact``), then fills rho and omega
-    from Proposition 1 when ``modulation.normal_limits`` is set (ERRATA 1), and v and omega from
-    Proposition 4 when ``modulation.eta_bar`` is set (ERRATA 2, 3)."""
+    from Proposition 1 when ``modulation.normal_limits`` is set (ERRATA 1), Eq 16's cap from them
+    with ``eta_bar``, and the force row from the tool's press curve with ``force_bandwidth``."""
     scenario = apply_tilt(apply_fender_plane(scenario))
     scenario = dataclasses.replace(scenario, contact=resolve_contact(scenario.contact))
     m = scenario.modulation
@@ -103,17 +103,49 @@ def derive_parameters(scenario: Scenario) -> Scenario:
         m = dataclasses.replace(m, rho=rho, omega=omega)
         scenario = dataclasses.replace(scenario, modulation=m)
     scenario = derive_paper_nominal(scenario)
+    return derive_force_row(derive_entry_limit(scenario))
+
+
+def derive_entry_limit(scenario: Scenario) -> Scenario:
+    """With ``eta_bar`` and ``normal_limits``: Eq 16's omega is capped by the arm's an_max."""
     m = scenario.modulation
-    if m.eta_bar is None and m.entry_velocity is None:
+    if m.eta_bar is None or m.normal_limits is None:
         return scenario
-    if m.eta_bar is None or m.entry_velocity is None:
-        _v.fail(
-            "modulation.eta_bar/entry_velocity",
-            [m.eta_bar, m.entry_velocity],
-            "both set, or neither",
-        )
-    v, omega = proposition4(m.rho, m.entry_velocity, m.delta, m.eta_bar)
-    return dataclasses.replace(scenario, modulation=dataclasses.replace(m, v=v, omega=omega))
+    m = dataclasses.replace(m, entry_acceleration_limit=float(m.normal_limits[1]))
+    return dataclasses.replace(scenario, modulation=m)
+
+
+def derive_force_row(scenario: Scenario) -> Scenario:
+    """With ``modulation.force_bandwidth``: the force row sized on the station's tool.
+
+    The tool's press curve (``registry.StationEntry.press_curve``, with the scenario's contact
+    properties) gives its stiffness k at ``contact_force``; ``law.force_row_gains`` makes the loop
+    of that bandwidth and damping ratio (``g = w^2 / k``, ``tau = 2 zeta / w``), and
+    ``law.unload_time`` of that loop on the press curve is the departure lead (the controller's
+    period, its command one plant step late), so a preloaded tool lifts off at x^l."""
+    from drake_contact import registry
+    from drake_contact.law import ModulationParams, force_row_gains, unload_time
+
+    m = scenario.modulation
+    if m.force_bandwidth is None:
+        return scenario
+    _v.positive("modulation.force_bandwidth", m.force_bandwidth)
+    F_d = _v.positive("modulation.contact_force", m.contact_force)
+    entry = registry.station(scenario.station)
+    if entry.press_curve is None:
+        _v.fail("modulation.force_bandwidth", m.force_bandwidth, f"None on station {entry.name!r}")
+    press = entry.press_curve(scenario.contact)
+    k = press.stiffness(F_d)
+    gain, rate_time = force_row_gains(m.force_bandwidth, m.force_damping_ratio, k)
+    m = dataclasses.replace(m, force_gain=gain, force_rate_time=rate_time, contact_stiffness=k)
+    loop = ModulationParams(
+        contact_force=F_d, force_gain=gain, force_rate_time=rate_time,
+        force_damping=_v.nonnegative("modulation.force_damping", m.force_damping),
+    )  # fmt: skip
+    period = _v.positive("controller.period", scenario.controller.period)
+    lead = unload_time(press, loop, period, delay=scenario.plant.time_step)
+    m = dataclasses.replace(m, departure_lead=lead)
+    return dataclasses.replace(scenario, modulation=m)
 
 
 #: The marker noise's own stream of the scenario's seed (the sensor noise has another).

@@ -50,7 +50,17 @@ MOVED_KEYS = {
 }
 
 
+#: Keys that are gone, and why.
+REMOVED_KEYS = {
+    "modulation.entry_velocity": (
+        "Proposition 4 now takes each entry's own measured state (modulation.eta_bar alone)"
+    ),
+}
+
+
 def _unknown_key(key: str, known) -> ValueError:
+    if key in REMOVED_KEYS:
+        return ValueError(f"key = {key!r} is unknown: {REMOVED_KEYS[key]}")
     for old, new in MOVED_KEYS.items():
         if key == old or key.startswith(old + "."):
             return ValueError(f"key = {key!r} is unknown: it moved to {new + key[len(old) :]!r}")

@@ -25,10 +25,13 @@ class ModulationConfig:
     Sigma: list[list[float]] | None = None  # Eq 10, d x d; None = identity
     contact_tolerance: float = 0.0  # m
     contact_depth: float = 0.0  # m, penetration held once in contact
-    #: m and m/s: when both are set, v and omega are derived from Proposition 4 / Eq 16 with the
-    #: entry state (xn0 = rho, vn0 = entry_velocity) and the uncertainty bound eta_bar.
+    #: m, >= 0, < rho, or None: Proposition 4 at every entry (``ModulationParams.eta_bar``): an
+    #: entry faster than delta takes Eq 16's omega of its own state, so vn reaches delta eta_bar
+    #: above the believed surface (v must be -delta). None: omega is fixed (Theorem 2).
     eta_bar: float | None = None
-    entry_velocity: float | None = None
+    #: m/s^2, > 0, or None: caps Eq 16's omega so the entry's deceleration stays within it;
+    #: derived from normal_limits' an_max when those are set.
+    entry_acceleration_limit: float | None = None
     #: [vn_max (m/s), an_max (m/s^2)]: the arm's normal velocity and acceleration limits over the
     #: task (``drake-contact reach``, ``studies.arm_limits.ArmNormalLimits``). When set, rho and omega are
     #: derived from them by Proposition 1 (ERRATA item 1) at load, and the dump shows both.
@@ -40,9 +43,22 @@ class ModulationConfig:
     approach_depth: float = 0.0
     #: N, >= 0: the normal force held in contact from the measured force (0: the paper's law).
     contact_force: float = 0.0
-    force_gain: float = 9e-3  # m/s^2 per N, > 0: the force row's admittance gain
-    force_damping: float = 30.0  # 1/s, > 0: the force row's damping (see ModulationParams)
+    force_gain: float = 9e-3  # m/s^2 per N, > 0: the force row's gain g
+    force_damping: float = 30.0  # 1/s, >= 0: its damping of the absolute normal velocity
+    force_rate_time: float = 0.0  # s, >= 0: its rate time tau of the measured force
+    #: 1/s, > 0, or None: the force loop's bandwidth. When set, force_gain, force_rate_time,
+    #: contact_stiffness and departure_lead are derived at load (``scenario.derive``) from the
+    #: station's tool press curve at contact_force, replacing what is written there.
+    force_bandwidth: float | None = None
+    force_damping_ratio: float = 0.9  # the force loop's damping ratio, with force_bandwidth
+    #: N/m: the tool's normal contact stiffness at contact_force (derived with force_bandwidth).
+    contact_stiffness: float | None = None
     departure_lead: float = 0.0  # s, >= 0: depart when x + lead xdot reaches x^l (0: the paper)
+    #: m/s, > 0, or None: in contact the tangential attractor slides no faster (None: Eq 6).
+    slide_speed: float | None = None
+    #: Beyond the paper: at the contact latch the law (and the nominal's target) moves onto the
+    #: surface the touch found (false: the believed surface throughout).
+    anchor_at_touch: bool = False
     #: Beyond the paper: "position" (the paper: CONTACT when xn <= contact_tolerance), "force"
     #: (when the sensed normal force reaches contact_detection_force, N) or "either".
     contact_detection: str = "position"

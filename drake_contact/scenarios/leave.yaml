@@ -1,14 +1,11 @@
 # Section IV, Scenario 1 (Fig. 1a) on the iiwa 14: touch x^c, slide, leave the table at x^l.
 #
-# Layout. The paper's Table I starts are around [-0.5 +- 0.2, 0.0 +- 0.4, 0.8 +- 0.1] in its robot's
-# base frame, its arm reaching along -x. Here the arm reaches forward along +x over a table top at
-# z = 0.3 m (its 1.2 x 1.2 m top centred at x = 0.8 m, clear of the robot's base), and the task runs
-# along +y at x = 0.45 m. With the tool held vertical the iiwa 14 reaches z = 0.6 m only within a
-# radius of about 0.6 m of its base axis (joint 6 is limited to 120 deg), so the start
-# [0.45, -0.35, 0.6] is 0.3 m above the table (0.1 m outside the transition region), about where the
-# paper's starts are relative to their surface.
-#
-# Measured numbers (with and without the law): README, section "`leave` and `stop`" and "A contact that is held".
+# Layout. The paper's Table I starts are around [-0.5, 0.0, 0.8] in its robot's base frame, its arm
+# reaching along -x. Here the arm reaches forward along +x over a table top at z = 0.3 m (its
+# 1.2 x 1.2 m top centred at x = 0.8 m, clear of the robot's base), and the task runs along +y at
+# x = 0.45 m. With the tool held vertical the iiwa 14 reaches z = 0.6 m only close to its base
+# axis (joint 6 is limited to 120 deg), so the start is 0.3 m above the table, just outside the
+# transition region, about where the paper's starts are relative to their surface.
 name: leave
 paper: table1_setup1_scenario1   # the paper's row of this task (scenario/paper.py)
 station: iiwa
@@ -18,64 +15,59 @@ description: >-
   x^c, the tool slides toward 2 x^l - x^c and departs at x^l; the nominal DS then lifts it away.
 modulation:
   enabled: true
-  # delta as in the paper (Table I); v = -delta (Eq. 16, ERRATA item 2).
   sigma: 0.01
   # rho and omega from Proposition 1 (ERRATA item 1) with this arm's own limits along the normal
-  # over the task's paths from the campaign's box, the tool held normal (`drake-contact reach
-  # leave`, arm_limits.ArmNormalLimits, "held"): rho = 3 vn_max^2 / an_max = 0.109 m, omega =
-  # an_max / (3 vn_max) = 1.97 1/s. The nominal DS below enters at 0.17-0.20 m/s < rho omega =
-  # vn_max, so Eq 26 keeps a margin of >= 11 mm over the box (ideal).
+  # over the task's paths from the campaign's box, the tool held normal (`drake-contact reach leave`,
+  # its "held" limits).
   normal_limits: [0.2144, 1.265]
-  v: 0.01
-  delta: -0.01
+  v: 0.01         # = -delta (Eq 16, ERRATA item 2)
+  delta: -0.01    # m/s, as in Table I
+  # Proposition 4 at every entry: omega is Eq 16's of the entry state, so vn reaches delta 10 mm
+  # above the table whatever the entry speed (a slow entry is not braked high above the table), and
+  # Objective 1 keeps that margin for the servo's lag; the arm's an_max caps it.
+  eta_bar: 0.01
   elastic: false
   tangential: attractor
   departure: latch
-  # Beyond the paper (README "A contact that is held"). approach_depth: the band acts on the height
-  # above a plane 20 mm below the table, about 4 v/omega: the ideal touch is at
-  # |delta| D / (D + v/omega) = 0.80 |delta| for every entry that reaches delta (ideal_touch);
-  # more depth gains < 0.3 s and brings the touch toward |delta|, which the servo's lag could then
-  # exceed. contact_force: 0.5 N, the preload the arm holds within the 5 mm
-  # lift-off target (it gives way ~5 mm/N across the slide). force_gain 0.6 m/s^2/N: a 6 % droop of
-  # the held force (m* g ~ 18); force_damping 40 1/s damps the tip-on-arm contact mode (2 omega
-  # rings at 4.5 Hz). departure_lead 0.065 s: after the switch the nominal DS lifts the preloaded
-  # tip gently (0.08 m/s^2, from K's coupling), so it unloads and lifts off 60-70 ms later, at x^l (moving: 2.9 mm).
+  # Beyond the paper (docs: theory). approach_depth: below delta the band acts on the height above
+  # a plane 20 mm below the table, a few v/omega, so the touch is near delta in bounded time.
   approach_depth: 0.02
+  # contact_force: the preload held on the table by the force row, sized on the tool's own press
+  # curve (force_bandwidth, force_damping_ratio), so the same loop holds 0.5 N or 5 N; a small
+  # damping of the absolute velocity only, so a surface that moves under the tool is followed.
   contact_force: 0.5
-  force_gain: 0.6
-  force_damping: 40.0
-  departure_lead: 0.065
-  # contact_detection "either" (beyond the paper): CONTACT also latches when the sensed normal
-  # force reaches 0.1 N (5 sigma of a 0.02 N sensor; measured 22-30 ms after the touch), so a
-  # surface a little above the believed one is still found; with the surface known exactly the
-  # position latch fires first, at the touch, as in the paper (leave's numbers are unchanged).
+  force_bandwidth: 70.0
+  force_damping_ratio: 0.9
+  force_damping: 2.0
+  # CONTACT also latches on the sensed force, so a surface a little above the believed one is
+  # still found; with the table where the law believes it the position latch fires first.
   contact_detection: either
   contact_detection_force: 0.1
+  # The law, and the nominal's target, move onto the surface the touch found.
+  anchor_at_touch: true
 surface:
   normal: [0.0, 0.0, 1.0]
   point: [0.8, 0.0, 0.3]   # the centre of the table top (the plane z = 0.3 m)
-  # A rigid half-space in place of the box's top: the same contact (logs identical to 1e-12), the
-  # in-contact plant twice as fast (`drake-contact bench station`).
+  # A rigid half-space in place of the box's top: the same contact, a faster plant step in
+  # contact (`drake-contact bench station`).
   collision_geometry: halfspace
 nominal:
-  # f = -D xdot - K (x - x^t), our own design for this arm (README "The nominal DS"): tangentially
-  # critically damped at 1.5 1/s, so the tool is over x^c before it touches; normally underdamped
-  # (0.95 1/s, damping ratio 0.4) toward x^t 10 mm above x^c, so the unmodulated DS overshoots into
-  # the table at ~0.17 m/s and bounces, while the modulated one enters the transition region at
-  # 0.17-0.20 m/s over the campaign's starts, below Proposition 1's vn_max; the small coupling
-  # -0.3 (y - y^t) lifts the tool after the departure at x^l (y - y^t = +0.25 m).
-  # Peak tool speed 0.30 m/s, peak |f| 0.98 m/s^2 (ideal, over the campaign's box).
+  # f = -D xdot - K (x - x^t), our own design for this arm (docs: the nominal DS): tangentially
+  # critically damped, so the tool is over x^c before it touches; normally underdamped toward x^t
+  # 10 mm above x^c, so the unmodulated DS overshoots into the table and bounces, while the
+  # modulated one enters the transition region below Proposition 1's vn_max; the small coupling
+  # -0.3 (y - y^t) lifts the tool after the departure at x^l.
   D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.76]]
   K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 0.9025]]
   target: [0.45, 0.0, 0.31]   # x^t: 10 mm above x^c
 initial_position: [0.45, -0.35, 0.6]
-# m, campaigns: starts drawn in initial_position +- this. On this placement the whole task is feasible
-# from only 52 % of Table I's +-0.2/0.4/0.1 m box (`drake-contact reach`), so campaigns use +-5 cm along
-# the table and +-2 cm in height (96 % feasible).
+# m, campaigns: starts drawn in initial_position +- this. On this placement the whole task is
+# feasible from only part of Table I's box (`drake-contact reach`), so campaigns use a small box;
+# table1_leave has Table I's, on a lower table.
 initial_position_range: [0.05, 0.05, 0.02]
 contact_point: [0.45, 0.0, 0.3]
 leave_point: [0.45, 0.25, 0.3]
-duration: 8.5  # s: departure at ~6.1 s from the nominal start (by ~7 s from the campaign's), then the lift away
+duration: 8.5  # s: the departure and the lift away from the campaign's slowest starts
 seed: 0
 plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001
@@ -87,6 +79,6 @@ contact:
   preset: elastic   # no dissipation: an unmodulated impact bounces
 controller:
   period: 0.005   # 200 Hz, as on the paper's robot
-  # rad/s: the joint velocity servo, Kd = 2 M_jj omega_s. The unmodulated impact bounces at 50, 100
-  # and 200 (restitution ~0.6 at 100); the peak force grows with it (280, 320, 400 N).
+  # rad/s: the joint velocity servo, Kd = 2 M_jj omega_s: a stiff servo, so the unmodulated impact
+  # bounces (`drake-contact restitution`).
   servo_bandwidth: 100.0

@@ -13,8 +13,6 @@
 # normal law compensates the turning of the normal (law.CurvedSurface.normal_rate). The
 # tangential attractor pulls toward 2 x^l - x^c, which lies in the plane of the sphere's centre,
 # x^c and x^l: the slide follows the great circle through x^c and x^l.
-#
-# Measured numbers (with and without the law): README, section "Baselines, tilted and curved surfaces" and "A contact that is held".
 name: sphere
 station: iiwa
 description: >-
@@ -24,35 +22,24 @@ description: >-
   x^l; the nominal DS then lifts it away.
 modulation:
   enabled: true
-  # rho and omega from Proposition 1 with leave's normal limits (`drake-contact reach leave`: the same
-  # arm over nearly the same workspace; `reach` checks planes only): rho = 0.109 m, omega = 1.97 1/s.
-  # The nominal DS's time scale below makes the entry ~0.192 m/s, just below rho omega = 0.214 m/s.
+  # rho and omega from Proposition 1 with leave's normal limits (`drake-contact reach leave`: the
+  # same arm over nearly the same workspace; `reach` checks planes only). The rest is leave's law
+  # (leave.yaml says why): Eq 16 at every entry, the force row sized on the tool.
   normal_limits: [0.2144, 1.265]
-  v: 0.01         # m/s, = -delta (Eq. 16, ERRATA item 2)
+  v: 0.01         # m/s, = -delta (Eq 16, ERRATA item 2)
   delta: -0.01    # m/s, as in leave (Table I)
+  eta_bar: 0.01
   elastic: false
   tangential: attractor
   departure: latch
-  # Beyond the paper (README "A contact that is held"). approach_depth: the band acts on the height
-  # above a plane 20 mm below the table, about 2-3 v/omega: the ideal touch is at
-  # |delta| D / (D + v/omega) = 0.80 |delta| (omega = 1.97) for every entry that reaches
-  # delta (ideal_touch); more depth gains < 0.3 s and brings the touch toward |delta|, which the
-  # servo's lag could then exceed. contact_force: 0.5 N, the preload the arm holds within the 5 mm
-  # lift-off target (it gives way ~5 mm/N across the slide). force_gain 0.6 m/s^2/N: a 6 % droop of
-  # the held force (m* g ~ 18); force_damping 40 1/s damps the tip-on-arm contact mode (2 omega
-  # rings at 4.5 Hz). departure_lead 0.02 s: the preloaded tip unloads and lifts 15-20 ms after
-  # the switch, so it lifts off at x^l.
   approach_depth: 0.02
   contact_force: 0.5
-  force_gain: 0.6
-  force_damping: 40.0
-  departure_lead: 0.02
-  # contact_detection "either" (beyond the paper): CONTACT also latches when the sensed normal
-  # force reaches 0.1 N (5 sigma of a 0.02 N sensor; measured 22-30 ms after the touch), so a
-  # surface a little above the believed one is still found; with the surface known exactly the
-  # position latch fires first, at the touch, as in the paper (leave's numbers are unchanged).
+  force_bandwidth: 70.0
+  force_damping_ratio: 0.9
+  force_damping: 2.0
   contact_detection: either
   contact_detection_force: 0.1
+  anchor_at_touch: true
 surface:
   shape: sphere
   normal: [0.0, 0.0, 1.0]   # only fixes the dimension for a curved shape
@@ -61,7 +48,7 @@ surface:
 nominal:
   # leave's coupled DS (see leave.yaml): -6 (y - y^t) pulls the tool down while y < y^t, so M = I
   # hits the sphere; x^t is 0.1 m above the sphere's top.
-  # time_scale 1.15: the entry at Gamma = rho at ~0.192 m/s, as leave's (Eq 26 margin ~15 mm).
+  # time_scale: the entry at Gamma = rho about as fast as leave's, below Proposition 1's vn_max.
   time_scale: 1.15
   D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
   K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]
@@ -70,7 +57,7 @@ initial_position: [0.45, -0.3, 0.5]
 # On the sphere: centre + (-0.05, -+0.12, sqrt(0.3^2 - 0.05^2 - 0.12^2)).
 contact_point: [0.45, -0.12, 0.27037011669191546]
 leave_point: [0.45, 0.12, 0.27037011669191546]
-duration: 7.0   # s: departure at ~5.4 s, then the nominal DS lifting the tool
+duration: 7.0   # s: the departure, then the nominal DS lifting the tool
 seed: 0
 plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001

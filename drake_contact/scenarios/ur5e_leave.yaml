@@ -15,7 +15,7 @@ modulation:
   normal_limits: null
   rho: 0.2
   omega: 1.4
-  departure_lead: 0.02
+  eta_bar: null   # omega fixed: this law's entry was designed by hand for Theorem 2
 nominal:
   D: [[8.0, 0.0, 0.0], [0.0, 8.0, 0.0], [0.0, 0.0, 8.0]]
   K: [[2.0, 0.0, 0.0], [0.0, 2.0, 0.0], [0.0, -6.0, 2.0]]

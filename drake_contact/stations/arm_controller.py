@@ -22,7 +22,7 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.solvers import Solve
 from pydrake.systems.controllers import InverseDynamics
-from pydrake.systems.primitives import ConstantValueSource
+from pydrake.systems.primitives import Adder, ConstantValueSource, ZeroOrderHold
 
 from drake_contact.systems import ModulatedDS
 from drake_contact.systems.frame_state import SplitFrameState
@@ -94,6 +94,7 @@ class ContactController:
     diff_ik: DifferentialInverseKinematicsIntegrator
     servo: object  # JointServoCommand
     feedforward: InverseDynamics
+    contact_feedforward: ZeroOrderHold  # tool_pose.tau_contact sampled at the ticks
     control_plant: MultibodyPlant
     control_tool_frame: object  # the tool frame in control_plant
     arm: object  # ModelInstanceIndex in the station's plant
@@ -155,8 +156,13 @@ def AddContactController(
       step): ``q_cmd`` <- ``diff_ik.joint_positions``, ``state`` <- the arm's state; output
       ``desired_state`` -> ``plant``'s desired-state input of ``arm``.
     - ``feedforward`` (``InverseDynamics`` of ``control_plant``):
-      ``desired_acceleration`` <- ``servo_command``, ``estimated_state`` <- the arm's state;
-      output -> ``plant``'s actuation input of ``arm``.
+      ``desired_acceleration`` <- ``servo_command``, ``estimated_state`` <- the arm's state.
+    - ``contact_feedforward`` (a ``ZeroOrderHold`` at ``period``): ``tool_pose.tau_contact``
+      with ``tool_pose.F_ff_W`` <- ``ds.F_ff_W``, the joint torques that cancel the contact force
+      the law holds (zero when it holds none), sampled at the ticks; ``actuation`` (an ``Adder``)
+      sums it with ``feedforward`` -> ``plant``'s actuation input of ``arm``. Without it the
+      velocity servo needs a velocity error to carry the held force, and the tool gives way in
+      proportion to it.
 
     Every body and frame is looked up here, none in a callback. Before simulating set the initial
     state with ``SetContactControllerState``.
@@ -189,7 +195,7 @@ def AddContactController(
     R_ref = R_WE_nominal if normal is None else turned_to_normal(R_WE_nominal, normal)
     surface = law.surface if follow_surface else None
     tool_pose = builder.AddNamedSystem(
-        "tool_pose", ToolPoseCommand(plant, tool_frame, R_ref, h, surface=surface)
+        "tool_pose", ToolPoseCommand(plant, tool_frame, R_ref, h, surface=surface, arm=arm)
     )
     builder.Connect(plant.get_state_output_port(), tool_pose.GetInputPort("state"))
     tool_state = builder.AddNamedSystem("tool_state", SplitFrameState(3))
@@ -232,7 +238,13 @@ def AddContactController(
         feedforward.get_input_port_desired_acceleration(),
     )
     builder.Connect(arm_state, feedforward.get_input_port_estimated_state())
-    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(arm))
+    builder.Connect(ds.GetOutputPort("F_ff_W"), tool_pose.GetInputPort("F_ff_W"))
+    contact_feedforward = builder.AddNamedSystem("contact_feedforward", ZeroOrderHold(h, n))
+    builder.Connect(tool_pose.GetOutputPort("tau_contact"), contact_feedforward.get_input_port())
+    actuation = builder.AddNamedSystem("actuation", Adder(2, n))
+    builder.Connect(feedforward.get_output_port(), actuation.get_input_port(0))
+    builder.Connect(contact_feedforward.get_output_port(), actuation.get_input_port(1))
+    builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port(arm))
     return ContactController(
         tool_state=tool_state,
         ds=ds,
@@ -240,6 +252,7 @@ def AddContactController(
         diff_ik=diff_ik,
         servo=servo,
         feedforward=feedforward,
+        contact_feedforward=contact_feedforward,
         control_plant=control_plant,
         control_tool_frame=control_tool_frame,
         arm=arm,

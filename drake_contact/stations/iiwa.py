@@ -4,6 +4,8 @@ above a rigid sphere or cylinder (``surface.shape``), the tool held along the lo
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from drake_contact.registry import StationEntry, register_station
@@ -13,6 +15,7 @@ from drake_contact.stations.arm import (
     MakeArmStation,
     SetArmInitialState,
 )
+from drake_contact.stations.plant import ToolPressCurve
 
 #: rad: elbow up, the tool pointing straight down (pitches q2 - q4 + q6 = pi) with its tip at about
 #: (0.56, 0, 0.36) m. The DiffIK null-space target, the IK seed and the posture of the servo gains.
@@ -49,6 +52,7 @@ STATION = register_station(
         arm=IIWA,
         supports_fender=True,
         supports_reach=True,
+        press_curve=functools.partial(ToolPressCurve, "contact_tool.sdf"),
         description="a KUKA iiwa 14 with its contact tool, DiffIK and a joint velocity servo",
     )
 )

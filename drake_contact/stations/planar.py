@@ -2,18 +2,20 @@
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 from pydrake.math import RigidTransform, RotationMatrix
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
-from pydrake.systems.primitives import ZeroOrderHold
+from pydrake.systems.primitives import Adder, MatrixGain, ZeroOrderHold
 
 from drake_contact.registry import StationEntry, register_station
 from drake_contact.resources import AddPackageModel, MakeParser
 from drake_contact.scenario import surface_is_flat
 from drake_contact.stations.moving_surface import AddDrivenSurface
-from drake_contact.stations.plant import AddStationPlant, ApplyContactProperties
+from drake_contact.stations.plant import AddStationPlant, ApplyContactProperties, ToolPressCurve
 from drake_contact.stations.station import FinishStation, Station
 from drake_contact.stations.surfaces import SURFACE, AddCurvedSurfaceBody
 from drake_contact.stations.wiring import AddModulatedDS, DsBlocks
@@ -122,7 +124,16 @@ def MakePlanarStation(setup, meshcat=None) -> Station:
     builder.Connect(
         plant.get_state_output_port(tool_instance), feedforward.get_input_port_estimated_state()
     )
-    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(tool_instance))
+    # The contact force the law holds enters the feed-forward, sampled at the ticks (the tool's
+    # joints are its x and y): the servo then needs no velocity error to carry it.
+    held = builder.AddNamedSystem("contact_force_hold", ZeroOrderHold(h, 3))
+    builder.Connect(ds.GetOutputPort("F_ff_W"), held.get_input_port())
+    cancel = builder.AddNamedSystem("contact_feedforward", MatrixGain(-np.eye(2, 3)))
+    builder.Connect(held.get_output_port(), cancel.get_input_port())
+    actuation = builder.AddNamedSystem("actuation", Adder(2, 2))
+    builder.Connect(feedforward.get_output_port(), actuation.get_input_port(0))
+    builder.Connect(cancel.get_output_port(), actuation.get_input_port(1))
+    builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port(tool_instance))
 
     return FinishStation(
         builder, plant=plant, scene_graph=scene_graph, wiring=wiring, tool_body=tool_body,
@@ -184,6 +195,7 @@ STATION = register_station(
         set_initial_state=SetPlanarInitialState,
         tool_body="planar_tool",
         make_control_plant=MakeToolPlant,
+        press_curve=functools.partial(ToolPressCurve, "planar_tool.sdf"),
         description="a spherical tool on two prismatic joints above a plane (Fig. 2)",
     )
 )

@@ -1,6 +1,7 @@
 """The plant (Drake's ``MultibodyPlantConfig``, a scenario's ``plant``) and the tool-surface contact
 model (a scenario's ``contact``)."""
 
+import functools
 import logging
 
 import numpy as np
@@ -121,3 +122,95 @@ def ApplyContactProperties(
             "'halfspace'"
         )
     return c
+
+
+#: m: the press test's penetration step (``ToolPressCurve``).
+PRESS_STEP = 1e-5
+
+
+def ToolPressCurve(tool_model: str, contact: ContactConfig, *, max_force: float = 40.0):
+    """The tool's press curve (``law.PressCurve``): the normal force of its tip, the compliant
+    sphere that ``tool_model`` (a file of ``models/``) gives its body ``tool``, pressed into a rigid
+    half space with ``contact``'s properties (``ApplyContactProperties``), at penetrations every
+    ``PRESS_STEP`` from 0 until the force exceeds ``max_force`` (N).
+
+    A static geometry query (no dynamics), what a lab measures on a force plate: it is the
+    stiffness the force row's gains are sized with (``scenario.derive``). Cached per tool and
+    contact properties.
+    """
+    c = contact
+    key = (tool_model, c.hydroelastic_modulus, c.resolution_hint, c.margin, c.friction)
+    return _press_curve(*key, max_force)
+
+
+@functools.cache
+def _press_curve(tool_model, modulus, hint, margin, friction, max_force):
+    from pydrake.geometry import Box, Sphere
+    from pydrake.math import RigidTransform, RotationMatrix
+    from pydrake.multibody.tree import SpatialInertia
+    from pydrake.systems.framework import DiagramBuilder
+
+    from drake_contact.law import PressCurve
+
+    radius = _tip_radius(tool_model)
+    builder = DiagramBuilder()
+    config = MultibodyPlantConfig(
+        time_step=1e-3, contact_model="hydroelastic_with_fallback", use_sampled_output_ports=False
+    )
+    plant, scene_graph = AddMultibodyPlant(config, builder)
+    tip = plant.AddRigidBody("tip", SpatialInertia.SolidSphereWithMass(0.1, radius))
+    plant.RegisterCollisionGeometry(
+        tip, RigidTransform(), Sphere(radius), "tip", ProximityProperties()
+    )
+    ground = plant.AddRigidBody("ground", SpatialInertia.SolidBoxWithMass(1.0, 1.0, 1.0, 0.1))
+    plant.WeldFrames(plant.world_frame(), ground.body_frame(), RigidTransform())
+    plant.RegisterCollisionGeometry(
+        ground, RigidTransform([0.0, 0.0, -0.05]), Box(1.0, 1.0, 0.1), "top", ProximityProperties()
+    )
+    properties = ContactConfig(
+        preset="custom", hydroelastic_modulus=modulus, resolution_hint=hint, margin=margin,
+        friction=friction, hunt_crossley_dissipation=0.0, relaxation_time=0.0,
+    )  # fmt: skip
+    ApplyContactProperties(
+        plant, scene_graph, tip, ground, contact=properties, collision_geometry="halfspace"
+    )
+    plant.Finalize()
+    diagram = builder.Build()
+    context = plant.GetMyMutableContextFromRoot(diagram.CreateDefaultContext())
+    # The tip's +z pole faces the plane, as the tool's does (it is held along the normal).
+    R = RotationMatrix.MakeXRotation(np.pi)
+    depths, forces = [0.0], [0.0]
+    while forces[-1] <= max_force and depths[-1] < radius:
+        depth = depths[-1] + PRESS_STEP
+        plant.SetFreeBodyPose(context, tip, RigidTransform(R, [0.0, 0.0, radius - depth]))
+        results = plant.get_contact_results_output_port().Eval(context)
+        force = sum(
+            results.hydroelastic_contact_info(i).F_Ac_W().translational()[2]
+            for i in range(results.num_hydroelastic_contacts())
+        )
+        depths.append(depth)
+        forces.append(max(forces[-1], abs(float(force))))
+    return PressCurve(tuple(depths), tuple(forces))
+
+
+def _tip_radius(tool_model: str) -> float:
+    """The radius of the sphere the body ``tool`` of ``tool_model`` collides with."""
+    from pydrake.geometry import SceneGraph, Sphere
+    from pydrake.multibody.plant import MultibodyPlant
+
+    from drake_contact.resources import AddPackageModel, MakeParser
+
+    plant = MultibodyPlant(0.0)
+    scene_graph = SceneGraph()
+    plant.RegisterAsSourceForSceneGraph(scene_graph)
+    (instance,) = AddPackageModel(MakeParser(plant), tool_model)
+    body = plant.GetBodyByName("tool", instance)
+    inspector = scene_graph.model_inspector()
+    shapes = [inspector.GetShape(g) for g in plant.GetCollisionGeometriesForBody(body)]
+    spheres = [s for s in shapes if isinstance(s, Sphere)]
+    if len(spheres) != 1:
+        raise ValueError(
+            f"tool_model = {tool_model!r} is invalid: allowed a tool whose body 'tool' collides "
+            "with one sphere (its tip)"
+        )
+    return spheres[0].radius()

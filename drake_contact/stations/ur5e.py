@@ -4,6 +4,8 @@ controller as the iiwa (``arm.MakeArmStation``)."""
 
 from __future__ import annotations
 
+import functools
+
 import numpy as np
 
 from drake_contact.registry import StationEntry, register_station
@@ -13,6 +15,7 @@ from drake_contact.stations.arm import (
     MakeArmStation,
     SetArmInitialState,
 )
+from drake_contact.stations.plant import ToolPressCurve
 
 #: rad: the tool tip pointing straight down at about (0.45, 0, 0.4) m, the elbow bent away from
 #: its stretch singularity (q3 = 0) and the wrist from its own (q5 = 0): the IK seed, the servo
@@ -51,6 +54,7 @@ STATION = register_station(
         tool_body="contact_tool",
         make_control_plant=MakeUR5eControlPlant,
         arm=UR5E,
+        press_curve=functools.partial(ToolPressCurve, "contact_tool.sdf"),
         description="a UR5e with the iiwa station's contact tool and controller",
     )
 )

@@ -150,6 +150,7 @@ def ConnectModulatedDS(
         "ds.x_cmd": ds.GetOutputPort("last_x_cmd"),
         "ds.phase": ds.GetOutputPort("phase"),
         "ds.gamma": ds.GetOutputPort("gamma"),
+        "ds.omega": ds.GetOutputPort("omega"),
         "plant.state": plant.get_state_output_port(),
         "plant.contact_results": plant.get_contact_results_output_port(),
         "surface.X_WS": surface_ports[0],

@@ -31,8 +31,10 @@ class ModulatedDS(LeafSystem):
         output_ports:
         - a_cmd
         - x_cmd
+        - F_ff_W
         - phase
         - gamma
+        - omega
         - last_a_cmd
         - last_x_cmd
 
@@ -106,6 +108,13 @@ class ModulatedDS(LeafSystem):
         self._gamma = self.DeclareDiscreteState(1)
         self._a = self.DeclareDiscreteState(d)
         self._x_cmd = self.DeclareDiscreteState(2 * d)
+        # The law's own state beyond the phase (``ContactTransitionLaw.tick``): the approach's
+        # omega, the surface found at the touch (law frame), and the last normal force read (for
+        # its rate).
+        self._omega = self.DeclareDiscreteState(BasicVector([law.params.omega]))
+        self._offset = self.DeclareDiscreteState(d)
+        self._f_last = self.DeclareDiscreteState(1)
+        self._anchor = bool(law.params.anchor_at_touch)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self.Latch)
         self.DeclareInitializationDiscreteUpdateEvent(self.Latch)
         # Every live output is a function of the same evaluation; cache it once per context
@@ -116,13 +125,18 @@ class ModulatedDS(LeafSystem):
             prerequisites_of_calc={
                 self.all_input_ports_ticket(),
                 self.discrete_state_ticket(self._phase),
+                self.discrete_state_ticket(self._omega),
+                self.discrete_state_ticket(self._offset),
+                self.discrete_state_ticket(self._f_last),
             },
         )
         live = {self.cache_entry_ticket(self._eval.cache_index())}
         self.DeclareVectorOutputPort("a_cmd", d, self.CalcAcceleration, prerequisites_of_calc=live)
         self.DeclareVectorOutputPort("x_cmd", 2 * d, self.CalcCommand, prerequisites_of_calc=live)
+        self.DeclareVectorOutputPort("F_ff_W", 3, self.CalcHeldForce, prerequisites_of_calc=live)
         self.DeclareStateOutputPort("phase", self._phase)
         self.DeclareStateOutputPort("gamma", self._gamma)
+        self.DeclareStateOutputPort("omega", self._omega)
         self.DeclareStateOutputPort("last_a_cmd", self._a)
         self.DeclareStateOutputPort("last_x_cmd", self._x_cmd)
 
@@ -170,11 +184,15 @@ class ModulatedDS(LeafSystem):
     def Latch(self, context, discrete_state):
         # The cached evaluation already holds next_phase(phase, x, xdot) of this context, and the
         # consumers ticking at the same instant (DiffIK) need that evaluation anyway.
-        phase, gamma, a, x_cmd = self._cached(context)
+        phase, gamma, a, x_cmd, _, omega, offset, f_read = self._cached(context)
         discrete_state.get_mutable_vector(self._phase).SetAtIndex(0, phase)
         discrete_state.get_mutable_vector(self._gamma).SetAtIndex(0, gamma)
         discrete_state.set_value(self._a, a)
         discrete_state.set_value(self._x_cmd, x_cmd)
+        discrete_state.get_mutable_vector(self._omega).SetAtIndex(0, omega)
+        discrete_state.get_mutable_vector(self._f_last).SetAtIndex(0, f_read)
+        if offset is not None:
+            discrete_state.set_value(self._offset, offset)
         return EventStatus.Succeeded()
 
     def CalcLaw(self, context, cache):
@@ -183,24 +201,42 @@ class ModulatedDS(LeafSystem):
         x, xdot = self._p.Eval(context), self._v.Eval(context)
         X_WS = self._X_WS.Eval(context) if self._X_WS.HasValue(context) else None
         R, t = (None, None) if X_WS is None else self._motion_of(X_WS)
-        phase = int(context.get_discrete_state(self._phase).GetAtIndex(0))
-        # The law acts on the velocity relative to the surface; the nominal DS is the world's.
-        f = np.asarray(self._nominal(x, xdot), dtype=float)
-        f_measured = None
+        state = context.get_discrete_state()
+        phase = int(state.get_vector(self._phase).GetAtIndex(0))
+        omega = state.get_vector(self._omega).GetAtIndex(0)
+        offset = None
+        if self._anchor:
+            offset = state.get_vector(self._offset).CopyToVector()
+        # The law acts on the velocity relative to the surface; the nominal DS is the world's,
+        # anchored with the law on the surface the touch found.
+        x_nominal = x if offset is None else x - (offset if R is None else R @ offset)
+        f = np.asarray(self._nominal(x_nominal, xdot), dtype=float)
+        F_T_W, f_measured, f_rate = None, None, 0.0
         if self._F_T_W.HasValue(context):
-            f_measured = self._normal_force(x, self._F_T_W.Eval(context), R, t)
+            F_T_W = self._F_T_W.Eval(context)
+            f_measured = self._normal_force(x, F_T_W, R, t)
+            f_rate = (f_measured - state.get_vector(self._f_last).GetAtIndex(0)) / self._h
         xdot_rel = xdot
         if X_WS is not None and self._V_WS.HasValue(context):
             xdot_rel = self._relative(x, xdot, X_WS, self._V_WS.Eval(context))
-        out = self._law.tick(phase, x, xdot_rel, f, f_measured=f_measured, R=R, t=t)
+        out = self._law.tick(
+            phase, x, xdot_rel, f, f_measured, R, t, f_rate=f_rate, omega=omega, offset=offset
+        )
+        held = None
         if self._modulated:
             a = np.asarray(out.acceleration, dtype=float)
+            if out.holds_force and F_T_W is not None:
+                held = np.array(F_T_W, dtype=float)
         else:
             a = self._baseline.acceleration(f, xdot, out.fade, self._law.params)
         h = self._h
         x_cmd = np.concatenate([x + h * xdot + 0.5 * h * h * a, xdot + h * a])
-        # (phase, gamma, a, x_cmd): what the tick latches, the live outputs' source.
-        cache.set_value((float(out.phase), float(out.gamma), a, x_cmd))
+        # What the tick latches and the live outputs' source: (phase, gamma, a, x_cmd, the force
+        # held, omega, the law's offset, the normal force read).
+        f_read = 0.0 if f_measured is None else f_measured
+        cache.set_value(
+            (float(out.phase), float(out.gamma), a, x_cmd, held, out.omega, out.offset, f_read)
+        )
 
     def _cached(self, context) -> dict:
         return self._eval.Eval(context)
@@ -210,3 +246,10 @@ class ModulatedDS(LeafSystem):
 
     def CalcCommand(self, context, output):
         output.SetFromVector(self._cached(context)[3])
+
+    def CalcHeldForce(self, context, output):
+        held = self._cached(context)[4]
+        if held is None:
+            output.SetZero()
+        else:
+            output.SetFromVector(held)

@@ -42,9 +42,11 @@ class ToolPoseCommand(FrameKinematics):
         input_ports:
         - state
         - x_cmd
+        - F_ff_W (with arm)
         output_ports:
         - x_WF
         - X_WE_desired
+        - tau_contact (with arm)
 
     Ports (SI units, world frame W):
 
@@ -64,6 +66,13 @@ class ToolPoseCommand(FrameKinematics):
       the reference whose spin about the tool axis the minimal turn carries along (a function of
       ``n`` alone: no state, the same command for the same point).
 
+    - ``F_ff_W`` (3) and ``tau_contact`` (the ``arm`` instance's velocities), when ``arm`` is
+      given: ``tau_contact = -J_v^T F_ff_W``, with ``J_v`` the translational Jacobian of E's origin
+      over the arm's joint velocities at the measured state: the joint torques that cancel a
+      force ``F_ff_W`` on the tool (world frame, N; the force the law holds, ``ModulatedDS``).
+      Computed from the current inputs; a hold sampling it at the ticks keeps it to one Python
+      call a tick.
+
     A differential-IK integrator that integrates from the measured state turns this pose into the
     joint velocity ``v_ik`` with ``J v_ik = v_cmd - h b``; held for the period by a velocity servo,
     it gives E the velocity ``J v_ik + h Jdot v_ik = v_cmd`` at the next tick. So the tool's velocity
@@ -81,7 +90,14 @@ class ToolPoseCommand(FrameKinematics):
     """
 
     def __init__(
-        self, plant, frame_E, R_WE: RotationMatrix, period: float, surface=None, state_context=None
+        self,
+        plant,
+        frame_E,
+        R_WE: RotationMatrix,
+        period: float,
+        surface=None,
+        state_context=None,
+        arm=None,
     ):
         super().__init__(plant, frame_E, state_context=state_context)
         self._world = plant.world_frame()
@@ -97,6 +113,12 @@ class ToolPoseCommand(FrameKinematics):
         self.DeclareAbstractOutputPort(
             "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self.CalcPose
         )
+        if arm is not None:
+            # The arm's columns of the plant's velocity vector (a driven surface has its own).
+            every = np.arange(plant.num_velocities(), dtype=float)
+            self._arm_v = plant.GetVelocitiesFromArray(arm, every).astype(int)
+            self._F_ff = self.DeclareVectorInputPort("F_ff_W", 3)
+            self.DeclareVectorOutputPort("tau_contact", len(self._arm_v), self.CalcContactTorque)
 
     @property
     def R_WE(self) -> RotationMatrix:
@@ -124,3 +146,10 @@ class ToolPoseCommand(FrameKinematics):
         h = self._h
         p_cmd = p_WE + h * (v_cmd - h * bias)
         output.get_mutable_value().set(self.orientation_at(p_cmd), p_cmd)
+
+    def CalcContactTorque(self, context, output):
+        ctx = self._state_context.at(self._state.Eval(context))
+        J = self._plant.CalcJacobianTranslationalVelocity(
+            ctx, JacobianWrtVariable.kV, self._frame, self._p_EoEo_E, self._world, self._world
+        )
+        output.SetFromVector(-J[:, self._arm_v].T @ self._F_ff.Eval(context))
