@@ -180,10 +180,11 @@ def test_leave_paper_scenario_derives_and_records_its_gains():
         apply_overrides(s, ["nominal.peak_speed=-1"])
 
 
-@pytest.mark.parametrize(("push", "holds"), [(None, True), ([0.0, 30.0, -30.0], False)])
-def test_run_records_arm_and_objective1_metrics(push, holds):
-    # Short spans: the entry is at 1.70 s on leave, earlier under a push. A 42 N push enters too fast
-    # for Eq 26.
+@pytest.mark.parametrize("push", [None, [0.0, 30.0, -30.0]])
+def test_run_records_arm_and_objective1_metrics(push):
+    # Short spans: the entry is at 1.70 s on leave, earlier under a push. A 42 N push enters faster
+    # than Proposition 1's vn_max, which a fixed omega could not bring to delta above the table;
+    # Eq 16 at the entry (eta_bar) still does, eta_bar above it, within the arm's an_max.
     from drake_contact.run import RunScenario
     from drake_contact.scenario import load_setup, resolve
 
@@ -192,8 +193,15 @@ def test_run_records_arm_and_objective1_metrics(push, holds):
     if push:
         changes["push"] = dataclasses.replace(s.push, force=push)
     m = RunScenario(resolve(dataclasses.replace(s, **changes))).metrics
-    assert m.objective1_condition is holds
-    assert m.entry_state[0] == pytest.approx(s.modulation.rho, abs=0.002)  # one tick at 0.3 m/s
+    p = s.modulation
+    assert m.entry_state[0] == pytest.approx(p.rho, abs=0.002)  # one tick at 0.3 m/s
+    if push:
+        assert m.entry_state[1] < -p.normal_limits[0]
+    # Eq 29: vn reaches delta eta_bar above the table (the logged row is one plant step off the
+    # state the tick measured: ~0.3 mm).
+    assert m.objective1_condition is True
+    assert m.objective1_margin == pytest.approx(p.eta_bar, abs=3e-4)
+    assert m.entry_omega * abs(m.entry_state[1]) <= p.entry_acceleration_limit
     assert m.ik_limited_fraction is not None and m.max_tracking_error is not None
     if not push:
         # Regression guard: measured 0 ticks limited and 1.2e-5 m, against |delta| h / 2 = 2.5e-5.

@@ -203,7 +203,7 @@ def test_short_run_touches_the_panel_not_the_plane():
     setup = load_setup(
         "fender",
         overrides=[
-            "initial_position=[0.45,-0.01,0.31]",
+            "initial_position=[0.5,-0.01,0.11]",
             "initial_velocity=[0.0,0.0,-0.01]",
             "duration=2.0",
         ],

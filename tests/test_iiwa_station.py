@@ -189,15 +189,14 @@ def test_stop_touches_once_slowly_at_xc_and_stops_at_xs(stop):
     assert m.stop_error <= POSITION_ERROR  # measured 2.5 mm, across the line
 
 
-@pytest.mark.xfail(
-    reason="the arm gives way under the 0.5 N preload: the tool rests 2.5 mm across the line from "
-    "x^s (measured), outside stop_tolerance = 2 mm, so STOPPED does not latch (the feed-forward "
-    "ignores the contact force; see README, 'A contact that is held')",
-    strict=True,
-)
-def test_stop_latches_stopped_at_xs(stop):
-    # The law latched STOPPED: within stop_tolerance (2 mm) of x^s, slower than 5 mm/s.
-    assert stop.logs["phase"][-1] == Phase.STOPPED
+def test_stop_latches_stopped_at_xs_and_holds_the_preload(stop):
+    # The law latched STOPPED: within stop_tolerance (2 mm) of x^s, slower than 5 mm/s. The held
+    # force enters the feed-forward, so the arm does not give way under it.
+    m, p = stop.metrics, stop.scenario.modulation
+    assert stop.logs["phase"][-1] == Phase.STOPPED and m.stopped
+    assert m.stop_error <= p.stop_tolerance
+    # From the latch to the end of the run the force row holds contact_force at every plant step.
+    assert 0.8 * p.contact_force <= m.stop_force_min <= m.stop_force_max <= 1.2 * p.contact_force
 
 
 def test_stop_keeps_one_contact_to_the_end(stop):

@@ -662,7 +662,14 @@ PARAM_CASES = {
         "force_gain": 0.01,
     },
     "either_latch": {"contact_detection": "either", "contact_detection_force": 5.0},
-}
+    # The force row with its rate term, a departing tool that unloads, a capped slide.
+    "force_rate_slide": {
+        "contact_force": 4.0, "force_gain": 0.01, "force_rate_time": 0.02, "force_damping": 1.0,
+        "slide_speed": 0.05,
+    },
+    # Proposition 4 at every entry (v = -delta), capped by an acceleration limit.
+    "eta_bar": {"eta_bar": 0.05, "v": 0.02, "entry_acceleration_limit": 3.0},
+}  # fmt: skip
 
 
 @pytest.mark.parametrize("d", [2, 3])
@@ -708,6 +715,8 @@ def test_tick_agrees_with_the_batch_law_on_every_branch(d, params_case, task_kin
         phases = rng.integers(0, 5, n)
         phases[-20:] = Phase.CONTACT
         fm = rng.uniform(0.0, 10.0, n)
+        fm[::7] = 0.0  # unloaded: a departed tool then leaves Lambda = I
+        fr = rng.normal(scale=50.0, size=n)
         R, t = random_rotation(rng, d), rng.normal(size=d)
         for moved in (False, "rotated", "translated"):
             if moved:
@@ -718,10 +727,14 @@ def test_tick_agrees_with_the_batch_law_on_every_branch(d, params_case, task_kin
                 extra = {"R": R, "t": t}
             else:
                 ref, Xw, Vw, Fw, extra = law, X, V, F, {}
-            new, ev = ref.step(phases, Xw, Vw, Fw, f_measured=fm)
+            new, ev = ref.step(phases, Xw, Vw, Fw, f_measured=fm, f_rate=fr)
             for k in range(n):
-                tk = law.tick(int(phases[k]), Xw[k], Vw[k], Fw[k], f_measured=fm[k], **extra)
+                tk = law.tick(
+                    int(phases[k]), Xw[k], Vw[k], Fw[k], f_measured=fm[k], f_rate=fr[k], **extra
+                )
                 assert isinstance(tk.phase, int) and tk.phase == new[k]
+                assert tk.holds_force == bool(ev.holds_force[k])
+                assert tk.omega == pytest.approx(float(ev.omega[k]), rel=1e-12)
                 scale = max(1.0, np.abs(ev.acceleration[k]).max())
                 np.testing.assert_allclose(
                     tk.acceleration, ev.acceleration[k], rtol=0, atol=1e-12 * scale

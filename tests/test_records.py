@@ -87,7 +87,7 @@ def test_a_run_writes_the_schema(tmp_path):
     assert result.metrics.impacts >= 1 and result.metrics.contact_point is not None
     logs = result.logs
     assert list(logs) == [f.name for f in dataclasses.fields(signals.RunLogs)]
-    impact = analysis.impact_metrics(logs, simulate.impact_spec(setup.scenario))
+    impact = analysis.impact_metrics(logs, simulate.impact_spec(setup))
     assert isinstance(impact, records.ImpactMetrics) and impact.impacts == result.metrics.impacts
     arm = analysis.arm_metrics(logs, setup.scenario.modulation.delta)
     assert isinstance(arm, records.ArmMetrics)

@@ -99,6 +99,7 @@ def test_a_registered_station_is_validated_and_dispatched(tmp_path):
     entry = registry.StationEntry(
         name="planar_copy", dim=2, make_station=make, set_initial_state=planar.set_initial_state,
         tool_body=planar.tool_body, make_control_plant=planar.make_control_plant,
+        press_curve=planar.press_curve,
     )  # fmt: skip
     registry.register_station(entry)
     try:

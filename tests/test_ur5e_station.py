@@ -16,10 +16,9 @@ LOGGED = signals.logged()
 JOINTS = UR5E.joint_actuators
 
 #: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s (the servo's lag; the
-#: iiwa's bound: measured -0.0015 m/s there and on the UR5e).
+#: iiwa's bound).
 PRE_CONTACT_SPEED = 0.011
-#: m: Objectives 2 and 3, as on the iiwa (Table I reports errors of a few mm). Measured: contact
-#: 1.6 mm; leave 30.5 mm (see the xfail below).
+#: m: Objectives 2 and 3, as on the iiwa (the issue's target; Table I reports errors of a few mm).
 POSITION_ERROR = 0.005
 
 
@@ -63,14 +62,9 @@ def test_law_keeps_one_contact_through_the_departure(leave):
     assert m.liftoff_point is not None  # and the tool does leave the table
 
 
-@pytest.mark.xfail(
-    reason="the UR5e drifts 30 mm along x (across the slide) while it slides, so it lifts off "
-    "30.5 mm from x^l (y within 0.3 mm); the same with friction 0 (30.45 mm), 21.5 mm at a 300 rad/s "
-    "servo: the joint servo's damping 2 M_jj omega_s is soft on the light wrist (M_jj 0.015 and "
-    "0.0004 kg m^2, no rotor inertia in the model) against the held contact force",
-    strict=True,
-)
 def test_law_lifts_off_at_xl(leave):
+    # The held force enters the feed-forward (arm_controller.AddContactController): the light
+    # wrist no longer gives way across the slide under it.
     assert leave.metrics.leave_error <= POSITION_ERROR
 
 

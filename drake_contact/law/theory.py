@@ -206,13 +206,18 @@ def eq26_height(xn0: float, vn0: float, omega: float, v: float, delta: float) ->
 
 
 def ideal_touch(
-    xn0: float, vn0: float, params: ModulationParams, dt: float = 1e-3, t_max: float = 60.0
+    xn0: float,
+    vn0: float,
+    params: ModulationParams,
+    dt: float = 1e-3,
+    t_max: float = 60.0,
+    omega: float | None = None,
 ) -> tuple[float, float]:
     """``(t_touch, vn_touch)``: when and how fast the ideal pre-contact normal dynamics touch.
 
     RK4 of ``xn'' = h(xn + approach_depth, vn)`` (the law fully active, Gamma <= rho, on a plane
-    and tracked exactly, with the omega this entry latches: ``entry_omega``) from ``(xn0, vn0)``
-    until ``xn = 0``, interpolated within the step.
+    and tracked exactly, with ``omega``, default the one this entry latches: ``entry_omega``) from
+    ``(xn0, vn0)`` until ``xn = 0``, interpolated within the step.
     Returns ``(inf, nan)`` when it does not touch within ``t_max`` s (e.g. ``v / |delta| >= 2`` at
     ``approach_depth = 0``, ERRATA item 11). For choosing ``approach_depth`` over a spread of entries.
     """
@@ -221,7 +226,8 @@ def ideal_touch(
     dt = _v.positive("dt", dt)
     t_max = _v.positive("t_max", t_max)
     shift = params.approach_depth
-    omega = entry_omega(xn, vn, params)
+    if omega is None:
+        omega = entry_omega(xn, vn, params)
 
     def acc(x, v):
         return normal_gain_one(x + shift, v, params, omega)

@@ -57,7 +57,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from drake_contact.law import ModulationParams, Phase, objective1_condition
+from drake_contact.law import ModulationParams, Phase, objective1_condition, touch_time_bound
 from drake_contact.metrics import records
 from drake_contact.metrics.records import (
     ArmMetrics,
@@ -78,6 +78,11 @@ class ImpactSpec:
     contact_point: np.ndarray | None = None
     leave_point: np.ndarray | None = None
     stop_point: np.ndarray | None = None
+    #: The task's points projected onto the TRUE surface (where a tool can touch, slide and leave
+    #: when the surface is not where the law believes it); None where there is no such point.
+    true_contact_point: np.ndarray | None = None
+    true_leave_point: np.ndarray | None = None
+    true_stop_point: np.ndarray | None = None
     #: N: a force above this is contact. Not a physical threshold: at the separation of a
     #: dissipative contact the solver returns zero forces as +-1e-36 to 1e-20 N, while the smallest
     #: contact force seen on planar and leave is 2.4e-8 N and the reconstructed force matches the
@@ -193,6 +198,23 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
     out["liftoff_error"] = _error(out["liftoff_point"], spec.leave_point)
     out["leave_error"] = out["liftoff_error"]
     out["stop_error"] = _error(out["stop_point"], spec.stop_point)
+    out["contact_error_true"] = _error(out["contact_point"], spec.true_contact_point)
+    out["liftoff_error_true"] = _error(out["liftoff_point"], spec.true_leave_point)
+    out["stop_error_true"] = _error(out["stop_point"], spec.true_stop_point)
+    # The lowest the tool went above the believed surface before it first touched (or in the whole
+    # run without a touch): how far below that surface it searched.
+    before = t < tp[intervals[0][0]] if intervals else np.ones_like(t, dtype=bool)
+    if before.any():
+        out["lowest_height"] = float(np.asarray(logs["xn"], float)[before].min())
+    stopped = np.flatnonzero(phase == Phase.STOPPED)
+    if spec.stop_point is not None:
+        out["stopped"] = bool(stopped.size)
+    if stopped.size:
+        # The force held from the latch of STOPPED to the end of the run, at every plant step.
+        held = np.where(f > spec.force_floor, f, 0.0)[tp >= t[stopped[0]]]
+        if held.size:
+            out["stop_force_min"] = float(held.min())
+            out["stop_force_max"] = float(held.max())
     return ImpactMetrics(**out)
 
 
@@ -291,9 +313,12 @@ def arm_metrics(
 
 
 def objective1_metrics(logs: dict, params: ModulationParams, eta: float = 0.0) -> Objective1Metrics:
-    """``entry_state``, ``objective1_condition`` and ``objective1_margin`` (module docstring):
-    the entry at the first tick with Gamma <= rho, checked against the true surface at ``eta``
-    (m, its height above the believed plane: the scenario's ``surface_offset``)."""
+    """``entry_state``, ``objective1_condition``, ``objective1_margin``, ``entry_omega`` and
+    ``touch_time_bound`` (module docstring): the entry at the first tick with Gamma <= rho with
+    the omega that tick latched (``logs["omega"]``; ``params.omega`` in logs without it), checked
+    against the true surface at ``eta`` (m, its height above the believed plane: the scenario's
+    ``surface_offset``); ``entry_omegas``: the omega latched at every entry (a tick that leaves
+    FREE)."""
     out = dict.fromkeys(records.keys(Objective1Metrics))
     gamma = np.asarray(logs["gamma"], float)
     entered = np.flatnonzero(gamma <= params.rho)
@@ -301,8 +326,18 @@ def objective1_metrics(logs: dict, params: ModulationParams, eta: float = 0.0) -
         return Objective1Metrics(**out)
     k = entered[0]
     xn0, vn0 = float(logs["xn"][k]), float(logs["vn"][k])
-    check = objective1_condition(xn0, vn0, params, eta)
+    omega = np.asarray(logs.get("omega", np.full(gamma.shape, params.omega)), float)
+    check = objective1_condition(xn0, vn0, params, eta, omega=float(omega[k]))
     out["entry_state"] = [xn0, vn0]
     out["objective1_condition"] = check.holds
     out["objective1_margin"] = check.margin
+    out["entry_omega"] = float(omega[k])
+    if "phase" in logs:
+        phase = np.asarray(logs["phase"]).astype(int)
+        left_free = np.flatnonzero((phase[1:] != Phase.FREE) & (phase[:-1] == Phase.FREE)) + 1
+        if phase[0] != Phase.FREE:
+            left_free = np.concatenate([[0], left_free])
+        out["entry_omegas"] = [float(omega[i]) for i in left_free]
+    if not params.elastic:
+        out["touch_time_bound"] = touch_time_bound(xn0, vn0, eta, params, omega=float(omega[k]))
     return Objective1Metrics(**out)

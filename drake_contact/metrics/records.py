@@ -71,21 +71,21 @@ class RunMetrics:
     modulated: bool | None = metric(source="run")
     law: str | None = metric(source="run")
     impacts: int | None = metric(
-        in_map=True, summary=S, label="Impacts per trial", row=9, convergence=1.0, line="{}",
+        in_map=True, summary=S, label="Impacts per trial", row=12, convergence=1.0, line="{}",
         column=("impacts", "{}"),
     )  # fmt: skip
     stable: bool | None = metric(line="{}", column=("stable", "{}"))
-    hops: int | None = metric(summary=S, label="Hops per trial", row=10, convergence=1.0, line="{}")
-    hop_max_rise: float | None = metric(unit="m", summary=S, label="Highest hop [m]", row=11)
+    hops: int | None = metric(summary=S, label="Hops per trial", row=13, convergence=1.0, line="{}")
+    hop_max_rise: float | None = metric(unit="m", summary=S, label="Highest hop [m]", row=14)
     time_to_contact: float | None = metric(
-        unit="s", summary=S, label="Time to contact [s]", row=7, convergence=0.1, line="{:.4g} s"
+        unit="s", summary=S, label="Time to contact [s]", row=9, convergence=0.1, line="{:.4g} s"
     )
     pre_contact_velocity: float | None = metric(
         in_map=True,
         unit="m/s",
         summary=S,
         label="Pre-contact velocity, \\|vn\\| [m/s]",
-        row=5,
+        row=7,
         absolute=True,
         convergence=1e-3,
         line="{:.4g} m/s",
@@ -96,32 +96,35 @@ class RunMetrics:
         unit="m/s",
         summary=S,
         label="Pre-transition velocity, \\|vn\\| [m/s]",
-        row=6,
+        row=8,
         absolute=True,
         convergence=1e-3,
     )
     peak_normal_force: float | None = metric(
-        in_map=True, unit="N", summary=S, label="Peak normal force [N]", row=8, convergence=0.1,
+        in_map=True, unit="N", summary=S, label="Peak normal force [N]", row=11, convergence=0.1,
         line="{:.4g} N", column=("peak force [N]", "{:.4g}"),
     )  # fmt: skip
     slide_contact_fraction: float | None = metric(
-        summary=S, label="Slide steps in contact", row=12, convergence=0.01, line="{:.4g}"
+        summary=S, label="Slide steps in contact", row=15, convergence=0.01, line="{:.4g}"
     )
     slide_force_mean: float | None = metric(
-        unit="N", summary=S, label="Slide force, mean [N]", row=13, convergence=0.1,
+        unit="N", summary=S, label="Slide force, mean [N]", row=16, convergence=0.1,
         line="{:.4g} N",
     )  # fmt: skip
     slide_force_min: float | None = metric(
-        unit="N", summary=S, label="Slide force, min [N]", row=14, convergence=0.1
+        unit="N", summary=S, label="Slide force, min [N]", row=17, convergence=0.1
     )
     slide_force_max: float | None = metric(
-        unit="N", summary=S, label="Slide force, max [N]", row=15, convergence=0.1
+        unit="N", summary=S, label="Slide force, max [N]", row=18, convergence=0.1
     )
     contact_point: list | None = metric(unit="m", summary=V)
     contact_error: float | None = metric(
         unit="m", summary=S, label="Contact error [m]", row=2, convergence=1e-3, line="{:.4g} m",
         column=("contact error [m]", "{:.3g}"),
     )  # fmt: skip
+    contact_error_true: float | None = metric(
+        unit="m", summary=S, label="Contact error, x^c on the true surface [m]", row=3
+    )
     liftoff_point: list | None = metric(unit="m", summary=V)
     liftoff_error: float | None = metric(unit="m", summary=S)
     leave_point: list | None = metric(unit="m", summary=V)
@@ -129,30 +132,51 @@ class RunMetrics:
         unit="m",
         summary=S,
         label="Leaving error (physical lift-off) [m]",
-        row=3,
+        row=4,
         convergence=1e-3,
         line="{:.4g} m",
         column=("leave error [m]", "{:.3g}"),
     )
+    liftoff_error_true: float | None = metric(
+        unit="m", summary=S, label="Leaving error, x^l on the true surface [m]", row=5
+    )
     departure_switch_point: list | None = metric(unit="m", summary=V)
     stop_point: list | None = metric(unit="m", summary=V)
     stop_error: float | None = metric(
-        unit="m", summary=S, label="Stopping error [m]", row=4, convergence=1e-3, line="{:.4g} m",
+        unit="m", summary=S, label="Stopping error [m]", row=6, convergence=1e-3, line="{:.4g} m",
         column=("stop error [m]", "{:.3g}"),
     )  # fmt: skip
+    stop_error_true: float | None = metric(unit="m", summary=S)
+    stopped: bool | None = metric(line="{}")
+    stop_force_min: float | None = metric(
+        unit="N", summary=S, label="Force from the stop to the end, min [N]", row=19
+    )
+    stop_force_max: float | None = metric(
+        unit="N", summary=S, label="Force from the stop to the end, max [N]", row=20
+    )
+    lowest_height: float | None = metric(unit="m", summary=S)
     ik_limited_fraction: float | None = metric(
-        summary=S, label="Ticks at a joint limit (DiffIK)", row=16, source="arm"
+        summary=S, label="Ticks at a joint limit (DiffIK)", row=21, source="arm"
     )
     max_tracking_error: float | None = metric(
-        unit="m", summary=S, label="Max tracking error [m]", row=17, source="arm"
+        unit="m", summary=S, label="Max tracking error [m]", row=22, source="arm"
     )
     tracking_error_bound: float | None = metric(unit="m", source="arm")
     arm_followed: bool | None = metric(source="arm")
     entry_state: list | None = metric(unit="[m, m/s]", source="objective1")
     objective1_condition: bool | None = metric(source="objective1")
     objective1_margin: float | None = metric(
-        unit="m", summary=S, label="Eq 26 margin at entry [m]", row=18, source="objective1"
+        unit="m", summary=S, label="Eq 26 margin at entry [m]", row=23, source="objective1"
     )
+    entry_omega: float | None = metric(
+        unit="1/s", summary=S, label="omega at entry [1/s]", row=24, source="objective1"
+    )
+    entry_omegas: list | None = metric(unit="1/s", source="objective1")
+    touch_time_bound: float | None = metric(
+        unit="s", summary=S, label="Least time to contact (the law) [s]", row=10,
+        source="objective1",
+    )  # fmt: skip
+    beyond_eta_bar: bool | None = metric(source="run")
     sim_time: float | None = metric(unit="s", source="run")
     wall_time: float | None = metric(unit="s", summary=S, source="run", wall_clock=True)
     realtime_factor: float | None = metric(summary=S, source="run", line="{:.3g}x", wall_clock=True)

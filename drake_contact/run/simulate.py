@@ -37,15 +37,25 @@ class RunResult:
         return self.setup.scenario
 
 
-def impact_spec(scenario: Scenario) -> ImpactSpec:
+def impact_spec(setup: Setup) -> ImpactSpec:
+    """What the analysis needs of ``setup``: the task's points, and the same points projected
+    onto the true surface (``Setup.true_surface.project``)."""
+    scenario = setup.scenario
+
     def arr(x):
         return None if x is None else np.asarray(x, float)
+
+    def on_true(x):
+        return None if x is None else np.asarray(setup.true_surface.project(arr(x)), float)
 
     return ImpactSpec(
         rho=scenario.modulation.rho,
         contact_point=arr(scenario.contact_point),
         leave_point=arr(scenario.leave_point),
         stop_point=arr(scenario.stop_point),
+        true_contact_point=on_true(scenario.contact_point),
+        true_leave_point=on_true(scenario.leave_point),
+        true_stop_point=on_true(scenario.stop_point),
     )
 
 
@@ -91,14 +101,22 @@ def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResul
         scenario=scenario.name,
         modulated=scenario.modulation.enabled,
         law=law_name(scenario),
-        **values(impact_metrics(logs, impact_spec(scenario))),
+        **values(impact_metrics(logs, impact_spec(setup))),
         **values(arm_metrics(logs, scenario.modulation.delta, **arm_limits(station))),
         **values(objective1_metrics(logs, setup.law.params, scenario.surface_offset)),
+        beyond_eta_bar=_beyond_eta_bar(scenario),
         sim_time=float(scenario.duration),
         wall_time=wall,
         realtime_factor=scenario.duration / wall if wall > 0 else None,
     )
     return RunResult(setup, logs, metrics)
+
+
+def _beyond_eta_bar(scenario: Scenario) -> bool | None:
+    """Whether the true surface lies farther from the believed one than Proposition 4's bound
+    (a study of what it does not cover); None without a bound."""
+    eta_bar = scenario.modulation.eta_bar
+    return None if eta_bar is None else bool(abs(scenario.surface_offset) > eta_bar)
 
 
 def _varied(setup: Setup, **modulation) -> Setup:

@@ -227,6 +227,13 @@ class FenderSurface:
         xn = self.local_frame(x.reshape(-1, 3))[0]
         return xn[0] if x.ndim == 1 else xn
 
+    def project(self, x) -> np.ndarray:
+        """The surface point closest to ``x`` (one point (3,) or N points (N, 3))."""
+        x = np.asarray(x, float)
+        u, v = self.closest_uv(x.reshape(-1, 3))
+        s = np.stack([u, v, fender_height(u, v, self.shape)], axis=-1) + np.asarray(self.origin)
+        return s[0] if x.ndim == 1 else s
+
 
 def write_fender_mesh(path=None, shape: FenderShape = FENDER):
     """Writes ``fender_obj_text(shape)`` to ``path`` (default: the package's ``models/fender.obj``,

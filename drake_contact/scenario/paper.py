@@ -48,6 +48,14 @@ PAPER = {
         pre_contact_velocity=(0.006, 0.0),
         pre_transition_velocity=(0.29, 0.02),
     ),
+    # Its contact error is printed "0.0 +- x 10^-3", the mantissa lost: left out.
+    "table1_setup2_scenario2": PaperValues(
+        table="Table I, set-up 2, Scenario 2",
+        initial_position="[-0.5 +- 0.1, -0.0 +- 0.3, 0.8 +- 0.2]",
+        stop_error=(0.0, 2e-3),
+        pre_contact_velocity=(0.006, 0.0),
+        pre_transition_velocity=(0.27, 0.04),
+    ),
     "table2": PaperValues(
         table="Table II",
         initial_position="[-0.5 +- 0.1, -0.1 +- 0.3, 0.8 +- 0.2]",

@@ -105,9 +105,32 @@ def checked_parts(scenario: Scenario):
             _v.fail(
                 "surface_offset_range", scenario.surface_offset_range, "[low, high], low <= high"
             )
+    if m.force_bandwidth is not None:
+        _v.positive("modulation.force_bandwidth", m.force_bandwidth)
+    _v.positive("modulation.force_damping_ratio", m.force_damping_ratio)
+    if m.contact_stiffness is not None:
+        _v.positive("modulation.contact_stiffness", m.contact_stiffness)
     start = np.array(scenario.initial_position, float)
-    if not (law.surface.distance(start) > 0.0 and true.distance(start) > 0.0):
+    height = float(law.surface.distance(start))
+    if not height > 0.0:
         _v.fail("initial_position", scenario.initial_position, "a point above the surface")
+    if not float(true.distance(start)) > 0.0:
+        if fender is None and scenario.surface_offset != 0.0:
+            _v.fail(
+                "surface_offset",
+                scenario.surface_offset,
+                f"< {height:.4g} m, the start's height above the believed surface (the true "
+                "surface must lie below the start)",
+            )
+        _v.fail("initial_position", scenario.initial_position, "a point above the surface")
+    if scenario.surface_offset_range is not None and fender is None:
+        if not scenario.surface_offset_range[1] < height:
+            _v.fail(
+                "surface_offset_range",
+                scenario.surface_offset_range,
+                f"[low, high] with high < {height:.4g} m, the start's height above the believed "
+                "surface",
+            )
     _v.positive("duration", scenario.duration)
     if scenario.paper is not None:
         _v.choice("paper", scenario.paper, tuple(PAPER))

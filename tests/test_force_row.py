@@ -1,0 +1,224 @@
+"""The contact phase beyond the paper, in plain numpy: the force row with its rate term, sized on a
+press curve, the unloading departure, the capped slide, Proposition 4 at every entry and the
+anchor at the touch. Each test is a closed form or an identity of the law."""
+
+import math
+
+import numpy as np
+import pytest
+
+from drake_contact.law import (
+    ContactTransitionLaw,
+    ModulationParams,
+    Phase,
+    PlaneSurface,
+    PressCurve,
+    Task,
+    entry_omega,
+    eq26_height,
+    force_row_gains,
+    slide_attractor,
+    unload_time,
+)
+from drake_contact.law.integration import rk4_step
+
+PLANE = PlaneSurface([0.0, 0.0, 1.0], [0.0, 0.0, 0.0])
+XC, XL = np.array([-0.3, 0.0, 0.0]), np.array([0.3, 0.0, 0.0])
+
+
+def nominal(x, v):
+    return -2.0 * v - 4.0 * (x - np.array([5.0, 5.0, 5.0]))
+
+
+def contact_law(**params):
+    base = {"rho": 0.2, "omega": 1.4, "contact_force": 2.0}
+    return ContactTransitionLaw(PLANE, ModulationParams(**{**base, **params}), Task(XC, XL))
+
+
+def run_on_moving_spring(law, k, surface_z, t_end, dt=1e-4):
+    """RK4 of the law in CONTACT (the tool an ideal acceleration source) on a spring contact
+    ``F_m = k (z_s(t) - xn)`` under a surface at height ``surface_z(t)``; returns t, xn, F_m."""
+
+    def force(t, z, vz):
+        zs, vs = surface_z(t)
+        return k * (zs - z), k * (vs - vz)
+
+    x, v, t = (
+        np.array([-0.2, 0.0, surface_z(0.0)[0] - law.params.contact_force / k]),
+        np.zeros(3),
+        0.0,
+    )
+    v[2] = surface_z(0.0)[1]
+    ts, zs, fs = [], [], []
+    while t < t_end:
+        # The law is evaluated on the state at the step's start (a rate the sensor would give).
+        F, dF = force(t, x[2], v[2])
+        a = law.evaluate(x, v, nominal(x, v), Phase.CONTACT, f_measured=F, f_rate=dF)
+        acc = a.acceleration
+        x, v = rk4_step(lambda _x, _v: acc, x, v, dt)
+        t += dt
+        ts.append(t)
+        zs.append(x[2])
+        fs.append(force(t, x[2], v[2])[0])
+    return np.array(ts), np.array(zs), np.array(fs)
+
+
+@pytest.mark.parametrize("c", [0.0, 3.0])
+def test_a_surface_that_falls_away_is_followed_with_the_force_error_c_u_over_g(c):
+    """Force row h = g ((F - F_d) + tau dF/dt) - c vn on F = k (z_s - xn), z_s = -u t: the error
+    e = z_s - xn obeys e'' + (g tau k + c) e' + g k e = g F_d - c u, so the steady force is
+    F_d - c u / g: with no damping of the absolute velocity (c = 0) the falling surface is followed
+    at F_d exactly (a rate term damps the motion relative to the surface only)."""
+    w, zeta, k, u = 60.0, 0.9, 4000.0, 0.03
+    g, tau = force_row_gains(w, zeta, k)
+    law = contact_law(force_gain=g, force_rate_time=tau, force_damping=c)
+    t, _, F = run_on_moving_spring(law, k, lambda t: (-u * t, -u), 1.0)
+    steady = F[t > 0.7]
+    assert np.ptp(steady) < 1e-6
+    assert steady.mean() == pytest.approx(2.0 - c * u / g, abs=1e-6)
+
+
+def test_force_row_gains_give_the_loop_its_bandwidth_and_damping():
+    w, zeta, k = 70.0, 0.9, 3790.0
+    g, tau = force_row_gains(w, zeta, k)
+    # s^2 + (g tau k) s + g k = s^2 + 2 zeta w s + w^2.
+    assert g * k == pytest.approx(w * w) and g * tau * k == pytest.approx(2 * zeta * w)
+    with pytest.raises(ValueError, match="modulation.force_bandwidth"):
+        force_row_gains(0.0, zeta, k)
+
+
+def test_a_step_of_the_force_target_follows_the_second_order_loop():
+    """A critically damped loop (zeta = 1) from F0 toward F_d on a linear contact:
+    F(t) = F_d + (F0 - F_d) (1 + w t) e^(-w t)."""
+    w, k, Fd, F0 = 40.0, 4000.0, 2.0, 3.0
+    g, tau = force_row_gains(w, 1.0, k)
+    law = contact_law(contact_force=Fd, force_gain=g, force_rate_time=tau, force_damping=0.0)
+    x, v, dt = np.array([0.0, 0.0, -F0 / k]), np.zeros(3), 1e-5
+    for i in range(int(0.15 / dt)):
+        Fm, dF = -k * x[2], -k * v[2]
+        a = law.evaluate(x, v, nominal(x, v), Phase.CONTACT, f_measured=Fm, f_rate=dF)
+        x, v = rk4_step(lambda _x, _v, a=a.acceleration: a, x, v, dt)
+        t = (i + 1) * dt
+        if i % 1000 == 999:
+            expected = Fd + (F0 - Fd) * (1 + w * t) * math.exp(-w * t)
+            assert -k * x[2] == pytest.approx(expected, abs=2e-3 * (F0 - Fd))
+
+
+def linear_press(k):
+    d = np.linspace(0.0, 0.01, 101)
+    return PressCurve(tuple(d), tuple(k * d))
+
+
+def test_press_curve_inverts_and_gives_its_slope():
+    press = PressCurve((0.0, 1e-4, 2e-4, 3e-4), (0.0, 0.1, 0.4, 0.9))
+    assert press.force(1.5e-4) == pytest.approx(0.25)
+    assert press.depth(0.25) == pytest.approx(1.5e-4)
+    assert press.stiffness(0.4) == pytest.approx((0.9 - 0.1) / 2e-4)
+    assert linear_press(5000.0).stiffness(3.0) == pytest.approx(5000.0)
+    with pytest.raises(ValueError, match="modulation.contact_force"):
+        press.depth(2.0)
+
+
+def test_unload_time_is_the_loops_zero_crossing():
+    """With the command applied at once and continuously (a tiny period, no delay), the unloading
+    toward -F_d of a critically damped loop on a linear contact is F = F_d (1 - 2 y(t)),
+    y = 1 - (1 + w t) e^(-w t): zero at w t = 1.6783."""
+    w, k, Fd = 50.0, 4000.0, 2.0
+    g, tau = force_row_gains(w, 1.0, k)
+    params = ModulationParams(
+        contact_force=Fd, force_gain=g, force_rate_time=tau, force_damping=0.0
+    )
+    t = unload_time(linear_press(k), params, period=1e-5, delay=0.0, dt=1e-6)
+    assert t * w == pytest.approx(1.67835, rel=2e-3)
+    # The same loop scaled to any preload unloads in the same time (it is linear).
+    params5 = ModulationParams(
+        contact_force=5.0, force_gain=g, force_rate_time=tau, force_damping=0.0
+    )
+    assert unload_time(linear_press(k), params5, 1e-5, 0.0, dt=1e-6) == pytest.approx(t, rel=1e-3)
+
+
+def test_a_departed_tool_still_loaded_unloads_then_lambda_is_the_identity():
+    g, tau = force_row_gains(60.0, 0.9, 4000.0)
+    law = contact_law(force_gain=g, force_rate_time=tau, force_damping=2.0)
+    x, v = np.array([0.31, 0.0, -5e-4]), np.array([0.2, 0.0, 0.0])
+    f = nominal(x, v)
+    loaded = law.tick(Phase.DEPARTED, x, v, f, f_measured=2.0, f_rate=0.0)
+    # The force row toward -F_d: h = g (F + F_d), pulling the tool off the surface.
+    assert loaded.holds_force and loaded.fade == 1.0
+    assert loaded.acceleration[2] == pytest.approx(g * 4.0 - 2.0 * v[2])
+    unloaded = law.tick(Phase.DEPARTED, x, v, f, f_measured=0.0, f_rate=0.0)
+    assert not unloaded.holds_force and unloaded.fade == 0.0
+    np.testing.assert_array_equal(unloaded.acceleration, f)
+    # The paper's law (no force row) departs with Lambda = I at once.
+    paper = contact_law(contact_force=0.0)
+    np.testing.assert_array_equal(
+        paper.tick(Phase.DEPARTED, x, v, f, f_measured=2.0).acceleration, f
+    )
+
+
+def test_the_slide_cap_is_eq6_near_the_attractor_and_a_speed_far_from_it():
+    q1 = np.array([[0.0, 0.0, 1.0]])
+    x_star, omega = np.array([[1.0, 0.0, 0.0]]), 2.0
+    near = np.array([[0.99, 0.0, 0.0]])
+    v = np.array([[0.0, 0.0, 0.0]])
+    eq6 = -2 * omega * v - omega**2 * (near - x_star)
+    np.testing.assert_allclose(slide_attractor(near, v, x_star, q1, omega, 0.1), eq6, rtol=1e-14)
+    np.testing.assert_allclose(slide_attractor(near, v, x_star, q1, omega, None), eq6, rtol=1e-14)
+    # Far away the tangential pull relaxes the velocity toward slide_speed along x* - x.
+    far = np.array([[-1.0, 0.0, 0.0]])
+    moving = np.array([[0.1, 0.0, 0.0]])
+    w = slide_attractor(far, moving, x_star, q1, omega, 0.1)
+    np.testing.assert_allclose(w[0, :2], [0.0, 0.0], atol=1e-15)
+
+
+def test_entry_omega_is_eq16_of_the_entry_and_capped_by_the_arm():
+    p = ModulationParams(rho=0.2, omega=1.97, v=0.01, delta=-0.01, eta_bar=0.15)
+    w = entry_omega(0.2, -0.16, p)
+    assert w == pytest.approx((-0.01 + 0.16) / (0.2 - 0.15))
+    # Eq 29: with that omega Eq 26's height is eta_bar exactly.
+    assert eq26_height(0.2, -0.16, w, 0.01, -0.01) == pytest.approx(0.15, abs=1e-12)
+    # An entry already slower than delta needs no Eq 22: the scenario's omega.
+    assert entry_omega(0.2, -0.005, p) == 1.97
+    capped = ModulationParams(**{**p.__dict__, "entry_acceleration_limit": 0.3})
+    w_cap = entry_omega(0.2, -0.16, capped)
+    assert w_cap * abs(-0.16 - (p.delta + p.v)) == pytest.approx(0.3)
+    assert eq26_height(0.2, -0.16, w_cap, 0.01, -0.01) < 0.15  # the arm cannot brake that hard
+
+
+def test_the_entry_latches_its_omega_until_the_next_entry():
+    p = ModulationParams(rho=0.2, omega=1.97, v=0.01, delta=-0.01, eta_bar=0.15)
+    law = ContactTransitionLaw(PLANE, p, Task(contact_point=[0.0, 0.0, 0.0]))
+    f = np.array([0.0, 0.0, -1.0])
+    entry = law.tick(Phase.FREE, [0.0, 0.0, 0.199], [0.0, 0.0, -0.2], f)
+    assert entry.phase == Phase.TRANSITION
+    assert entry.omega == pytest.approx(0.19 / 0.049)
+    later = law.tick(entry.phase, [0.0, 0.0, 0.1], [0.0, 0.0, -0.05], f, omega=entry.omega)
+    assert later.omega == entry.omega
+    # Eq 22 with the latched omega: -omega (vn - (delta + v)).
+    assert later.acceleration[2] == pytest.approx(-entry.omega * (-0.05 - 0.0))
+
+
+def test_anchor_at_touch_moves_the_law_onto_the_surface_found():
+    p = ModulationParams(
+        rho=0.2, omega=1.97, v=0.01, delta=-0.01, contact_detection="force", anchor_at_touch=True,
+        contact_force=0.5,
+    )  # fmt: skip
+    xs = np.array([0.25, 0.0, 0.0])
+    law = ContactTransitionLaw(PLANE, p, Task(contact_point=[0.0, 0.0, 0.0], stop_point=xs))
+    f = np.array([0.0, 0.0, -1.0])
+    eta = 0.04  # the true table, above the believed one
+    touch = law.tick(Phase.TRANSITION, [0.0, 0.0, eta], [0.0, 0.0, -0.01], f, f_measured=0.2)
+    assert touch.phase == Phase.CONTACT
+    np.testing.assert_allclose(touch.offset, [0.0, 0.0, eta])
+    assert touch.xn == pytest.approx(0.0, abs=1e-15)
+    # At x^s on the true table, at rest: STOPPED latches (2 mm, 5 mm/s), eta above the believed x^s.
+    at_stop = law.tick(
+        Phase.CONTACT, xs + [0.0, 0.0, eta], [0.0, 0.0, 0.0], f, f_measured=0.5,
+        offset=touch.offset,
+    )  # fmt: skip
+    assert at_stop.phase == Phase.STOPPED
+    # Without the anchor the law's x^s stays on the believed plane, eta below the tool: no STOPPED.
+    p_believed = ModulationParams(**{**p.__dict__, "anchor_at_touch": False})
+    believed = ContactTransitionLaw(PLANE, p_believed, law.task)
+    held = believed.tick(Phase.CONTACT, xs + [0.0, 0.0, eta], [0.0] * 3, f, f_measured=0.5)
+    assert held.phase == Phase.CONTACT
