@@ -54,8 +54,7 @@ def run_on_moving_spring(law, k, surface_z, t_end, dt=1e-4):
         # The law is evaluated on the state at the step's start (a rate the sensor would give).
         F, dF = force(t, x[2], v[2])
         a = law.evaluate(x, v, nominal(x, v), Phase.CONTACT, f_measured=F, f_rate=dF)
-        acc = a.acceleration
-        x, v = rk4_step(lambda _x, _v: acc, x, v, dt)
+        x, v = rk4_step(lambda _x, _v, acc=a.acceleration: acc, x, v, dt)
         t += dt
         ts.append(t)
         zs.append(x[2])
@@ -211,14 +210,16 @@ def test_anchor_at_touch_moves_the_law_onto_the_surface_found():
     assert touch.phase == Phase.CONTACT
     np.testing.assert_allclose(touch.offset, [0.0, 0.0, eta])
     assert touch.xn == pytest.approx(0.0, abs=1e-15)
-    # At x^s on the true table, at rest: STOPPED latches (2 mm, 5 mm/s), eta above the believed x^s.
+    # At x^s on the true table, at rest: STOPPED latches (2 mm, 5 mm/s).
     at_stop = law.tick(
         Phase.CONTACT, xs + [0.0, 0.0, eta], [0.0, 0.0, 0.0], f, f_measured=0.5,
         offset=touch.offset,
     )  # fmt: skip
     assert at_stop.phase == Phase.STOPPED
-    # Without the anchor the law's x^s stays on the believed plane, eta below the tool: no STOPPED.
+    # x^s is reached along the surface: eta across the normal does not count, anchored or not.
     p_believed = ModulationParams(**{**p.__dict__, "anchor_at_touch": False})
     believed = ContactTransitionLaw(PLANE, p_believed, law.task)
     held = believed.tick(Phase.CONTACT, xs + [0.0, 0.0, eta], [0.0] * 3, f, f_measured=0.5)
-    assert held.phase == Phase.CONTACT
+    assert held.phase == Phase.STOPPED
+    short = believed.tick(Phase.CONTACT, xs + [-3e-3, 0.0, eta], [0.0] * 3, f, f_measured=0.5)
+    assert short.phase == Phase.CONTACT

@@ -33,9 +33,10 @@ PRE_CONTACT_SPEED = 0.011
 #: departure latches on the first 5 ms tick past x^l; sliding at ~0.2 m/s that is up to 1 mm).
 POSITION_ERROR = 0.005
 #: m: the curved-surface contact error, a regression guard (the brief's objective is 10 mm):
-#: measured 0.73 mm on the sphere, 1.14 mm on the cylinder (`drake-contact run sphere`, `cylinder`;
-#: 1.55 / 1.30 mm with rho = 0.2 and Proposition 4's omega before).
-CURVED_CONTACT_ERROR = 2e-3
+#: measured 1.8 mm on the sphere, 2.3 mm on the cylinder (`drake-contact run sphere`, `cylinder`):
+#: Eq 16 at the entry touches ~0.5 s sooner than a fixed omega did (0.7 / 1.1 mm), with less time
+#: for Eq 6 to bring the tool over x^c.
+CURVED_CONTACT_ERROR = 3e-3
 
 
 def tilted_leave(angle, overrides=()):
@@ -250,7 +251,7 @@ def test_curved_leave_touches_once_slowly_at_xc_and_leaves_at_xl(curved, name):
     # so Eq 26 holds.
     assert -p.rho * p.omega < m.pre_transition_velocity < -0.15
     assert m.objective1_condition
-    assert m.contact_error <= CURVED_CONTACT_ERROR  # measured 0.73 mm / 1.14 mm
+    assert m.contact_error <= CURVED_CONTACT_ERROR
     assert m.leave_error <= POSITION_ERROR  # at the physical lift-off: measured 1.4 / 1.1 mm
     # The touch is a tap and the slide holds 0.5 N: measured 0.68 N at most (M = I: ~300-700 N).
     assert m.peak_normal_force < 1.0

@@ -220,13 +220,18 @@ class ContactTransitionLaw:
             progress = ((ahead - xc) @ line) / (line @ line)
             new = np.where(in_contact & (progress >= 1.0), Phase.DEPARTED, new)
         if xs is not None:
-            near = np.linalg.norm(x - xs, axis=-1) <= p.stop_tolerance
+            # Reached x^s along the surface: the distance across the normal (the normal part is
+            # the contact's penetration, or where the true surface lies).
+            _, Q = self.surface.local_frame(np.atleast_2d(x))
+            r = np.atleast_2d(x - xs)
+            across = r - np.einsum("ni,ni->n", r, Q[:, :, 0])[:, None] * Q[:, :, 0]
+            near = np.linalg.norm(across, axis=-1).reshape(np.shape(xn)) <= p.stop_tolerance
             slow = np.linalg.norm(xdot, axis=-1) <= p.stop_speed
             new = np.where(in_contact & near & slow, Phase.STOPPED, new)
         return new.astype(np.int64)
 
-    def _next_phase_one(self, phase: int, x, xdot, xn: float, gamma: float, f_measured) -> int:
-        """``next_phase`` of one state (floats), the same rules."""
+    def _next_phase_one(self, phase: int, x, xdot, xn: float, gamma: float, f_measured, q1) -> int:
+        """``next_phase`` of one state (floats), the same rules (``q1``: the normal at ``x``)."""
         p = self.params
         new = phase
         if phase <= 1:  # FREE, TRANSITION
@@ -246,7 +251,8 @@ class ContactTransitionLaw:
                     return 3  # DEPARTED
             if self._xs is not None:
                 r = list(map(sub, x, self._xs))
-                near = math.sqrt(sum(map(mul, r, r)))
+                rn = sum(map(mul, r, q1))
+                near = math.sqrt(max(0.0, sum(map(mul, r, r)) - rn * rn))
                 speed = math.sqrt(sum(map(mul, xdot, xdot)))
                 if near <= p.stop_tolerance and speed <= p.stop_speed:
                     return 4  # STOPPED
@@ -452,7 +458,7 @@ class ContactTransitionLaw:
         xn, q, vn, rate = self.surface.frame_one(x, xdot)
         gamma = self._gamma_one(x, xn)
         old = int(phase)
-        new = self._next_phase_one(old, x, xdot, xn, gamma, f_measured)
+        new = self._next_phase_one(old, x, xdot, xn, gamma, f_measured, q)
         if old == 0 and p.eta_bar is not None:  # FREE: the entry's omega, latched by the entry
             omega = entry_omega(xn, vn, p)
         elif omega is None:

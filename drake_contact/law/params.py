@@ -39,7 +39,8 @@ class ModulationParams:
     #: m, >= 0: once in contact the normal law regulates to xn = -contact_depth instead of 0, a
     #: penetration that keeps a compliant contact loaded (0 is the paper: xn -> 0, zero force).
     contact_depth: float = 0.0
-    #: STOPPED latches when |x - x^s| <= stop_tolerance (m) and |xdot| <= stop_speed (m/s).
+    #: STOPPED latches when x is within stop_tolerance (m) of x^s along the surface (across its
+    #: normal) and |xdot| <= stop_speed (m/s).
     stop_tolerance: float = 2e-3
     stop_speed: float = 5e-3
     #: m, >= 0 (beyond the paper): before contact the inelastic normal law acts on the height
