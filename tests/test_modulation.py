@@ -550,12 +550,13 @@ def spring_contact_run(law, k, xn0, vn0, t_end, dt=1e-3):
     ids=["defaults-critical", "underdamped", "overdamped", "soft-underdamped"],
 )
 def test_contact_force_tracks_fd_on_a_spring_contact(c, g, k):
-    """xn'' + c xn' + g k xn = -g F_d: the closed form, and F_m -> F_d whatever k, g and c."""
+    """xn'' + c xn' + g k xn = -g F_d: the closed form, and F_m -> F_d whatever k, g and c (from a
+    loaded start: the force row acts while the tool carries the latch's level)."""
     Fd, omega = 5.0, 1.4
     params = ModulationParams(rho=0.2, omega=omega, contact_force=Fd, force_gain=g, force_damping=c)
     xc, xl = np.array([-0.3, 0.0, 0.0]), np.array([0.3, 0.0, 0.0])
     law = ContactTransitionLaw(PlaneSurface([0.0, 0.0, 1.0], [0.0, 0.0, 0.0]), params, Task(xc, xl))
-    xn0, vn0 = 0.0, -0.01
+    xn0, vn0 = -4.0 / k, 0.0
     a = c / 2.0
     disc = a * a - g * k
     critical = abs(disc) < 1e-9 * a * a

@@ -4,6 +4,7 @@ import numpy as np
 import pytest
 
 from drake_contact.metrics import signals
+from drake_contact.metrics.analysis import held_force
 from drake_contact.metrics.records import reproduced
 from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_setup, make_law, make_nominal
@@ -164,18 +165,18 @@ def test_speed_cap_baseline_touches_slower_than_identity_but_misses_the_contact_
     assert slow.contact_error > 10 * modulated.metrics.contact_error
 
 
-def test_curved_surface_touches_once_and_identity_chatters():
+def test_curved_surface_touches_once_holds_and_leaves_at_xl_and_identity_bounces():
     setup = load_setup("planar_circle")
     scenario = setup.scenario
-    m = RunScenario(setup).metrics
-    assert m.impacts == 1 and m.hops == 0
+    result = RunScenario(setup)
+    m = result.metrics
+    assert m.impacts == 1 and m.hops == 0 and m.stable
     assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
-    # x^c on the circle (the tangential attractor is a straight-line pull, the surface curves away
-    # under it). Regression guard, measured contact 1.7 mm at the plant step (`drake-contact run
-    # planar_circle`; 3.0 mm under the paper's law).
-    assert m.contact_error <= 3.5e-3
+    # x^c and x^l on the circle (the task's 5 mm; Table I reports errors of a few mm).
+    assert m.contact_error <= 5e-3 and m.leave_error <= 5e-3
+    h = held_force(result.logs)
+    F = scenario.modulation.contact_force
+    assert 0.8 * F <= h.min <= h.max <= 1.2 * F
     identity = RunScenario(without_modulation(setup)).metrics
-    # It chatters: more than one contact interval (the fact); measured 7 down the side of the circle.
-    assert identity.impacts >= 3  # regression guard
-    if not (m.stable and m.leave_error <= 3.5e-3):
-        pytest.xfail("the tool lifts off 92 mm before x^l (measured at the plant step)")
+    # M = I hits far harder and loses the contact: it rebounds off the circle.
+    assert not identity.stable and identity.peak_normal_force > 10 * m.peak_normal_force

@@ -136,14 +136,29 @@ def test_parameter_helpers_reject_their_premises():
 def test_scenario_rejects_bad_extension_fields(override, name, allowed):
     from drake_contact.scenario import load_setup
 
+    # The gains written by hand: the force row is not sized from the tool's press curve.
+    by_hand = "modulation.force_bandwidth=null"
     with pytest.raises(ValueError, match=rf"^{name} = .*allowed {allowed}"):
-        load_setup("planar", overrides=[override])
+        load_setup("planar", overrides=[by_hand, override])
+
+
+@pytest.mark.parametrize("field", ["force_gain", "force_rate_time", "contact_stiffness"])
+def test_a_gain_written_beside_force_bandwidth_is_refused(field):
+    from drake_contact.scenario import load_setup
+
+    derived = getattr(load_setup("planar").scenario.modulation, field)
+    with pytest.raises(ValueError, match=rf"^modulation.{field} = 0.123 .*force_bandwidth=null"):
+        load_setup("planar", overrides=[f"modulation.{field}=0.123"])
+    # The derived value itself (a dumped scenario) is accepted.
+    again = load_setup("planar", overrides=[f"modulation.{field}={derived!r}"])
+    assert getattr(again.scenario.modulation, field) == derived
 
 
 def test_make_law_passes_the_extension_fields():
     from drake_contact.scenario import load_setup, make_law
 
     overrides = [
+        "modulation.force_bandwidth=null",
         "modulation.approach_depth=0.004",
         "modulation.contact_force=3.5",
         "modulation.force_gain=0.02",

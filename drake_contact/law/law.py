@@ -260,29 +260,39 @@ class ContactTransitionLaw:
 
     # -- the law ---------------------------------------------------------------------------------
 
-    def _unloading(self, phases, f_measured) -> np.ndarray:
-        """N states: DEPARTED while the measured force still holds the tool (>= the latch's
-        level): the force row then unloads it (``drake_contact.law``'s docstring)."""
+    def _loaded(self, f_measured, shape) -> np.ndarray:
+        """N states: the measured force holds the tool (>= the latch's level)."""
         p = self.params
-        departed = phases == Phase.DEPARTED
-        if p.contact_force <= 0.0 or f_measured is None or not np.any(departed):
-            return np.zeros(np.shape(phases), dtype=bool)
-        fm = np.broadcast_to(np.asarray(f_measured, dtype=float), np.shape(phases))
-        return departed & (fm >= p.contact_detection_force)
+        if p.contact_force <= 0.0 or f_measured is None:
+            return np.zeros(shape, dtype=bool)
+        fm = np.broadcast_to(np.asarray(f_measured, dtype=float), shape)
+        return fm >= p.contact_detection_force
+
+    def _unloading(self, phases, f_measured) -> np.ndarray:
+        """N states: DEPARTED while the measured force still holds the tool: the force row then
+        unloads it (``drake_contact.law``'s docstring)."""
+        return (phases == Phase.DEPARTED) & self._loaded(f_measured, np.shape(phases))
 
     def _normal_row(self, xn, vn, phases, f_measured, f_rate=0.0, omega=None) -> np.ndarray:
         """The normal gain h of N states: the approach (with approach_depth), the contact's
-        position law (with contact_depth) or, with contact_force > 0, its force row (toward
-        ``-contact_force`` for a departing tool still loaded)."""
+        position law (with contact_depth) or, with contact_force > 0, its force row while the
+        tool is loaded (toward ``-contact_force`` for a departing tool; unloaded in contact, the
+        approach's band again)."""
         p = self.params
         in_contact = (phases == Phase.CONTACT) | (phases == Phase.STOPPED)
-        depth = np.where(in_contact, p.contact_depth, p.approach_depth)
-        h = normal_gain(xn + depth, vn, p, omega)
-        unloading = self._unloading(phases, f_measured)
-        if p.contact_force > 0.0 and np.any(in_contact | unloading):
+        approach = normal_gain(xn + p.approach_depth, vn, p, omega)
+        if p.contact_force <= 0.0:
+            held = normal_gain(xn + p.contact_depth, vn, p)
+            return np.where(in_contact, held, approach)
+        h = approach
+        if np.any(in_contact):
             fm = self._measured(f_measured, "contact_force", p.contact_force)
             fm = np.broadcast_to(np.asarray(fm, dtype=float), np.shape(xn))
-            h = np.where(in_contact, normal_gain_force(vn, fm, p, f_rate), h)
+            loaded = self._loaded(fm, np.shape(xn))
+            h = np.where(in_contact & loaded, normal_gain_force(vn, fm, p, f_rate), h)
+        unloading = self._unloading(phases, f_measured)
+        if np.any(unloading):
+            fm = np.broadcast_to(np.asarray(f_measured, dtype=float), np.shape(xn))
             h = np.where(unloading, normal_gain_force(vn, fm, p, f_rate, -p.contact_force), h)
         return h
 
@@ -292,11 +302,12 @@ class ContactTransitionLaw:
         """``_normal_row`` of one state (floats); phase 3 means a departing tool still loaded."""
         p = self.params
         if phase == 2 or phase == 4:  # CONTACT, STOPPED
-            if p.contact_force > 0.0:
-                fm = float(self._measured(f_measured, "contact_force", p.contact_force))
+            if p.contact_force <= 0.0:
+                return normal_gain_one(xn + p.contact_depth, vn, p)
+            fm = float(self._measured(f_measured, "contact_force", p.contact_force))
+            if fm >= p.contact_detection_force:
                 return normal_gain_force(vn, fm, p, f_rate)
-            return normal_gain_one(xn + p.contact_depth, vn, p)
-        if phase == 3:  # DEPARTED, still loaded: unload
+        elif phase == 3:  # DEPARTED, still loaded: unload
             return normal_gain_force(vn, float(f_measured), p, f_rate, -p.contact_force)
         return normal_gain_one(xn + p.approach_depth, vn, p, omega)
 
@@ -352,9 +363,8 @@ class ContactTransitionLaw:
         unloading = self._unloading(phases, f_measured)
         s = fade_factor(gamma, p)
         s = np.where((phases == Phase.DEPARTED) & ~unloading, 0.0, s)
-        holds = np.zeros(X.shape[:1], dtype=bool)
-        if p.contact_force > 0.0:
-            holds = (phases == Phase.CONTACT) | (phases == Phase.STOPPED) | unloading
+        loaded = self._loaded(f_measured, X.shape[:1])
+        holds = ((phases == Phase.CONTACT) | (phases == Phase.STOPPED) | unloading) & loaded
         if p.tangential == "attractor":
             W = -2.0 * p.omega * V - p.omega**2 * (X - x_star)  # Eq 6: g_i = q_i^T W
             sliding = phases >= Phase.CONTACT
@@ -470,13 +480,13 @@ class ContactTransitionLaw:
             x = list(map(sub, x, shift))
             xn, q, vn, rate = self.surface.frame_one(x, xdot)
             gamma = self._gamma_one(x, xn)
-        unloading = (
-            new == 3
-            and p.contact_force > 0.0
+        loaded = (
+            p.contact_force > 0.0
             and f_measured is not None
             and f_measured >= p.contact_detection_force
         )
-        holds = p.contact_force > 0.0 and (new == 2 or new == 4 or unloading)
+        unloading = new == 3 and loaded
+        holds = loaded and (new == 2 or new == 4 or unloading)
         if new == 3 and not unloading:  # DEPARTED: Lambda = I
             a, s = f, 0.0
         else:

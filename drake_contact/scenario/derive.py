@@ -3,6 +3,7 @@ fender's plane through its measured markers, the tilt, Proposition 1's rho and o
 normal limits, the paper's nominal DS fitted to the arm, the force row sized on the tool."""
 
 import dataclasses
+import math
 
 import numpy as np
 
@@ -11,7 +12,7 @@ from drake_contact.law import proposition1
 from drake_contact.law.nominal import fitted_time_scale, paper_gains
 from drake_contact.scenario.build import make_surface, surface_is_flat
 from drake_contact.scenario.fender import plane_through_points
-from drake_contact.scenario.schema import CONTACT_PRESETS, ContactConfig, Scenario
+from drake_contact.scenario.schema import CONTACT_PRESETS, ContactConfig, ModulationConfig, Scenario
 
 
 def resolve_contact(contact: ContactConfig, where: str = "contact") -> ContactConfig:
@@ -134,18 +135,33 @@ def derive_force_row(scenario: Scenario) -> Scenario:
     entry = registry.station(scenario.station)
     if entry.press_curve is None:
         _v.fail("modulation.force_bandwidth", m.force_bandwidth, f"None on station {entry.name!r}")
+    from drake_contact.scenario.validate import validate_contact
+
+    validate_contact(scenario.contact)  # what the press test is built from, checked first
     press = entry.press_curve(scenario.contact)
     k = press.stiffness(F_d)
     gain, rate_time = force_row_gains(m.force_bandwidth, m.force_damping_ratio, k)
-    m = dataclasses.replace(m, force_gain=gain, force_rate_time=rate_time, contact_stiffness=k)
     loop = ModulationParams(
         contact_force=F_d, force_gain=gain, force_rate_time=rate_time,
         force_damping=_v.nonnegative("modulation.force_damping", m.force_damping),
     )  # fmt: skip
     period = _v.positive("controller.period", scenario.controller.period)
     lead = unload_time(press, loop, period, delay=scenario.plant.time_step)
-    m = dataclasses.replace(m, departure_lead=lead)
-    return dataclasses.replace(scenario, modulation=m)
+    derived = dict(
+        force_gain=gain, force_rate_time=rate_time, contact_stiffness=k, departure_lead=lead
+    )
+    defaults = ModulationConfig()
+    for name, value in derived.items():
+        given = getattr(m, name)
+        # A dumped scenario carries the derived values; anything else written there is refused.
+        if given != getattr(defaults, name) and not math.isclose(given, value, rel_tol=1e-9):
+            _v.fail(
+                f"modulation.{name}",
+                given,
+                f"{value!r}, what modulation.force_bandwidth = {m.force_bandwidth!r} derives "
+                "from the tool's press curve (set modulation.force_bandwidth=null to choose it)",
+            )
+    return dataclasses.replace(scenario, modulation=dataclasses.replace(m, **derived))
 
 
 #: The marker noise's own stream of the scenario's seed (the sensor noise has another).

@@ -15,14 +15,14 @@ modulation:
   elastic: false
   tangential: attractor
   departure: latch
-  # Beyond the paper (README "A contact that is held"): approach_depth 5 mm = 5 v/omega, an ideal
-  # touch at 0.83 |delta| (0.48 |delta| without); the same force row as the iiwa's (0.5 N). The
-  # planar slide lasts 0.17 s, and after x^l the nominal DS presses the tool down (ERRATA item 5),
-  # so no departure lead.
+  # Beyond the paper (docs: theory): approach_depth 5 mm = 5 v/omega, so the touch is near delta in
+  # bounded time; the preload held by the force row sized on the tool, as on the iiwa. After x^l
+  # Fig. 2's nominal DS presses the tool back down (ERRATA item 5).
   approach_depth: 0.005
   contact_force: 0.5
-  force_gain: 0.6
-  force_damping: 40.0
+  force_bandwidth: 70.0
+  force_damping_ratio: 0.9
+  force_damping: 2.0
 surface:
   normal: [0.0, 1.0]
   point: [0.0, 0.0]

@@ -1,36 +1,48 @@
-# Fig. 2's DS and law on a curved surface: a circle of radius 0.3 m (in 2-D a sphere and a cylinder
-# are both a circle). Gamma is the signed distance, q1 the local outward normal, rebuilt every tick.
+# Fig. 2's law on a curved surface: a circle of radius 0.3 m (in 2-D a sphere and a cylinder are
+# both a circle). Gamma is the signed distance, q1 the local outward normal, rebuilt every tick.
+# Fig. 2's nominal DS cannot serve here: its target lies inside the circle (ERRATA item 5), so
+# after the departure it drives the tool back into it. The nominal DS below is leave's design in
+# the plane (tangentially critically damped, normally underdamped toward x^t 10 mm above x^c, a
+# coupling that lifts the tool after x^l), which keeps the paper's assumption of a target above the
+# surface; the law's parameters are Fig. 2's.
 name: planar_circle
 station: planar
+paper: null   # the paper's tables have no such task
 description: >-
   The planar tool touches a rigid circle (a cylinder seen along its axis) at x^c, 30 degrees
-  left of its top, slides over it and departs at the top, x^l.
+  left of its top, slides over it holding a preload and departs at the top, x^l.
 modulation:
   rho: 0.1
   sigma: 0.01
   omega: 10.0
   v: 0.01
   delta: -0.02
-  # Sliding at ~1 m/s over a 0.3 m radius needs ~3 m/s^2 toward the centre; the servo's lag lets
-  # the tool drift ~0.5 mm off the surface. Holding 1 mm of penetration keeps the contact loaded.
-  contact_depth: 0.001
-  # Beyond the paper: approach_depth 5 mm as on planar. No force row (contact_force 0): at 0.5 N it
-  # loses the contact once in this 1 m/s slide over the circle (measured: 1 hop), where the held
-  # 1 mm of penetration does not.
+  # Beyond the paper: the band's floor 5 mm below the surface, as on planar; the preload held by
+  # the force row sized on the tool; CONTACT also latches on the sensed force.
   approach_depth: 0.005
+  contact_force: 0.5
+  force_bandwidth: 70.0
+  force_damping_ratio: 0.9
+  force_damping: 2.0
+  contact_detection: either
+  contact_detection_force: 0.1
+  anchor_at_touch: true
+  # m/s: the slide over the circle. Eq 6 at Fig. 2's omega would sweep the tool over it at about
+  # 1 m/s, more than the force row can hold on a surface that curves away under it.
+  slide_speed: 0.2
 surface:
   shape: sphere
   normal: [0.0, 1.0]         # only fixes the dimension for a curved shape
   point: [0.0, -0.3]         # the centre
   radius: 0.3
 nominal:
-  D: [[1.0, 0.0], [40.0, 25.0]]
-  K: [[1.0, 0.0], [0.0, 1.0]]
-  target: [0.1, -0.2]
+  D: [[3.0, 0.0], [0.0, 0.76]]
+  K: [[2.25, 0.0], [-0.3, 0.9025]]
+  target: [-0.15, -0.03]     # x^t: 10 mm above x^c, outside the circle
 initial_position: [-0.6, 0.3]
 contact_point: [-0.15, -0.04019237886466844]   # centre + 0.3 (-sin 30, cos 30)
 leave_point: [0.0, 0.0]                        # the top
-duration: 6.0
+duration: 8.0   # s: the departure at the top, then the lift away
 plant:   # Drake's MultibodyPlantConfig
   time_step: 0.001
   discrete_contact_approximation: lagged

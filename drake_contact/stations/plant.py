@@ -139,12 +139,12 @@ def ToolPressCurve(tool_model: str, contact: ContactConfig, *, max_force: float 
     contact properties.
     """
     c = contact
-    key = (tool_model, c.hydroelastic_modulus, c.resolution_hint, c.margin, c.friction)
+    key = (tool_model, c.hydroelastic_modulus, c.resolution_hint, c.margin)
     return _press_curve(*key, max_force)
 
 
 @functools.cache
-def _press_curve(tool_model, modulus, hint, margin, friction, max_force):
+def _press_curve(tool_model, modulus, hint, margin, max_force):
     from pydrake.geometry import Box, Sphere
     from pydrake.math import RigidTransform, RotationMatrix
     from pydrake.multibody.tree import SpatialInertia
@@ -169,7 +169,7 @@ def _press_curve(tool_model, modulus, hint, margin, friction, max_force):
     )
     properties = ContactConfig(
         preset="custom", hydroelastic_modulus=modulus, resolution_hint=hint, margin=margin,
-        friction=friction, hunt_crossley_dissipation=0.0, relaxation_time=0.0,
+        friction=0.0, hunt_crossley_dissipation=0.0, relaxation_time=0.0,
     )  # fmt: skip
     ApplyContactProperties(
         plant, scene_graph, tip, ground, contact=properties, collision_geometry="halfspace"
