@@ -73,5 +73,5 @@ def test_pushed_arm_recovers_and_touches_once():
     k = len(calm.logs["t"]) - 1
     dv = np.linalg.norm(result.logs["v_WT"][k] - calm.logs["v_WT"][k])
     assert dv > 0.01
-    if not (m.stable and m.leave_error <= POSITION_ERROR):
-        pytest.xfail("issue 10: the unloaded slide lifts off 111 mm before x^l, as on leave")
+    # And it holds the contact to x^l and lifts off there.
+    assert m.stable and m.leave_error <= POSITION_ERROR

@@ -133,16 +133,20 @@ def test_logged_command_is_the_law_of_the_sensed_force():
     law, nominal = make_law(scenario), make_nominal(scenario)
     assert (logs["phase"] == 2).sum() > 10  # in contact for a while
     f_measured = logs["F_T_W_sensed"][:, :2] @ law.surface.normal
+    # The force row's rate: each tick's reading against the last tick's (0 before the first).
+    f_rate = np.diff(f_measured, prepend=0.0) / scenario.controller.period
     F = np.array([nominal(x, v) for x, v in zip(logs["p_WT"], logs["v_WT"], strict=True)])
     expected = law.evaluate(
-        logs["p_WT"], logs["v_WT"], F, logs["phase"].astype(int), f_measured=f_measured
-    )
+        logs["p_WT"], logs["v_WT"], F, logs["phase"].astype(int), f_measured=f_measured,
+        f_rate=f_rate,
+    )  # fmt: skip
     np.testing.assert_allclose(logs["a_cmd"], expected.acceleration, rtol=1e-9, atol=1e-12)
     # And not the law of the true force: the noise reaches the command.
     f_true = logs["F_T_W"][:, :2] @ law.surface.normal
     other = law.evaluate(
-        logs["p_WT"], logs["v_WT"], F, logs["phase"].astype(int), f_measured=f_true
-    )
+        logs["p_WT"], logs["v_WT"], F, logs["phase"].astype(int), f_measured=f_true,
+        f_rate=f_rate,
+    )  # fmt: skip
     assert np.abs(other.acceleration - logs["a_cmd"]).max() > 1e-4
 
 

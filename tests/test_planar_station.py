@@ -55,16 +55,25 @@ def test_modulated_touches_once_slowly_at_the_contact_point(modulated, scenario)
     assert m.contact_error <= 1e-3
 
 
-@pytest.mark.xfail(
-    reason="Fig. 2's nominal target lies below the surface (ERRATA item 5): after the switch at "
-    "x^l the nominal DS presses the tool into the plane and it lifts off 0.31 m further on "
-    "(measured; the held contact itself is one interval to the switch, stable = True)",
-    strict=True,
-)
 def test_modulated_keeps_contact_until_it_leaves_at_the_leave_point(modulated):
     m = modulated.metrics
     assert m.stable
-    assert m.leave_error <= 0.02  # Objective 3.a at the physical lift-off
+    # Objective 3.a at the physical lift-off: the departing tool unloads through the force row.
+    assert m.leave_error <= 0.02
+
+
+@pytest.mark.xfail(
+    reason="Fig. 2's nominal target lies below the surface (ERRATA item 5): once the tool has lifted "
+    "off at x^l, Fig. 2's nominal DS drives it back into the plane: 4 more impacts, up to 870 N "
+    "(measured, `drake-contact run planar`)",
+    strict=True,
+)
+def test_after_the_departure_the_tool_stays_off_the_plane(modulated):
+    f = modulated.logs["f_normal_plant"]
+    last_touch = np.flatnonzero(f > 1e-12)[-1]
+    lift = modulated.metrics.liftoff_point
+    assert lift is not None
+    np.testing.assert_allclose(modulated.logs["p_WT_plant"][last_touch + 1], lift)
 
 
 def test_plant_step_force_matches_the_contact_results(modulated, identity, scenario):
@@ -146,11 +155,9 @@ def test_tilted_surface_reaches_its_objectives(tilt):
     # Regression guard, measured contact 0.40 / 0.08 mm at 20 / 45 deg at the plant step
     # (`drake-contact run planar --set tilt_deg=20`).
     assert m.contact_error <= 1e-3
-    if not (m.stable and m.leave_error <= 1e-3):
-        pytest.xfail(
-            "the physical lift-off is not at x^l: after the switch Fig. 2's nominal DS (its target "
-            "below the surface, ERRATA item 5) keeps the tool pressed on the tilted plane"
-        )
+    # Objective 3.a at the physical lift-off, as on the flat plane (after it, the flat plane's
+    # known limit: Fig. 2's nominal DS drives the tool back into the plane, ERRATA item 5).
+    assert m.stable and m.leave_error <= 0.02
 
 
 def test_speed_cap_baseline_touches_slower_than_identity_but_misses_the_contact_point(

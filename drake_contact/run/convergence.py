@@ -16,14 +16,18 @@ CONVERGENCE_METRICS = records.convergence_floors()
 
 
 def refined(setup: Setup) -> Setup:
-    """The same setup with the plant step halved and the hydroelastic mesh twice as fine."""
+    """The same setup with the plant step halved and the hydroelastic mesh twice as fine: the same
+    controller (a force row sized on the coarser mesh keeps its gains) on a finer plant."""
     scenario = setup.scenario
     contact = dataclasses.replace(
         scenario.contact, resolution_hint=scenario.contact.resolution_hint / 2
     )
     plant = copy.copy(scenario.plant)  # Drake's struct: copied, then changed
     plant.time_step = scenario.plant.time_step / 2
-    return resolve(dataclasses.replace(scenario, plant=plant, contact=contact))
+    modulation = dataclasses.replace(scenario.modulation, force_bandwidth=None)
+    return resolve(
+        dataclasses.replace(scenario, plant=plant, contact=contact, modulation=modulation)
+    )
 
 
 def convergence_report(base: records.RunMetrics, fine: records.RunMetrics) -> dict:
