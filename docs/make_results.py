@@ -39,10 +39,7 @@ MAP = (
     "map_peak_normal_force.png", "map_impacts.png",
 )  # fmt: skip
 #: The paper's law on a scenario that holds its contact by default (``run.paper_law``).
-PAPER_LAW = (
-    "--set", "modulation.approach_depth=0", "--set", "modulation.contact_force=0",
-    "--set", "modulation.departure_lead=0",
-)  # fmt: skip
+PAPER_LAW = ("--paper-law",)
 
 
 @dataclass(frozen=True)
@@ -69,7 +66,8 @@ RESULTS: list[Result] = [
     campaign("stop", "table1", "stop"),
     campaign("table1_leave", "table1", "table1_leave"),
     campaign("table1_stop", "table1", "table1_stop"),
-    campaign("fender", "table1", "fender", workers=1),
+    campaign("fender", "table1", "fender"),
+    campaign("fender_stop", "table1", "fender_stop"),
     Result(
         "reach_table1_leave",
         "table1",
@@ -88,6 +86,14 @@ RESULTS: list[Result] = [
     Result("held_stop", "held", ("run", "stop", "--compare"), RUN_COMPARE),
     Result(
         "held_leave_paper_law", "held", ("run", "leave", *PAPER_LAW), ("metrics.json", "normal.png")
+    ),
+    # The held contact at newtons: four set-ups at three preloads.
+    Result(
+        "held_forces",
+        "held",
+        ("forces", "leave", "stop", "fender", "ur5e_leave", "--forces", "0.5,2,5"),
+        ("forces.json", "table.md"),
+        cost="minutes",
     ),
     # A changing world.
     Result("moving", "changing-world", ("run", "moving", "--compare"), RUN_COMPARE),

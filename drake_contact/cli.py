@@ -71,6 +71,10 @@ def _run(args) -> int:
 
     # Resolved once: the law's case runs this Setup; the baseline is the same scenario, law off.
     setup = load_setup(args.scenario, args.scenario_file, args.set or [])
+    if args.paper_law:
+        from drake_contact.run import paper_law
+
+        setup = paper_law(setup)
     scenario = setup.scenario
     if args.no_modulation and args.compare:
         raise CliError("--no-modulation and --compare exclude each other: --compare runs both")
@@ -107,6 +111,18 @@ def _run(args) -> int:
         save_comparison_plots(results[0], results[1], out)
         both = {law_name(r.scenario): dataclasses.asdict(r.metrics) for r in results}
         (out / "comparison.json").write_text(json.dumps(both, indent=2) + "\n")
+    print(f"wrote {out}/")
+    return 0
+
+
+def _forces(args) -> int:
+    from drake_contact.studies.forces import forces_markdown, sweep_forces, write_forces
+
+    values = _floats("forces", args.forces)
+    runs = sweep_forces(args.scenario, values, overrides=args.set or [])
+    out = Path(args.output_dir or Path("out") / "forces")
+    write_forces(runs, out)
+    print(forces_markdown(runs), end="")
     print(f"wrote {out}/")
     return 0
 
@@ -303,10 +319,23 @@ def build_parser() -> argparse.ArgumentParser:
     run.add_argument("--output-dir", default=None, help="where to write (default out/<scenario>)")
     run.add_argument("--html", action="store_true", help="also write replay.html (Meshcat)")
     run.add_argument(
+        "--paper-law", action="store_true",
+        help="the paper's law exactly: every extension beyond it off (run.paper_law)",
+    )  # fmt: skip
+    run.add_argument(
         "--check-convergence", action="store_true",
         help="rerun with the plant step halved and the contact mesh refined; report the changes",
     )  # fmt: skip
     run.set_defaults(handler=_run)
+
+    forces = sub.add_parser("forces", help="the held contact at several preloads")
+    forces.add_argument("scenario", nargs="+", help="named scenarios (leave, stop, fender, ...)")
+    forces.add_argument(
+        "--forces", default="0.5,2,5", help="modulation.contact_force values, N (default 0.5,2,5)"
+    )
+    forces.add_argument("--set", action="append", metavar="KEY=VALUE")
+    forces.add_argument("--output-dir", default=None, help="default out/forces")
+    forces.set_defaults(handler=_forces)
 
     assess = sub.add_parser("assess", help="a randomised campaign (Tables I and II)")
     assess.add_argument("scenario")

@@ -83,11 +83,26 @@ def save_campaign_plots(records: list[TrialRecord], scenario, output_dir: Path) 
             color, label = _style(case)
             rs = [r for r in _ok(records, case) if r.metrics.contact_error is not None]
             eta = [r.draw.surface_offset for r in rs]
-            axes[0].plot(eta, [r.metrics.contact_error for r in rs], "o", color=color, label=label)
+            # Along the true surface: x^c projected onto it (where a touch can be).
+            errors = [
+                r.metrics.contact_error if r.metrics.contact_error_true is None
+                else r.metrics.contact_error_true
+                for r in rs
+            ]  # fmt: skip
+            axes[0].plot(eta, errors, "o", color=color, label=label)
             axes[1].plot(
                 eta, [r.metrics.pre_contact_velocity for r in rs], "o", color=color, label=label
             )
             timed = [r for r in rs if r.metrics.time_to_contact is not None]
+            bound = [
+                r for r in timed if r.metrics.touch_time_bound is not None and r.metrics.modulated
+            ]
+            if bound:
+                axes[2].plot(
+                    [r.draw.surface_offset for r in bound],
+                    [r.metrics.touch_time_bound for r in bound],
+                    "_", color="k", ms=12, label="the law's least time (touch_time_bound)",
+                )  # fmt: skip
             axes[2].plot(
                 [r.draw.surface_offset for r in timed],
                 [r.metrics.time_to_contact for r in timed],
@@ -107,7 +122,7 @@ def save_campaign_plots(records: list[TrialRecord], scenario, output_dir: Path) 
                     ms=9,
                     label=f"{label}: not touched in {scenario.duration:g} s",
                 )
-        axes[0].set_ylabel("contact error [m]")
+        axes[0].set_ylabel("contact error, along the true surface [m]")
         axes[1].axhline(delta, color="k", ls="--", label="δ")
         axes[1].set_ylabel("pre-contact normal velocity [m/s]")
         axes[2].set_ylabel("time to contact [s]")
