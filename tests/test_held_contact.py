@@ -80,3 +80,31 @@ def test_the_held_force_enters_the_feed_forward_so_the_arm_holds_its_line():
         drift[force] = np.abs(p[:, 0] - setup.scenario.contact_point[0]).max()
     assert drift[5.0] <= drift[0.5] + 0.5e-3
     assert drift[5.0] < 2e-3
+
+
+def test_the_forces_command_writes_one_record_a_preload(tmp_path):
+    import json
+
+    from drake_contact.cli import main
+
+    out = tmp_path / "forces"
+    argv = [
+        "forces",
+        "leave",
+        "--forces",
+        "0.5,2",
+        "--set",
+        "duration=5.5",
+        "--output-dir",
+        str(out),
+    ]
+    assert main(argv) == 0
+    runs = json.loads((out / "forces.json").read_text())
+    assert [(r["scenario"], r["contact_force"]) for r in runs] == [("leave", 0.5), ("leave", 2.0)]
+    for r in runs:
+        F = r["contact_force"]
+        assert 0.8 * F <= r["held_force_min"] <= r["held_force_max"] <= 1.2 * F
+    # The tool stiffens under a larger preload (a sphere's hydroelastic press curve).
+    assert runs[1]["contact_stiffness"] > runs[0]["contact_stiffness"]
+    table = (out / "table.md").read_text().splitlines()
+    assert len(table) == 2 + len(runs) and "| leave | 2 |" in table[-1]
