@@ -37,7 +37,7 @@ from docutils import nodes
 from docutils.parsers.rst import directives
 from sphinx.util.docutils import SphinxDirective
 
-UNIT = r"(?:m/s\^2 per N|m/s\^2|m/s|rad/s|1/s|s/m|Pa|Hz|deg|rad|kg|N|m|s)"
+UNIT = r"(?:m/s\^2 per N|m/s\^2|m/s|rad/s|1/s|s/m|N/m|Pa|Hz|deg|rad|kg|N|m|s)"
 UNIT_AT = re.compile(rf"^(?:[^:]*\): )?(?P<unit>{UNIT}(?: and {UNIT})?)(?=$|[,:;]|\s\()")
 IGNORED = ("fmt:", "noqa", "type:")
 

@@ -39,7 +39,7 @@ def normal_gain(xn, vn, params: ModulationParams, omega=None) -> np.ndarray:
     below = normal_gain_region1(xn, vn, w, v, delta)
     if delta < 0.0:
         band = normal_gain_band(xn, vn, w, v, delta)
-    else:  # the band collapses to vn == 0 (see ``drake_contact.law``'s docstring)
+    else:  # the band collapses to vn == 0 (docs/theory/silent.md)
         band = -w * w * xn
     return np.where(vn < delta, below, np.where(vn <= 0.0, band, critically_damped))
 
@@ -62,7 +62,7 @@ def normal_gain_force(vn, f_measured, params: ModulationParams, f_rate=0.0, targ
     Floats or arrays. ``F_m`` is the measured normal contact force (N, positive pushing the tool
     out), ``f_rate`` its rate (N/s), ``F_ref = target`` (default ``contact_force``; a departing
     tool unloads toward ``-contact_force``), ``g, c, tau = force_gain, force_damping,
-    force_rate_time``; see ``drake_contact.law``'s docstring for its steady state and stability.
+    force_rate_time``; docs/theory/force-row.md derives its steady state and stability.
     """
     ref = params.contact_force if target is None else target
     p = params

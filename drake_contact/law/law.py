@@ -1,6 +1,5 @@
 """``ContactTransitionLaw``: the modulated DS ``xddot = M(x, xdot) f`` for one surface, parameter
-set and task (the equations of ``drake_contact.law``'s docstring), its phase machine and its
-one-tick form."""
+set and task (the equations of ``docs/theory/``), its phase machine and its one-tick form."""
 
 from __future__ import annotations
 
@@ -25,7 +24,7 @@ from drake_contact.law.params import ModulationParams, Phase, Task
 from drake_contact.law.surfaces import PlaneSurface
 from drake_contact.law.theory import entry_omega
 
-#: Below this norm of f (m/s^2) the nominal acceleration is treated as zero (see ``drake_contact.law``'s docstring).
+#: Below this norm of f (m/s^2) the nominal acceleration is treated as zero (docs/theory/silent.md).
 F_ZERO = 1e-12
 
 
@@ -270,7 +269,7 @@ class ContactTransitionLaw:
 
     def _unloading(self, phases, f_measured) -> np.ndarray:
         """N states: DEPARTED while the measured force still holds the tool: the force row then
-        unloads it (``drake_contact.law``'s docstring)."""
+        unloads it (docs/theory/departure.md)."""
         return (phases == Phase.DEPARTED) & self._loaded(f_measured, np.shape(phases))
 
     def _normal_row(self, xn, vn, phases, f_measured, f_rate=0.0, omega=None) -> np.ndarray:

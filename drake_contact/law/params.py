@@ -20,13 +20,20 @@ class Phase(enum.IntEnum):
 
 @dataclass(frozen=True)
 class ModulationParams:
-    """The law's parameters. See ``drake_contact.law``'s docstring for units and meaning."""
+    """The law's parameters (SI units). Their meaning: ``docs/theory/`` (the paper's in
+    ``law.md`` and ``inelastic.md``, those beyond it in ``extensions.md``); each default beyond
+    the paper is the paper's law."""
 
+    #: m: the transition region's depth and the length over which Eq 3 fades it beyond.
     rho: float = 0.1
     sigma: float = 0.01
+    #: 1/s: the normal law's rate (Eqs 4, 12-14; the approach's, unless an entry latches Eq 16's)
+    #: and Eq 6's.
     omega: float = 10.0
+    #: m/s: the inelastic law's velocity offset v > 0 and the bound delta <= 0 at the touch (Eq 11).
     v: float = 0.01
     delta: float = -0.02
+    #: True: Theorem 1's law (Eq 4); False: Theorem 2's (Eqs 12-14).
     elastic: bool = False
     #: "attractor": Eq 6 (steer toward x*); "normal_only": Eq 7 (tangential rows are identity).
     tangential: str = "attractor"
@@ -45,14 +52,15 @@ class ModulationParams:
     stop_speed: float = 5e-3
     #: m, >= 0 (beyond the paper): before contact the inelastic normal law acts on the height
     #: xn + approach_depth above a plane this far below the surface, so the tool touches at a
-    #: normal speed near delta in bounded time (0 is the paper's Theorem 2; see ``drake_contact.law``'s docstring).
+    #: normal speed near delta in bounded time (0 is the paper's Theorem 2; docs/theory/approach.md).
     approach_depth: float = 0.0
     #: N, >= 0 (beyond the paper): in CONTACT and STOPPED the normal row tracks this normal force
-    #: from the measured one, ``f_measured`` (0 is the paper's position law; see ``drake_contact.law``'s docstring).
+    #: from the measured one, ``f_measured``, while the tool is loaded (0 is the paper's position
+    #: law; docs/theory/force-row.md).
     contact_force: float = 0.0
     #: m/s^2 per N, > 0: the force row's gain g; 1/s, >= 0: its damping c of the absolute normal
     #: velocity; s, >= 0: its rate time tau of the measured force (the force row is
-    #: ``g ((F_m - F_d) + tau dF_m/dt) - c vn``, ``drake_contact.law``'s docstring). On a contact
+    #: ``g ((F_m - F_d) + tau dF_m/dt) - c vn``, docs/theory/force-row.md). On a contact
     #: of stiffness k it is the loop ``s^2 + (g tau k + c) s + g k``: the rate term damps the
     #: tool's motion relative to the surface, so a surface that falls away or rises is followed
     #: without a steady force error, which a damping ``c`` of the absolute velocity would leave.
@@ -83,8 +91,9 @@ class ModulationParams:
     #: ``contact_detection_force``, i.e. on the TRUE surface wherever the believed one lies;
     #: "either": whichever comes first. "force" and "either" require ``f_measured`` every tick.
     contact_detection: str = "position"
-    #: N, > 0: the force level of the "force" latch, and the level below which a departing tool
-    #: counts as unloaded. A noiseless reading is exactly 0 off contact, so any level > 0 latches
+    #: N, > 0: the force level of the "force" latch, and the level below which the tool counts as
+    #: unloaded (in contact the approach's band acts again, a departing tool gets Lambda = I;
+    #: docs/theory/force-row.md). A noiseless reading is exactly 0 off contact, so any level > 0 latches
     #: only on a real touch; it sits below every preload and well above a sensor's noise.
     contact_detection_force: float = 0.1
 

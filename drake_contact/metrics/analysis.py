@@ -84,9 +84,8 @@ class ImpactSpec:
     true_leave_point: np.ndarray | None = None
     true_stop_point: np.ndarray | None = None
     #: N: a force above this is contact. Not a physical threshold: at the separation of a
-    #: dissipative contact the solver returns zero forces as +-1e-36 to 1e-20 N, while the smallest
-    #: contact force seen on planar and leave is 2.4e-8 N and the reconstructed force matches the
-    #: contact results to 2e-16 N.
+    #: dissipative contact the solver returns a zero force as a round-off of either sign, far
+    #: below this, while a real contact force, however light, is far above it.
     force_floor: float = 1e-12
     #: s: the slide force is measured this long after the first touch (the touch's transient).
     slide_settling_time: float = 0.2
@@ -172,7 +171,7 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
             out["time_to_contact"] = float(t_first - t[entered[0]])
         touching = f[first : last_end + 1] > spec.force_floor
         out["slide_contact_fraction"] = float(touching.mean())
-        # Below the floor a force is zero (its round-off may be -1e-25 N).
+        # Below the floor a force is zero (its round-off may be negative).
         force = np.where(touching, f[first : last_end + 1], 0.0)
         settled = force[tp[first : last_end + 1] >= t_first + spec.slide_settling_time]
         if settled.size:

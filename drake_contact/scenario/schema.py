@@ -14,17 +14,22 @@ class ModulationConfig:
 
     enabled: bool = True  # False: run the baseline instead of the law
     baseline: str = "identity"  # when enabled is false: a registered baseline (registry.py)
-    rho: float = 0.1  # m
-    sigma: float = 0.01  # m
-    omega: float = 10.0  # 1/s
-    v: float = 0.01  # m/s
-    delta: float = -0.02  # m/s
-    elastic: bool = False
-    tangential: str = "attractor"  # or "normal_only" (Eq 7)
-    departure: str = "latch"  # or "bump" (Eq 10 alone)
+    rho: float = 0.1  # m: the transition region's depth (Eq 3); Proposition 1's with normal_limits
+    sigma: float = 0.01  # m: the length over which the modulation fades beyond rho (Eq 3)
+    omega: float = 10.0  # 1/s: the normal law's rate (Eqs 4, 12-14) and Eq 6's; see normal_limits
+    v: float = 0.01  # m/s, > 0: the inelastic law's velocity offset (Eqs 12-13); -delta for Eq 16
+    delta: float = -0.02  # m/s, <= 0: the bound on the normal velocity at the touch (Eq 11)
+    elastic: bool = False  # true: Theorem 1's law (Eq 4); false: Theorem 2's (Eqs 12-14)
+    #: "attractor": Eq 6 (the tangential rows steer to x^c, then to Eq 8's or Eq 9's x*);
+    #: "normal_only": Eq 7 (the nominal DS's own tangential motion).
+    tangential: str = "attractor"
+    #: "latch": a latched departure at x^l (docs/theory/departure.md); "bump": Eq 10 alone.
+    departure: str = "latch"
     Sigma: list[list[float]] | None = None  # Eq 10, d x d; None = identity
-    contact_tolerance: float = 0.0  # m
-    contact_depth: float = 0.0  # m, penetration held once in contact
+    #: m, >= 0: the position latch: CONTACT when xn <= contact_tolerance (see contact_detection).
+    contact_tolerance: float = 0.0
+    #: m, >= 0: without a force row, the penetration the position law holds once in contact.
+    contact_depth: float = 0.0
     #: m, >= 0, < rho, or None: Proposition 4 at every entry (``ModulationParams.eta_bar``): an
     #: entry faster than delta takes Eq 16's omega of its own state, so vn reaches delta eta_bar
     #: above the believed surface (v must be -delta). None: omega is fixed (Theorem 2).
@@ -36,24 +41,33 @@ class ModulationConfig:
     #: task (``drake-contact reach``, ``studies.arm_limits.ArmNormalLimits``). When set, rho and omega are
     #: derived from them by Proposition 1 (ERRATA item 1) at load, and the dump shows both.
     normal_limits: list[float] | None = None
-    stop_tolerance: float = 2e-3  # m
-    stop_speed: float = 5e-3  # m/s
-    #: Beyond the paper (``drake_contact.law``'s docstring): m, >= 0, the approach's band acts on the height
+    #: m: STOPPED latches within stop_tolerance of x^s across the surface's normal, with the
+    #: tool slower than stop_speed (m/s).
+    stop_tolerance: float = 2e-3
+    stop_speed: float = 5e-3
+    #: m, >= 0 (beyond the paper, docs/theory/approach.md): the approach's band acts on the height
     #: above a plane this far below the surface, so the touch is near delta in bounded time.
     approach_depth: float = 0.0
-    #: N, >= 0: the normal force held in contact from the measured force (0: the paper's law).
+    #: N, >= 0: the normal force the force row holds in contact, from the measured force, while
+    #: the tool is loaded (0: the paper's law; docs/theory/force-row.md).
     contact_force: float = 0.0
-    force_gain: float = 9e-3  # m/s^2 per N, > 0: the force row's gain g
-    force_damping: float = 30.0  # 1/s, >= 0: its damping of the absolute normal velocity
-    force_rate_time: float = 0.0  # s, >= 0: its rate time tau of the measured force
+    #: m/s^2 per N, > 0: the force row's gain g (derived with force_bandwidth).
+    force_gain: float = 9e-3
+    #: 1/s, >= 0: its damping c of the absolute normal velocity. On a surface moving at u it
+    #: leaves a steady force error c u / g, so a row sized on the tool keeps it small.
+    force_damping: float = 30.0
+    force_rate_time: float = 0.0  # s, >= 0: its rate time tau of the measured force (derived)
     #: 1/s, > 0, or None: the force loop's bandwidth. When set, force_gain, force_rate_time,
     #: contact_stiffness and departure_lead are derived at load (``scenario.derive``) from the
     #: station's tool press curve at contact_force, replacing what is written there.
     force_bandwidth: float | None = None
-    force_damping_ratio: float = 0.9  # the force loop's damping ratio, with force_bandwidth
-    #: N/m: the tool's normal contact stiffness at contact_force (derived with force_bandwidth).
+    force_damping_ratio: float = 0.9  # > 0: the force loop's damping ratio, with force_bandwidth
+    #: N/m: the tool's normal contact stiffness at contact_force, the slope of its press curve
+    #: (derived with force_bandwidth; None otherwise).
     contact_stiffness: float | None = None
-    departure_lead: float = 0.0  # s, >= 0: depart when x + lead xdot reaches x^l (0: the paper)
+    #: s, >= 0: depart when x + lead xdot reaches x^l (0: the paper), so that a preloaded tool,
+    #: which takes that long to unload, lifts off at x^l (derived with force_bandwidth).
+    departure_lead: float = 0.0
     #: m/s, > 0, or None: in contact the tangential attractor slides no faster (None: Eq 6).
     slide_speed: float | None = None
     #: Beyond the paper: at the contact latch the law (and the nominal's target) moves onto the
@@ -62,7 +76,10 @@ class ModulationConfig:
     #: Beyond the paper: "position" (the paper: CONTACT when xn <= contact_tolerance), "force"
     #: (when the sensed normal force reaches contact_detection_force, N) or "either".
     contact_detection: str = "position"
-    contact_detection_force: float = 0.1  # N, > 0 (ModulationParams: why 0.1 N)
+    #: N, > 0: the force latch's level, and the force below which the tool counts as unloaded
+    #: (the force row then gives way to the approach's band): below every preload, above a
+    #: sensor's noise.
+    contact_detection_force: float = 0.1
 
 
 @dataclass
@@ -72,14 +89,17 @@ class SurfaceConfig:
     curved shapes are a circle; ``normal`` then only fixes the dimension."""
 
     shape: str = "plane"  # a registered surface shape: "plane", "sphere", "cylinder", ...
+    #: The plane's outward normal (normalised; it points into free space). For a curved shape
+    #: it only fixes the dimension.
     normal: list[float] = field(default_factory=lambda: [0.0, 1.0])
+    #: m: a point of the plane; a sphere's centre, a point of a cylinder's axis.
     point: list[float] = field(default_factory=lambda: [0.0, 0.0])
     radius: float = 0.0  # m, curved shapes
     axis: list[float] | None = None  # cylinder axis (3-D)
     #: The physical surface's collision geometry: "box" (the model file's table top / plate, or
     #: the curved body itself) or "halfspace" (a rigid ``HalfSpace`` through its top face that
-    #: touches the tool only; planes only). The same contact on the top face (leave: logs equal to
-    #: 1e-12), the tip-in-contact plant step about twice as fast (``drake-contact bench station``).
+    #: touches the tool only; planes only): the same contact on the top face, a faster plant step
+    #: with the tip in contact (``drake-contact bench station`` times both).
     collision_geometry: str = "box"
 
 
@@ -100,9 +120,11 @@ class FenderConfig:
 class NominalConfig:
     """``f = -D xdot - K (x - target)``; D and K are full d x d matrices."""
 
+    #: D and K: the damping (1/s) and stiffness (1/s^2) matrices, d x d, world frame (with
+    #: form: paper, the derived ones).
     D: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
     K: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
-    target: list[float] = field(default_factory=lambda: [0.0, 0.0])
+    target: list[float] = field(default_factory=lambda: [0.0, 0.0])  # m: x^t, the DS's target
     time_scale: float = 1.0  # c: f = -c D xdot - c^2 K (x - target), all speeds times c
     #: "matrices": D and K as written. "paper": Section IV's DS (``nominal.PAPER_D``,
     #: ``PAPER_K``, in ``nominal.paper_frame`` of the surface normal, the start and the target),
@@ -111,8 +133,8 @@ class NominalConfig:
     #: (``nominal.fitted_time_scale``); D and K are then the derived ones, which is what
     #: ``scenario.yaml`` records (``time_scale`` still multiplies them). 3-D scenarios only.
     form: str = "matrices"
-    peak_speed: float | None = None
-    peak_acceleration: float | None = None
+    peak_speed: float | None = None  # m/s: with form: paper, the path's peak tool speed
+    peak_acceleration: float | None = None  # m/s^2: with form: paper, its peak acceleration
 
 
 @dataclass
@@ -126,7 +148,7 @@ class ContactConfig:
     written (a field left out is then 0).
     """
 
-    preset: str = "elastic"
+    preset: str = "elastic"  # a name of CONTACT_PRESETS ("elastic", "damped") or "custom"
     hydroelastic_modulus: float = 1e7  # Pa, of the compliant tool tip
     #: s/m, used by the "lagged" and "similar" approximations; None: the preset's
     hunt_crossley_dissipation: float | None = None
@@ -171,7 +193,7 @@ class SurfaceMotionConfig:
     tilt_deg: float = 0.0  # deg, peak
     tilt_axis: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])  # world (3-D; 2-D: z)
     frequency: float = 0.1  # Hz: the peak comes at t = start + 1 / (2 frequency)
-    start: float = 0.0  # s
+    start: float = 0.0  # s: when the motion begins
     #: campaigns: draw the translation's direction uniformly (same magnitude)
     random_direction: bool = False
 
@@ -194,18 +216,18 @@ class SensingConfig:
 class PushConfig:
     """A push on the end effector: ``force`` (N, world) on the tool during [start, start + duration)."""
 
-    force: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])
-    start: float = 0.0  # s
-    duration: float = 0.0  # s
+    force: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # N, world: on the tool
+    start: float = 0.0  # s: when the push begins
+    duration: float = 0.0  # s: how long it lasts
     #: campaigns: draw the force's direction uniformly (same magnitude)
     random_direction: bool = False
 
 
 @dataclass
 class Scenario:
-    name: str = "custom"
+    name: str = "custom"  # the scenario's name: its output folder (out/NAME) and its tables' label
     station: str = "planar"  # a registered station: "planar", "iiwa", "ur5e", ...
-    description: str = ""
+    description: str = ""  # what the scenario does, in a paragraph
     modulation: ModulationConfig = field(default_factory=ModulationConfig)
     surface: SurfaceConfig = field(default_factory=SurfaceConfig)
     nominal: NominalConfig = field(default_factory=NominalConfig)
@@ -218,8 +240,8 @@ class Scenario:
     gravity: list[float] = field(default_factory=lambda: [0.0, -9.81, 0.0])  # m/s^2, world frame
     contact: ContactConfig = field(default_factory=ContactConfig)
     controller: ControllerConfig = field(default_factory=ControllerConfig)
-    initial_position: list[float] = field(default_factory=lambda: [0.0, 0.3])
-    initial_velocity: list[float] | None = None
+    initial_position: list[float] = field(default_factory=lambda: [0.0, 0.3])  # m: the tool's start
+    initial_velocity: list[float] | None = None  # m/s: the start's velocity (None: at rest)
     #: m: campaigns draw initial positions uniformly in initial_position +- this (per axis).
     initial_position_range: list[float] | None = None
     #: campaigns: "box" draws starts uniformly in the box; "feasible" redraws a start until the
@@ -230,9 +252,10 @@ class Scenario:
     surface_offset: float = 0.0
     #: m: campaigns draw surface_offset uniformly in [low, high].
     surface_offset_range: list[float] | None = None
+    #: m: x^c, where to touch (on the surface the law believes in; world frame, as the points below).
     contact_point: list[float] | None = None
-    leave_point: list[float] | None = None
-    stop_point: list[float] | None = None
+    leave_point: list[float] | None = None  # m: x^l, where to leave (Scenario 1)
+    stop_point: list[float] | None = None  # m: x^s, where to stop (Scenario 2; x^l or x^s)
     surface_motion: SurfaceMotionConfig | None = None
     sensing: SensingConfig = field(default_factory=SensingConfig)
     push: PushConfig | None = None
@@ -243,7 +266,7 @@ class Scenario:
     #: Applied at load; the resolved scenario holds the rotated values and tilt_deg = 0.
     tilt_deg: float = 0.0
     duration: float = 8.0  # s, simulated
-    seed: int = 0
+    seed: int = 0  # the random streams' seed (sensor and marker noise; a trial has its own)
     #: The row of the paper's tables this task reproduces (a key of ``scenario.paper.PAPER``): its
     #: values are the paper column beside ours. None when the paper has no such task.
     paper: str | None = None
@@ -257,8 +280,8 @@ class Scenario:
 
 
 #: Named sets of contact properties. "elastic" lets an unmodulated impact bounce; "damped" is the
-#: dissipative contact most simulations default to. The restitution each gives is measured by the
-#: free-drop test and reported in the README.
+#: dissipative contact most simulations default to. ``drake-contact restitution`` measures the
+#: restitution each gives in a free drop.
 CONTACT_PRESETS = {
     "elastic": dict(hunt_crossley_dissipation=0.0, relaxation_time=0.0),
     "damped": dict(hunt_crossley_dissipation=50.0, relaxation_time=0.1),
