@@ -45,4 +45,4 @@ contact:
   preset: elastic
 controller:
   period: 0.005
-  servo_bandwidth: 100.0   # rad/s: a stiffer servo (300) pins the unmodulated tool down, no bounce
+  servo_bandwidth: 100.0   # rad/s: a much stiffer servo pins the unmodulated tool down, no bounce

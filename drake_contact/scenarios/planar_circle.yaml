@@ -27,8 +27,9 @@ modulation:
   contact_detection: either
   contact_detection_force: 0.1
   anchor_at_touch: true
-  # m/s: the slide over the circle. Eq 6 at Fig. 2's omega would sweep the tool over it at about
-  # 1 m/s, more than the force row can hold on a surface that curves away under it.
+  # m/s: the slide over the circle. Eq 6 at Fig. 2's omega starts the slide at omega |x^l - x^c|,
+  # faster than the force row can hold on a surface that curves away under it (the force error
+  # grows with the square of the speed).
   slide_speed: 0.2
 surface:
   shape: sphere

@@ -1,16 +1,13 @@
 # Table I, Scenario 1 at the paper's scale on the iiwa 14: starts drawn from a box of the paper's size
 # (+-0.2 x +-0.4 x +-0.1 m) above a table top at z = 0.1 m, the task along +y at x = 0.5 m
 # (`drake-contact reach table1_leave`: the share of the box that can do the whole task, and the
-# arm's normal limits over those tasks' paths). rho and omega are Proposition 1's from those limits
-# (rho = 0.141 m, omega = 1.89 1/s); the box is centred 0.3 m above the table, its lowest starts
-# 6 cm above the transition region. The rest of the law is `leave`'s (approach depth, held
-# preload, departure lead); the nominal DS is leave's design with the normal axis at 0.9 1/s
-# (damping ratio 0.3): the highest start (0.4 m above the table) enters at <= 0.25 m/s < rho omega
-# = vn_max, so Eq 26 keeps a margin of >= 14 mm over the box (ideal); the lowest enters at
-# ~0.07 m/s, reaches delta high and creeps: the touch comes 4.4-12.9 s after the entry. The damping
-# ratio 0.3 (not leave's 0.4) makes the unmodulated DS from the box's low starts hit hard enough
-# (>= 0.066 m/s) to land again after its rebound (0.4: 8 of 30 rebounded and settled above).
-# Measured numbers: README, section "Campaigns".
+# arm's normal limits over those tasks' paths). rho and omega are Proposition 1's from those limits;
+# the box is centred 0.3 m above the table. The rest of the law is `leave`'s (Eq 16 at every entry,
+# approach depth, the force row sized on the tool, the unloading departure); the nominal DS is
+# leave's design with the normal axis at 0.9 1/s and a damping ratio of 0.3 (leave's: 0.4), lower so
+# that the unmodulated DS from the box's low starts hits the table hard enough to land again after
+# its rebound: M = I is compared on the bounce it makes, not on a tool that settles above the table.
+# The campaigns' results: docs/results/table1.md.
 base: leave
 name: table1_leave
 description: >-
@@ -31,4 +28,4 @@ initial_position_range: [0.2, 0.4, 0.1]   # m: Table I's spread
 initial_position_draw: feasible           # campaigns redraw a start whose whole task is infeasible
 contact_point: [0.5, 0.0, 0.1]
 leave_point: [0.5, 0.25, 0.1]
-duration: 17.0   # s: the slowest trial touches ~13 s after its entry, then slides and lifts off within the run
+duration: 17.0   # s: the slowest start's touch, slide and lift-off within the run

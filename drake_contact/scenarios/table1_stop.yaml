@@ -9,4 +9,4 @@ description: >-
 initial_position_range: [0.1, 0.3, 0.1]   # m: Table I's spread for Scenario 2
 leave_point: null
 stop_point: [0.5, 0.25, 0.1]
-duration: 19.0   # s: the slowest trial touches ~13 s after its entry, then slides to x^s
+duration: 19.0   # s: the slowest start's touch and slide to x^s within the run
