@@ -39,7 +39,6 @@ html_math_renderer = "mathml"
 # --- Sources -------------------------------------------------------------------------------
 exclude_patterns = [
     "_build",
-    "README.draft.md",  # the README's next front page, not a page of the site
     "**/.ipynb_checkpoints",
     "results/*/**",  # the files the commands wrote (included by the results pages)
 ]

@@ -1,12 +1,14 @@
-"""The README's "Composing your own diagram" example (examples/compose.py), executed: a short span
-on the UR5e through ``arm_controller.AddContactController``."""
+"""The README's "Your own diagram" example (examples/compose.py), executed: a short span on the
+UR5e through ``arm_controller.AddContactController``; and the README's lines are the example's."""
 
 import importlib.util
+import re
 from pathlib import Path
 
 import numpy as np
 
-EXAMPLE = Path(__file__).resolve().parent.parent / "examples" / "compose.py"
+ROOT = Path(__file__).resolve().parent.parent
+EXAMPLE = ROOT / "examples" / "compose.py"
 
 
 def _load():
@@ -31,3 +33,23 @@ def test_compose_example_runs_and_the_tool_follows_the_nominal_ds(capsys):
     dt = 1e-3
     error = np.linalg.norm(p[1:] + dt * v[1:] - x_cmd[1:, :3], axis=1)
     assert error.max() < 5e-5
+
+
+def _code(line: str) -> str:
+    """A line without its comment and indentation (no line here has a '#' inside a string)."""
+    return line.split("#", 1)[0].strip()
+
+
+def test_the_readmes_example_is_examples_compose_py():
+    """Every code line of the README's example (after ``<!-- compose-example -->``) is a line of
+    examples/compose.py, in the same order: the README shows the tested code, not a copy."""
+    readme = (ROOT / "README.md").read_text()
+    block = re.search(r"<!-- compose-example -->\n```python\n(.*?)\n```", readme, re.S)
+    assert block, "README.md: no ```python block after <!-- compose-example -->"
+    shown = [_code(line) for line in block.group(1).splitlines() if _code(line)]
+    example = [_code(line) for line in EXAMPLE.read_text().splitlines()]
+    assert len(shown) > 10
+    at = 0
+    for line in shown:
+        assert line in example[at:], f"README's {line!r} is not in examples/compose.py (in order)"
+        at = example.index(line, at) + 1
