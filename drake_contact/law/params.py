@@ -52,7 +52,8 @@ class ModulationParams:
     stop_speed: float = 5e-3
     #: m, >= 0 (beyond the paper): before contact the inelastic normal law acts on the height
     #: xn + approach_depth above a plane this far below the surface, so the tool touches at a
-    #: normal speed near delta in bounded time (0 is the paper's Theorem 2; docs/theory/approach.md).
+    #: normal speed near delta in bounded time (0 is the paper's Theorem 2;
+    #: docs/theory/approach.md).
     approach_depth: float = 0.0
     #: N, >= 0 (beyond the paper): in CONTACT and STOPPED the normal row tracks this normal force
     #: from the measured one, ``f_measured``, while the tool is loaded (0 is the paper's position
@@ -93,8 +94,8 @@ class ModulationParams:
     contact_detection: str = "position"
     #: N, > 0: the force level of the "force" latch, and the level below which the tool counts as
     #: unloaded (in contact the approach's band acts again, a departing tool gets Lambda = I;
-    #: docs/theory/force-row.md). A noiseless reading is exactly 0 off contact, so any level > 0 latches
-    #: only on a real touch; it sits below every preload and well above a sensor's noise.
+    #: docs/theory/force-row.md). A noiseless reading is exactly 0 off contact, so any level > 0
+    #: latches only on a real touch; it sits below every preload and well above a sensor's noise.
     contact_detection_force: float = 0.1
 
     def __post_init__(self):

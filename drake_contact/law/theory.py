@@ -262,7 +262,7 @@ def objective1_condition(
     Exact for the inelastic law tracked ideally (Appendix D with the actual entry instead of the
     sufficient Eq 15): an entry in region 1 keeps it iff Eq 26's height is above the surface
     (``eq26_height > eta``, Eq 29 with the true eta); in the band (region 2) vn stays in
-    ``[delta, 0]`` above the plane ``approach_depth`` below the believed one (docs/theory/approach.md),
+    ``[delta, 0]`` above the plane ``approach_depth`` below the believed one (docs/theory),
     which holds all the way to the touch of any surface above that plane; an entry moving away
     (region 3) turns at vn = 0 into the band above the surface (Eq 24 is continuous with Eq 23
     there), so it too needs nothing. A surface at or below ``-approach_depth`` is never touched

@@ -59,7 +59,7 @@ class ModulationConfig:
     force_rate_time: float = 0.0  # s, >= 0: its rate time tau of the measured force (derived)
     #: 1/s, > 0, or None: the force loop's bandwidth. When set, force_gain, force_rate_time,
     #: contact_stiffness and departure_lead are derived at load (``scenario.derive``) from the
-    #: station's tool press curve at contact_force, replacing what is written there.
+    #: station's tool press curve at contact_force; a different value written beside it is refused.
     force_bandwidth: float | None = None
     force_damping_ratio: float = 0.9  # > 0: the force loop's damping ratio, with force_bandwidth
     #: N/m: the tool's normal contact stiffness at contact_force, the slope of its press curve
@@ -178,6 +178,8 @@ def default_plant_config() -> MultibodyPlantConfig:
 
 @dataclass
 class ControllerConfig:
+    """The controller's rate and its joint velocity servo."""
+
     period: float = 0.005  # s, the DS and servo rate (200 Hz as on the paper's robot)
     #: rad/s: the velocity servo's bandwidth; joint damping Kd = 2 M_jj servo_bandwidth (Kp = 0).
     servo_bandwidth: float = 100.0
@@ -252,7 +254,7 @@ class Scenario:
     surface_offset: float = 0.0
     #: m: campaigns draw surface_offset uniformly in [low, high].
     surface_offset_range: list[float] | None = None
-    #: m: x^c, where to touch (on the surface the law believes in; world frame, as the points below).
+    #: m: x^c, where to touch (on the surface the law believes in; world frame, as x^l and x^s).
     contact_point: list[float] | None = None
     leave_point: list[float] | None = None  # m: x^l, where to leave (Scenario 1)
     stop_point: list[float] | None = None  # m: x^s, where to stop (Scenario 2; x^l or x^s)
