@@ -101,6 +101,7 @@ RESULTS: list[Result] = [
     # Curved surfaces.
     Result("sphere", "curved", ("run", "sphere", "--compare"), RUN_COMPARE),
     Result("cylinder", "curved", ("run", "cylinder", "--compare"), RUN_COMPARE),
+    Result("planar_circle", "curved", ("run", "planar_circle", "--compare"), RUN_COMPARE),
     # Stability map.
     Result(
         "stability_map", "stability-map", ("map", "planar", "--workers", "2"), MAP, cost="minutes"
