@@ -182,3 +182,18 @@ def test_force_latch_level_must_clear_the_sensor_noise():
         load_setup("planar", overrides=[ok[0], "sensing.force_noise=0.03"])
     # The paper's position latch does not read the sensor: any noise is allowed.
     load_setup("planar", overrides=["sensing.force_noise=0.03"])
+
+
+def test_rho_or_omega_written_beside_normal_limits_is_refused():
+    from drake_contact.scenario import load_setup
+
+    derived = load_setup("leave").scenario.modulation
+    with pytest.raises(ValueError, match=r"^modulation.omega = 5.0 .*normal_limits=null"):
+        load_setup("leave", overrides=["modulation.omega=5.0"])
+    # Proposition 1's own value (a dumped scenario) is accepted; with normal_limits off, any is.
+    assert (
+        load_setup("leave", overrides=[f"modulation.rho={derived.rho!r}"]).scenario.modulation.rho
+        == derived.rho
+    )
+    free = load_setup("leave", overrides=["modulation.normal_limits=null", "modulation.omega=5.0"])
+    assert free.scenario.modulation.omega == 5.0

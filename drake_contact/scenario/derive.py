@@ -101,6 +101,7 @@ def derive_parameters(scenario: Scenario) -> Scenario:
         if not np.all(limits > 0.0):
             _v.fail("modulation.normal_limits", m.normal_limits, "[vn_max, an_max], both > 0")
         rho, omega = proposition1(*limits)
+        _refuse_written(m, {"rho": rho, "omega": omega}, "modulation.normal_limits", m.normal_limits)
         m = dataclasses.replace(m, rho=rho, omega=omega)
         scenario = dataclasses.replace(scenario, modulation=m)
     scenario = derive_paper_nominal(scenario)
@@ -150,18 +151,25 @@ def derive_force_row(scenario: Scenario) -> Scenario:
     derived = dict(
         force_gain=gain, force_rate_time=rate_time, contact_stiffness=k, departure_lead=lead
     )
+    _refuse_written(m, derived, "modulation.force_bandwidth", m.force_bandwidth)
+    return dataclasses.replace(scenario, modulation=dataclasses.replace(m, **derived))
+
+
+def _refuse_written(m, derived: dict, source: str, value) -> None:
+    """A field that ``source`` derives may hold its default or the derived value itself (a dumped
+    scenario carries it); anything else written there is refused, never silently replaced."""
     defaults = ModulationConfig()
-    for name, value in derived.items():
+    for name, derived_value in derived.items():
         given = getattr(m, name)
-        # A dumped scenario carries the derived values; anything else written there is refused.
-        if given != getattr(defaults, name) and not math.isclose(given, value, rel_tol=1e-9):
+        if given != getattr(defaults, name) and not math.isclose(
+            given, derived_value, rel_tol=1e-9
+        ):
             _v.fail(
                 f"modulation.{name}",
                 given,
-                f"{value!r}, what modulation.force_bandwidth = {m.force_bandwidth!r} derives "
-                "from the tool's press curve (set modulation.force_bandwidth=null to choose it)",
+                f"{derived_value!r}, what {source} = {value!r} derives (set {source}=null to "
+                "choose it)",
             )
-    return dataclasses.replace(scenario, modulation=dataclasses.replace(m, **derived))
 
 
 #: The marker noise's own stream of the scenario's seed (the sensor noise has another).
