@@ -180,6 +180,7 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
             out["slide_force_max"] = float(settled.max())
         if last_end < len(tp) - 1:
             out["liftoff_point"] = _point(pp[last_end + 1])
+            out["contacts_after_liftoff"] = sum(1 for a, _ in intervals if a > last_end)
         # Without a switch the contact must last to the end of the run: a rebound that does not
         # land again within the run is lost contact too.
         kept = last_end == len(tp) - 1 if switch is None else tp[last_end] >= t_switch
@@ -205,6 +206,12 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
     before = t < tp[intervals[0][0]] if intervals else np.ones_like(t, dtype=bool)
     if before.any():
         out["lowest_height"] = float(np.asarray(logs["xn"], float)[before].min())
+    held = (
+        held_force(logs, spec.slide_settling_time, spec.force_floor) if "t_plant" in logs else None
+    )
+    if held is not None:
+        out["held_force_mean"], out["held_force_min"] = held.mean, held.min
+        out["held_force_max"] = held.max
     stopped = np.flatnonzero(phase == Phase.STOPPED)
     if spec.stop_point is not None:
         out["stopped"] = bool(stopped.size)

@@ -117,6 +117,13 @@ class RunMetrics:
     slide_force_max: float | None = metric(
         unit="N", summary=S, label="Slide force, max [N]", row=18, convergence=0.1
     )
+    #: The force the law held: from 0.2 s after the touch to the departure switch (the end of the
+    #: run without one), at every plant step (``metrics.analysis.held_force``).
+    held_force_mean: float | None = metric(
+        unit="N", summary=S, label="Held force, mean [N]", row=19
+    )
+    held_force_min: float | None = metric(unit="N", summary=S, label="Held force, min [N]", row=20)
+    held_force_max: float | None = metric(unit="N", summary=S, label="Held force, max [N]", row=21)
     contact_point: list | None = metric(unit="m", summary=V)
     contact_error: float | None = metric(
         unit="m", summary=S, label="Contact error [m]", row=2, convergence=1e-3, line="{:.4g} m",
@@ -149,27 +156,30 @@ class RunMetrics:
     stop_error_true: float | None = metric(unit="m", summary=S)
     stopped: bool | None = metric(line="{}")
     stop_force_min: float | None = metric(
-        unit="N", summary=S, label="Force from the stop to the end, min [N]", row=19
+        unit="N", summary=S, label="Force from the stop to the end, min [N]", row=22
     )
     stop_force_max: float | None = metric(
-        unit="N", summary=S, label="Force from the stop to the end, max [N]", row=20
+        unit="N", summary=S, label="Force from the stop to the end, max [N]", row=23
     )
     lowest_height: float | None = metric(unit="m", summary=S)
+    #: Contact intervals after the physical lift-off, within the run (the nominal DS's, once the
+    #: law has let the tool go); None without a lift-off.
+    contacts_after_liftoff: int | None = metric(summary=S)
     ik_limited_fraction: float | None = metric(
-        summary=S, label="Ticks at a joint limit (DiffIK)", row=21, source="arm"
+        summary=S, label="Ticks at a joint limit (DiffIK)", row=24, source="arm"
     )
     max_tracking_error: float | None = metric(
-        unit="m", summary=S, label="Max tracking error [m]", row=22, source="arm"
+        unit="m", summary=S, label="Max tracking error [m]", row=25, source="arm"
     )
     tracking_error_bound: float | None = metric(unit="m", source="arm")
     arm_followed: bool | None = metric(source="arm")
     entry_state: list | None = metric(unit="[m, m/s]", source="objective1")
     objective1_condition: bool | None = metric(source="objective1")
     objective1_margin: float | None = metric(
-        unit="m", summary=S, label="Eq 26 margin at entry [m]", row=23, source="objective1"
+        unit="m", summary=S, label="Eq 26 margin at entry [m]", row=26, source="objective1"
     )
     entry_omega: float | None = metric(
-        unit="1/s", summary=S, label="omega at entry [1/s]", row=24, source="objective1"
+        unit="1/s", summary=S, label="omega at entry [1/s]", row=27, source="objective1"
     )
     entry_omegas: list | None = metric(unit="1/s", source="objective1")
     touch_time_bound: float | None = metric(

@@ -101,7 +101,9 @@ def derive_parameters(scenario: Scenario) -> Scenario:
         if not np.all(limits > 0.0):
             _v.fail("modulation.normal_limits", m.normal_limits, "[vn_max, an_max], both > 0")
         rho, omega = proposition1(*limits)
-        _refuse_written(m, {"rho": rho, "omega": omega}, "modulation.normal_limits", m.normal_limits)
+        _refuse_written(
+            m, {"rho": rho, "omega": omega}, "modulation.normal_limits", m.normal_limits
+        )
         m = dataclasses.replace(m, rho=rho, omega=omega)
         scenario = dataclasses.replace(scenario, modulation=m)
     scenario = derive_paper_nominal(scenario)
