@@ -39,13 +39,16 @@ class BaselineEntry:
 
     ``acceleration(f, xdot, fade, params) -> a``: the commanded acceleration from the nominal DS's
     ``f``, the tool velocity ``xdot``, the law's fade-in ``fade`` near the surface (0 far, 1 at
-    it) and the law's ``ModulationParams``. ``label`` and ``color`` are its plots' and tables'."""
+    it) and the law's ``ModulationParams``. ``label`` and ``color`` are its plots' and tables'.
+    ``follows_nominal``: its acceleration is ``f`` itself everywhere, so the free tool's path is
+    the nominal DS's (what ``run.ending`` predicts to end a run once its task is over)."""
 
     name: str
     label: str
     color: str
     acceleration: Callable[..., Any]
     description: str = ""
+    follows_nominal: bool = False
 
 
 @dataclass(frozen=True)

@@ -40,6 +40,7 @@ IDENTITY = register_baseline(
         color="tab:red",
         acceleration=identity_acceleration,
         description="M = I: the nominal DS unmodulated",
+        follows_nominal=True,
     )
 )
 SLOWDOWN = register_baseline(

@@ -31,6 +31,54 @@ class LinearSecondOrderDS:
             return -xdot @ self.D.T - (x - self.target) @ self.K.T
         return -self.D @ xdot - self.K @ (np.asarray(x) - self.target)
 
+    def free_path(self, x, xdot, *, step: float, horizon: float, shift=None) -> np.ndarray:
+        """Positions ``(N + 1, d)`` of ``xddot = f(x - shift, xdot)`` from ``(x, xdot)`` at
+        ``t = 0, step, ..., N step >= horizon``: the exact solution (the transition matrix
+        ``expm(A step)`` of the linear system, powered), the path a tool follows where nothing
+        but this DS acts on it. ``shift``: the target moved by it (``x^t + shift``)."""
+        d = self.target.shape[0]
+        target = self.target if shift is None else self.target + np.asarray(shift, float)
+        powers = self._transition_powers(float(step), int(np.ceil(horizon / step)))
+        z0 = np.concatenate([np.asarray(x, float) - target, np.asarray(xdot, float)])
+        return target + (powers @ z0)[:, :d]
+
+    def slowest_rate(self) -> float:
+        """1/s: the smallest decay rate of the DS's poles (``-max Re(lambda)``): its error shrinks
+        at least as ``exp(-rate t)``."""
+        return float(-np.linalg.eigvals(self._system_matrix()).real.max())
+
+    def _system_matrix(self) -> np.ndarray:
+        d = self.target.shape[0]
+        return np.block([[np.zeros((d, d)), np.eye(d)], [-self.K, -self.D]])
+
+    def _transition_powers(self, step: float, n: int) -> np.ndarray:
+        """``[Phi^0, ..., Phi^n]`` with ``Phi = expm(A step)``, cached per ``(step, n)``."""
+        cache = self.__dict__.setdefault("_powers", {})
+        if (step, n) not in cache:
+            phi = expm(self._system_matrix() * step)
+            powers = np.empty((n + 1, *phi.shape))
+            powers[0] = np.eye(len(phi))
+            for k in range(n):
+                powers[k + 1] = phi @ powers[k]
+            cache[(step, n)] = powers
+        return cache[(step, n)]
+
+
+def expm(A) -> np.ndarray:
+    """The matrix exponential of a small matrix: scaling and squaring of its Taylor series (to
+    double precision once ``|A| / 2^s <= 1/2``; numpy has none and SciPy is not a dependency)."""
+    A = np.asarray(A, float)
+    norm = np.abs(A).sum(axis=0).max()
+    s = max(0, int(np.ceil(np.log2(norm / 0.5)))) if norm > 0.5 else 0
+    B = A / 2.0**s
+    term, out = np.eye(len(A)), np.eye(len(A))
+    for k in range(1, 20):
+        term = term @ B / k
+        out = out + term
+    for _ in range(s):
+        out = out @ out
+    return out
+
 
 def _matrix(name, value, d):
     try:

@@ -187,7 +187,12 @@ class RunMetrics:
         source="objective1",
     )  # fmt: skip
     beyond_eta_bar: bool | None = metric(source="run")
-    sim_time: float | None = metric(unit="s", source="run")
+    #: s: when the task ended (``run.ending``): what the metrics measure is up to it
+    task_end_time: float | None = metric(unit="s", source="run")
+    #: why it ended: ``departed_clear``, ``at_rest`` or ``duration`` (``run.ending.EndReason``)
+    end_reason: str | None = metric(source="run")
+    sim_time: float | None = metric(unit="s", source="run")  # s: simulated (= task_end_time
+    # when the run ended with its task)
     wall_time: float | None = metric(unit="s", summary=S, source="run", wall_clock=True)
     realtime_factor: float | None = metric(summary=S, source="run", line="{:.3g}x", wall_clock=True)
 

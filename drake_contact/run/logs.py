@@ -9,15 +9,26 @@ import numpy as np
 from drake_contact.metrics import signals
 
 
-def collect_logs(station, context, setup) -> dict:
+def logged(logger, context, until=None) -> tuple[np.ndarray, np.ndarray]:
+    """``(t, rows)`` of a ``VectorLogSink``'s log in ``context``: its samples up to ``until`` (s;
+    all of them when None), one row each."""
+    log = logger.FindLog(context)
+    t, data = log.sample_times(), log.data().T
+    if until is not None:
+        keep = t <= until + 1e-9
+        t, data = t[keep], data[keep]
+    return t.copy(), data.copy()
+
+
+def collect_logs(station, context, setup, until=None) -> dict:
     """Every logged signal of ``station`` (a ``stations.Station``) as an array with one row per
     controller tick, the signals derived from them, and the plant-step signals (the
-    ``metrics.signals.RunLogs``), after a run of ``setup`` simulated in ``context``."""
+    ``metrics.signals.RunLogs``), after a run of ``setup`` simulated in ``context``; only the
+    samples up to ``until`` (s) when given (the task's end, ``run.ending``)."""
     logs = {}
     for name, logger in station.loggers.items():
-        log = logger.FindLog(context)
-        logs.setdefault("t", log.sample_times().copy())
-        logs[name] = log.data().T.copy()
+        t, logs[name] = logged(logger, context, until)
+        logs.setdefault("t", t)
     # Row k is tick k: the DS's latched signals sampled at t_(k+1) are what tick k computed (from
     # the state it measured, x(t_k + time_step) with sampled output ports); the last tick's command
     # is not logged, so the last row goes.
@@ -30,7 +41,7 @@ def collect_logs(station, context, setup) -> dict:
     if "omega" in logs:
         logs["omega"] = logs["omega"][:, 0]
     add_surface_kinematics(logs, setup.surface)
-    logs.update(plant_step_logs(station, context, setup))
+    logs.update(plant_step_logs(station, context, setup, until))
     return logs
 
 
@@ -51,7 +62,7 @@ def _frame_kinematics(station, states) -> np.ndarray:
     return np.array([kinematics.kinematics(x) for x in states])
 
 
-def plant_step_logs(station, context, setup) -> dict:
+def plant_step_logs(station, context, setup, until=None) -> dict:
     """The tool's contact at every plant step, from the plant-step loggers (``LogPlantSteps``).
 
     ``t_plant``; ``F_T_W_plant`` (N, world): the net contact force on the tool, the force part of
@@ -68,13 +79,12 @@ def plant_step_logs(station, context, setup) -> dict:
     from pydrake.multibody.tree import JacobianWrtVariable
 
     plant = station.plant
-    log = station.plant_logger.FindLog(context)
-    t, x = log.sample_times().copy(), log.data().T.copy()
+    t, x = logged(station.plant_logger, context, until)
     nv = plant.num_velocities()
     tau = np.zeros((len(t), nv))
     for instance, logger in station.contact_loggers:
         rows = plant.GetVelocitiesFromArray(instance, np.arange(nv, dtype=float)).astype(int)
-        tau[:, rows] = logger.FindLog(context).data().T
+        tau[:, rows] = logged(logger, context, until)[1]
     tool_body = station.tool_body
     # With sampled output ports the forces logged at t_k are those of the step from t_(k-1), whose
     # Jacobian is the one at q(t_(k-1)) (at q(t_k) the reconstruction differs by ~1e-4 relative on

@@ -18,6 +18,7 @@ from drake_contact.metrics.analysis import (
     objective1_metrics,
 )
 from drake_contact.metrics.records import RunMetrics, values
+from drake_contact.run.ending import EndReason, TaskEnd, TaskEndMonitor
 from drake_contact.run.logs import collect_logs
 from drake_contact.scenario import Scenario, Setup, dump_scenario, law_name, resolve
 from drake_contact.stations.station import MakeStation, SetInitialState
@@ -76,8 +77,11 @@ def arm_limits(station) -> dict:
 
 
 def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResult:
-    """Simulates ``setup`` (a ``Setup``: ``scenario.load_setup``) for its ``duration`` seconds
-    and measures its impacts."""
+    """Simulates ``setup`` (a ``Setup``: ``scenario.load_setup``) until its task has ended
+    (``run.ending``; at most ``duration`` seconds) and measures its impacts over the task.
+
+    With ``ending.enabled`` false the run goes on to ``duration`` and its logs hold all of it; the
+    metrics still measure the task up to the end found (``task_end_time``)."""
     if not isinstance(setup, Setup):
         raise TypeError(
             f"setup = a {type(setup).__name__} is invalid: allowed a Setup (scenario.load_setup)"
@@ -92,24 +96,50 @@ def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResul
         meshcat.StartRecording(set_visualizations_while_recording=False)
     simulator.Initialize()
     start = time.perf_counter()
-    simulator.AdvanceTo(scenario.duration)
+    end = AdvanceToTaskEnd(simulator, station, setup)
     wall = time.perf_counter() - start
     if meshcat is not None and recording:
         meshcat.StopRecording()  # published by ``outputs.replay.WriteReplay``, with the force arrow
+    sim_time = context.get_time()
     logs = collect_logs(station, context, setup)
+    task_logs = logs if end.time >= sim_time else collect_logs(station, context, setup, end.time)
     metrics = RunMetrics(
         scenario=scenario.name,
         modulated=scenario.modulation.enabled,
         law=law_name(scenario),
-        **values(impact_metrics(logs, impact_spec(setup))),
-        **values(arm_metrics(logs, scenario.modulation.delta, **arm_limits(station))),
-        **values(objective1_metrics(logs, setup.law.params, scenario.surface_offset)),
+        **values(impact_metrics(task_logs, impact_spec(setup))),
+        **values(arm_metrics(task_logs, scenario.modulation.delta, **arm_limits(station))),
+        **values(objective1_metrics(task_logs, setup.law.params, scenario.surface_offset)),
         beyond_eta_bar=_beyond_eta_bar(scenario),
-        sim_time=float(scenario.duration),
+        task_end_time=end.time,
+        end_reason=end.reason.value,
+        sim_time=sim_time,
         wall_time=wall,
-        realtime_factor=scenario.duration / wall if wall > 0 else None,
+        realtime_factor=sim_time / wall if wall > 0 else None,
     )
     return RunResult(setup, logs, metrics)
+
+
+def AdvanceToTaskEnd(simulator, station, setup: Setup) -> TaskEnd:
+    """Advances ``simulator`` (initialized) in steps of ``ending.check_ticks`` controller periods
+    until ``setup``'s task has ended (``run.ending.TaskEndMonitor``) or its ``duration``; returns
+    the end. With ``ending.enabled`` false it goes on to ``duration`` after the end is found."""
+    scenario = setup.scenario
+    ending = scenario.ending
+    monitor = TaskEndMonitor(station, setup)
+    chunk = ending.check_ticks * scenario.controller.period
+    duration = float(scenario.duration)
+    found = None
+    k = 0
+    while simulator.get_context().get_time() < duration - 1e-12:
+        k += 1
+        # Whole tick multiples from t = 0 (not accumulated), so every check lands on a tick.
+        simulator.AdvanceTo(min(k * chunk, duration))
+        if found is None:
+            found = monitor.check(simulator.get_context())
+            if found is not None and ending.enabled:
+                return found
+    return found or TaskEnd(duration, EndReason.DURATION)
 
 
 def _beyond_eta_bar(scenario: Scenario) -> bool | None:

@@ -226,6 +226,20 @@ class PushConfig:
 
 
 @dataclass
+class EndingConfig:
+    """When a run stops before ``duration`` (its upper bound): once its task has ended
+    (``run.ending``). The metrics measure the task up to that instant either way."""
+
+    enabled: bool = True  # false: simulate the whole duration (the same metrics, longer logs)
+    check_ticks: int = 10  # controller ticks between two checks of the end
+    #: m: a departed (or baseline) tool's predicted free path must stay this far above the true
+    #: surface: ten times the normal travel that Objective 1 allows a tick's tracking error
+    clearance: float = 5e-3
+    rest_speed: float = 1e-3  # m/s: below it, at every plant step, the tool is at rest
+    rest_time: float = 0.5  # s: how long the tool rests, phase and contact unchanged
+
+
+@dataclass
 class Scenario:
     name: str = "custom"  # the scenario's name: its output folder (out/NAME) and its tables' label
     station: str = "planar"  # a registered station: "planar", "iiwa", "ur5e", ...
@@ -267,7 +281,8 @@ class Scenario:
     #: point: about z for the planar station, about the world x axis for the iiwa. Gravity stays.
     #: Applied at load; the resolved scenario holds the rotated values and tilt_deg = 0.
     tilt_deg: float = 0.0
-    duration: float = 8.0  # s, simulated
+    duration: float = 8.0  # s: the longest the run simulates (``ending`` may stop it sooner)
+    ending: EndingConfig = field(default_factory=EndingConfig)
     seed: int = 0  # the random streams' seed (sensor and marker noise; a trial has its own)
     #: The row of the paper's tables this task reproduces (a key of ``scenario.paper.PAPER``): its
     #: values are the paper column beside ours. None when the paper has no such task.

@@ -9,7 +9,7 @@ from drake_contact import checks as _v
 from drake_contact import registry
 from drake_contact.scenario.build import make_law, make_nominal, surface_is_flat, true_surface
 from drake_contact.scenario.paper import PAPER
-from drake_contact.scenario.schema import ContactConfig, Scenario
+from drake_contact.scenario.schema import ContactConfig, EndingConfig, Scenario
 
 #: m: how far a task point (contact_point, leave_point, stop_point) may lie from the surface the
 #: law believes in. They are where the tool is while in contact, so on that surface; in contact the
@@ -133,6 +133,7 @@ def checked_parts(scenario: Scenario):
                 "surface",
             )
     _v.positive("duration", scenario.duration)
+    validate_ending(scenario.ending)
     if scenario.paper is not None:
         _v.choice("paper", scenario.paper, tuple(PAPER))
     if scenario.seed < 0:
@@ -160,6 +161,16 @@ def checked_parts(scenario: Scenario):
             f"a whole multiple of controller.period = {period}",
         )
     return law, true, nominal
+
+
+def validate_ending(ending: EndingConfig) -> None:
+    if isinstance(ending.check_ticks, bool) or not isinstance(ending.check_ticks, int):
+        _v.fail("ending.check_ticks", ending.check_ticks, "a whole number of ticks >= 1")
+    if ending.check_ticks < 1:
+        _v.fail("ending.check_ticks", ending.check_ticks, "a whole number of ticks >= 1")
+    _v.positive("ending.clearance", ending.clearance)
+    _v.positive("ending.rest_speed", ending.rest_speed)
+    _v.positive("ending.rest_time", ending.rest_time)
 
 
 def validate_fender(scenario: Scenario):

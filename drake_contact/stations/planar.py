@@ -137,7 +137,7 @@ def MakePlanarStation(setup, meshcat=None) -> Station:
 
     return FinishStation(
         builder, plant=plant, scene_graph=scene_graph, wiring=wiring, tool_body=tool_body,
-        tool_kinematics=kinematics, period=h, setup=setup, meshcat=meshcat,
+        tool_kinematics=kinematics, period=h, setup=setup, meshcat=meshcat, ds=ds,
     )  # fmt: skip
 
 

@@ -18,7 +18,8 @@ class Station:
     logs the plant's state at every step and ``contact_loggers`` the generalized contact forces
     of each model instance that moves, ``(instance, logger)``. A driven surface has its
     ``BodyState`` (``surface_state``); a welded one its constant pose ``[p_WS, R_WS row by row]``
-    (``surface_pose``). An arm station has its ``arm_controller.ContactController``."""
+    (``surface_pose``). ``ds`` is the ``ModulatedDS`` in the loop; an arm station has its
+    ``arm_controller.ContactController``."""
 
     diagram: object  # Diagram
     plant: object  # MultibodyPlant, finalized
@@ -30,6 +31,7 @@ class Station:
     surface_state: object | None = None  # BodyState
     surface_pose: np.ndarray | None = None
     controller: object | None = None  # ContactController
+    ds: object | None = None  # ModulatedDS
 
 
 def MakeStation(setup, meshcat=None) -> Station:
@@ -117,6 +119,7 @@ def FinishStation(
     setup,
     meshcat=None,
     controller=None,
+    ds=None,
 ) -> Station:
     """Exports and logs ``wiring.ports`` (every ``period`` s) and the plant's steps, adds Meshcat
     when given one, builds the Diagram (named ``"<station>_station[<scenario>]"``) and returns the
@@ -138,4 +141,5 @@ def FinishStation(
         surface_state=wiring.surface_state,
         surface_pose=wiring.surface_pose,
         controller=controller,
+        ds=ds if ds is not None or controller is None else controller.ds,
     )

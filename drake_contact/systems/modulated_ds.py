@@ -163,6 +163,13 @@ class ModulatedDS(LeafSystem):
         r[:d] = x - X_WS.translation()[:d]
         return xdot - (V[3:] + np.cross(V[:3], r))[:d]
 
+    def anchor_offset(self, context) -> np.ndarray | None:
+        """The shift of the law's surface that the touch found (``anchor_at_touch``; law frame,
+        m): the nominal DS's target moves with it. None without the anchor."""
+        if not self._anchor:
+            return None
+        return context.get_discrete_state(self._offset).CopyToVector()
+
     def measured_normal_force(self, context):
         """``F_T_W . n`` (N) at the measured tool position, n the normal of the law's surface as
         it is now (moved with ``X_WS``), or None when ``F_T_W`` is not connected."""
