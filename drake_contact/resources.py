@@ -75,8 +75,8 @@ def MakeParser(plant, scene_graph=None):
 
 def AddPackageModel(parser, filename: str):
     """``parser.AddModels(url=model_url(filename))`` for a model of ``drake_contact``'s package
-    that refers to no other file (no mesh): parsed from its text, which SDFormat does in ~0.3 ms
-    where the file costs ~40 ms (a campaign worker builds two plants a run). Returns the model
+    that refers to no other file (no mesh): parsed from its cached text, which SDFormat does much
+    faster than parsing the file (a campaign worker builds two plants a run). Returns the model
     instances."""
     return parser.AddModelsFromString(_model_text(filename), Path(filename).suffix[1:])
 

@@ -194,7 +194,7 @@ def test_intervals_are_maximal_runs_with_force():
     f[21:30] = 1.0  # one step without force
     f[60:70] = 1.0
     assert contact_intervals(f) == [(10, 19), (21, 29), (60, 69)]
-    # Round-off of a zero force at a separation (measured +-1e-36 to 1e-20 N) is not contact.
+    # Round-off of a zero force at a separation is not contact.
     f[40] = 1e-20
     assert contact_intervals(f, ImpactSpec(rho=0.1).force_floor) == [(10, 19), (21, 29), (60, 69)]
     assert contact_intervals(np.zeros(5)) == []

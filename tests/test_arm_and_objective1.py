@@ -63,8 +63,9 @@ def test_objective1_condition_predicts_the_ideal_touch(depth, eta):
 
 
 def test_objective1_condition_of_the_measured_entries():
-    # leave's measured entry (run leave) keeps it with 2 cm to spare; the 42 N push's entry
-    # (README: it touched at -0.03 m/s) does not: Eq 26 puts vn = delta 1.9 cm below the table.
+    # Two entries (height, vn) that runs produced: leave's (run leave) keeps Objective 1; the
+    # faster one of a run pushed with 42 N does not, Eq 26 putting vn = delta below the table
+    # (docs/theory/inelastic.md, Eq 26). The margins are Eq 26's for these inputs.
     held = objective1_condition(0.1998, -0.2626, LEAVE)
     assert held.holds and held.margin == pytest.approx(0.0194, abs=2e-4)
     pushed = objective1_condition(0.2002, -0.3173, LEAVE)
@@ -182,7 +183,7 @@ def test_leave_paper_scenario_derives_and_records_its_gains():
 
 @pytest.mark.parametrize("push", [None, [0.0, 30.0, -30.0]])
 def test_run_records_arm_and_objective1_metrics(push):
-    # Short spans: the entry is at 1.70 s on leave, earlier under a push. A 42 N push enters faster
+    # Short spans that still hold the entry, on leave and under a push. A 42 N push enters faster
     # than Proposition 1's vn_max, which a fixed omega could not bring to delta above the table;
     # Eq 16 at the entry (eta_bar) still does, eta_bar above it, within the arm's an_max.
     from drake_contact.run import RunScenario
@@ -194,17 +195,18 @@ def test_run_records_arm_and_objective1_metrics(push):
         changes["push"] = dataclasses.replace(s.push, force=push)
     m = RunScenario(resolve(dataclasses.replace(s, **changes))).metrics
     p = s.modulation
-    assert m.entry_state[0] == pytest.approx(p.rho, abs=0.002)  # one tick at 0.3 m/s
+    assert m.entry_state[0] == pytest.approx(p.rho, abs=0.002)  # within one tick of the approach
     if push:
         assert m.entry_state[1] < -p.normal_limits[0]
     # Eq 29: vn reaches delta eta_bar above the table (the logged row is one plant step off the
-    # state the tick measured: ~0.3 mm).
+    # state the tick measured, hence the tolerance).
     assert m.objective1_condition is True
     assert m.objective1_margin == pytest.approx(p.eta_bar, abs=3e-4)
     assert m.entry_omega * abs(m.entry_state[1]) <= p.entry_acceleration_limit
     assert m.ik_limited_fraction is not None and m.max_tracking_error is not None
     if not push:
-        # Regression guard: measured 0 ticks limited and 1.2e-5 m, against |delta| h / 2 = 2.5e-5.
+        # Regression guard set at this run's measurement: no tick at a joint limit and a tracking
+        # error below |delta| h / 2.
         assert m.ik_limited_fraction == 0.0 and m.arm_followed is True
 
 

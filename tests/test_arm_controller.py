@@ -62,8 +62,8 @@ def test_rejects_a_posture_of_the_wrong_size():
 
 @pytest.mark.parametrize("model", ["iiwa14.sdf", "ur5e.sdf", "contact_tool.sdf", "surface.sdf"])
 def test_a_model_parsed_from_its_text_is_the_model_of_its_file(model):
-    """``resources.AddPackageModel`` (the text, ~0.3 ms) and ``Parser.AddModels`` of the file's URL
-    (~40 ms) give the same plant: names, masses, inertias and geometry."""
+    """``resources.AddPackageModel`` (the cached text, the fast path) and ``Parser.AddModels`` of
+    the file's URL give the same plant: names, masses, inertias and geometry."""
     from pydrake.geometry import Role
     from pydrake.multibody.tree import BodyIndex
 

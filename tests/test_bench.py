@@ -18,8 +18,8 @@ def record(trial, case, sim_time=None):
 
 
 def test_the_ratio_is_wall_times_workers_times_rtf_c_over_the_runs_durations():
-    # Issue 22's own example: paired 30-trial leave (60 runs of 8.5 s), 215 s on 2 workers,
-    # RTF(c) 1.66 -> 1.40.
+    # Issue 22's own example (a paired 30-trial leave campaign on 2 workers): the figures below
+    # are the issue's.
     assert bench_campaign.campaign_ratio(215.0, 2, 1.66, [8.5] * 60) == pytest.approx(
         1.40, abs=5e-3
     )

@@ -126,7 +126,7 @@ AT_JS = """
 def test_replay_in_chromium(browser, tmp_path):
     out = tmp_path / "replay"
     # M = I from 3 cm above the table moving down at 0.2 m/s: it hits within the first 0.2 s (a
-    # short span to simulate; leave's own nominal DS would take ~1 s to fall those 3 cm).
+    # short span to simulate; leave's own nominal DS would take far longer to fall those 3 cm).
     argv = ["run", "leave", "--no-modulation", "--html", "--output-dir", str(out)]
     argv += ["--set", "duration=0.6", "--set", "initial_position=[0.45,-0.3,0.33]"]
     argv += ["--set", "initial_velocity=[0.0,0.0,-0.2]"]
@@ -157,7 +157,8 @@ def test_replay_in_chromium(browser, tmp_path):
     head = np.asarray(at["p_W"]) + at["length"] * np.asarray(at["axis_W"])
     np.testing.assert_allclose(head, logs["p_WT"][k], atol=1e-6)
     # Framed on the contact: the tool's start is in view and its tip's 20 mm radius spans many pixels
-    # (regression guard: 16.5 px measured at 640 px height; Meshcat's default camera: 3.2 px).
+    # (a regression guard set below the measurement at 640 px height; Meshcat's default camera
+    # gives a few pixels).
     assert all(abs(c) < 0.9 for c in at["ndc"][0][:2])
     assert at["tip_px"] > 12
     page.wait_for_timeout(200)

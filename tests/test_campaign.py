@@ -17,7 +17,7 @@ from drake_contact.scenario import load_setup, parse_override
 from drake_contact.studies.campaign import RunCampaign
 from drake_contact.studies.trials import draw_trial, trial_setup, trial_specs
 
-# A short planar span still holds the whole approach and the touch (at ~3.9 s).
+# A short planar span still holds the whole approach and the touch.
 SETS = ["duration=4.3", "initial_position_range=[0.05, 0.04]"]
 
 
@@ -90,7 +90,7 @@ def test_summary_matches_a_recomputation(one_worker):
 
 def test_modulated_trials_are_stable(one_worker):
     # The held contact (planar's defaults): one contact interval from the touch to the switch in
-    # every trial (under the paper's law none was: the tool lifted off 30.6 mm before x^l).
+    # every trial (under the paper's law none was: the tool lifted off well before x^l).
     assert summarize(one_worker)["modulated"].stable_fraction == 1.0
 
 
@@ -142,7 +142,7 @@ def test_dask_local_cluster_gives_the_same_trials(setup, one_worker, tmp_path):
 
 # -- a worker that dies mid-trial --------------------------------------------------------------
 
-#: A 1 s planar trial (no touch yet): complete records, about a second each.
+#: A 1 s planar trial (no touch yet): complete records, quickly.
 SHORT = ["duration=1.0", "initial_position_range=[0.05, 0.04]"]
 
 

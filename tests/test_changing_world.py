@@ -6,11 +6,11 @@ import pytest
 from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_setup
 
-#: m: Objectives 2 and 3 in the moving surface's frame, as for the static `leave` (measured 0.3 mm
-#: and 1.9 mm on `moving`: the surface slides under the tool by ~0.3 mm per tick near x^l).
+#: m: Objectives 2 and 3 in the moving surface's frame, as for the static `leave` (near x^l the
+#: surface also slides under the tool within each tick).
 POSITION_ERROR = 0.005
 #: m/s: the relative normal velocity at impact within |delta| = 0.01 plus the 1 mm/s of servo lag
-#: allowed on the static table (measured -0.00095 m/s).
+#: allowed on the static table.
 PRE_CONTACT_SPEED = 0.011
 
 
@@ -32,22 +32,22 @@ def test_moving_surface_is_touched_once_and_left_near_xl_in_its_frame(moving):
 
 
 def test_moving_surface_bounces_without_the_law():
-    # The unmodulated impact at ~1.9 s rebounds and the DS brings the tool back down at ~5.7 s.
+    # The unmodulated impact rebounds and the DS brings the tool back down within the 6.5 s run.
     m = RunScenario(without_modulation(load_setup("moving", overrides=["duration=6.5"]))).metrics
     assert m.impacts >= 2 and not m.stable
 
 
 def test_a_late_tracker_still_meets_the_objectives():
     m = RunScenario(load_setup("moving", overrides=["sensing.delay=0.02"])).metrics
-    # 20 ms late: the surface moves ~0.1 mm in that time (measured contact error 0.6 mm).
+    # 20 ms late: the surface moves little in that time, well within the position objective.
     assert m.impacts == 1 and m.stable
     assert m.contact_error <= POSITION_ERROR and m.leave_error <= POSITION_ERROR
 
 
 def test_a_noisy_tracker_still_touches_at_xc():
     # A tracked surface's height is noisy, so CONTACT latches on the sensed force (the position
-    # latch of "either" fires on the noise up to 3 sigma / |vn| ~ 0.2 s before the touch, and the
-    # slide toward 2 x^l - x^c then starts in the air: measured contact error 8.9 mm).
+    # latch of "either" fires on the noise up to 3 sigma / |vn| before the touch, and the slide
+    # toward 2 x^l - x^c then starts in the air, beyond the position objective).
     m = RunScenario(
         load_setup(
             "moving",
@@ -57,7 +57,7 @@ def test_a_noisy_tracker_still_touches_at_xc():
     # Objective 1 holds for the touch: it is slow.
     assert m.impacts >= 1
     assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
-    # And Objective 2: the force latch fires 20-30 ms after the touch, at 0.8 |delta|.
+    # And Objective 2: the force latch fires shortly after the touch, which is slow.
     assert m.contact_error <= POSITION_ERROR
 
 
@@ -67,7 +67,7 @@ def test_pushed_arm_recovers_and_touches_once():
     m = result.metrics
     assert m.impacts == 1 and m.hops == 0
     assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
-    assert m.contact_error <= POSITION_ERROR  # measured 1.1 mm
+    assert m.contact_error <= POSITION_ERROR
     # The push was felt: right after it the tool is off the unpushed path by > 1 cm/s.
     calm = RunScenario(load_setup("leave", overrides=["duration=0.35"]))
     k = len(calm.logs["t"]) - 1

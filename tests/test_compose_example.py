@@ -24,12 +24,12 @@ def test_compose_example_runs_and_the_tool_follows_the_nominal_ds(capsys):
     assert "tool at" in capsys.readouterr().out
     p, v, x_cmd = logs["p_WT"], logs["v_WT"], logs["x_cmd"]
     np.testing.assert_allclose(p[0], [0.45, -0.35, 0.6], atol=1e-6)  # the IK's start
-    assert np.linalg.norm(p[-1] - p[0]) > 0.05  # the nominal DS moved it (59 mm)
+    assert np.linalg.norm(p[-1] - p[0]) > 0.05  # the nominal DS moved it
     # The controller realizes each tick's command: the latched sample at t_(k+1) holds tick k's
     # [p + h v + h^2 a / 2, v + h a], and the tool must be there at t_(k+1). The DS measured the
     # state one plant step after the logged sample (sampled output ports), so the tool arrives
-    # v dt later than the raw comparison says (0.27 mm raw at 0.27 m/s, dt = 1 ms).
-    # Regression guard: measured 0.016 mm over 0.3 s, against 59 mm of travel.
+    # v dt later than the raw comparison says (dt = 1 ms, the plant step).
+    # Regression guard set above this run's measurement, far below the travel.
     dt = 1e-3
     error = np.linalg.norm(p[1:] + dt * v[1:] - x_cmd[1:, :3], axis=1)
     assert error.max() < 5e-5

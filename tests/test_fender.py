@@ -198,8 +198,8 @@ def test_short_run_touches_the_panel_not_the_plane():
     from drake_contact.run import RunScenario
     from drake_contact.scenario import make_law
 
-    # 12 mm above the panel near x^c, moving at delta: the touch comes at 1.49 s (the departure
-    # switch at 2.31 s).
+    # 12 mm above the panel near x^c, moving at delta: the run ends after the touch, before the
+    # departure switch.
     setup = load_setup(
         "fender",
         overrides=[
@@ -227,7 +227,8 @@ def test_short_run_touches_the_panel_not_the_plane():
     # Where it touches, the panel lies above the law's plane: the law still believes the tool
     # that far up, so the position latch could not see the contact; fender's force latch
     # (contact_detection = force) enters CONTACT when the tip carries 0.1 N, after the touch by
-    # the time that takes at ~|delta| plus a 5 ms tick (regression guard: measured 30 ms).
+    # the time that takes at ~|delta| plus a 5 ms tick (a regression guard set above the
+    # measured lag).
     below = np.array([p[0], p[1], float(panel.height(p))])
     gap = float(plane.distance(below))
     assert gap > 1e-3

@@ -18,11 +18,10 @@ from drake_contact.stations.iiwa import MakeIiwaStation
 LOGGED = signals.logged()
 
 #: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s, the 10 % the servo's lag
-#: may cost (measured -0.0015 m/s: below xn ~ v / omega the law creeps in at vn ~ -omega xn).
+#: may cost.
 PRE_CONTACT_SPEED = 0.011
-#: m: Objectives 2 and 3 (Table I reports errors of a few mm on the real robot). Measured: contact
-#: 0.2 mm, leave 1.0 mm (the departure latches on the first tick past x^l: sliding at ~0.3 m/s the
-#: tool moves 1.5 mm a tick), stop 0.7 mm.
+#: m: Objectives 2 and 3 (Table I reports errors of a few mm on the real robot; the departure
+#: latches on the first tick past x^l, so the leave error includes up to a tick of sliding).
 POSITION_ERROR = 0.005
 
 SMOKE_YAML = """
@@ -67,8 +66,8 @@ def stop():
 
 @pytest.fixture(scope="module")
 def leave_identity():
-    # The unmodulated impact happens at 1.85 s; the tool rebounds 75 mm and the underdamped nominal
-    # DS brings it down again at 5.68 s.
+    # The unmodulated impact rebounds the tool and the underdamped nominal DS brings it down again
+    # within the 6.5 s run.
     return RunScenario(without_modulation(load_setup("leave", overrides=["duration=6.5"])))
 
 
@@ -98,8 +97,8 @@ def test_logs_have_one_row_per_controller_tick(smoke):
 def test_initial_state_is_the_requested_tool_pose_at_rest(smoke):
     scenario, result = smoke[0].scenario, smoke[1]
     logs = result.logs
-    # The initial-state IK is solved to SNOPT's tolerance (~1e-11 m measured); 1 um is far below
-    # anything the law resolves.
+    # The initial-state IK is solved to SNOPT's tolerance; 1 um is far below anything the law
+    # resolves.
     np.testing.assert_allclose(logs["p_WT"][0], scenario.initial_position, atol=1e-6)
     np.testing.assert_array_equal(logs["v_WT"][0], np.zeros(3))
 
@@ -111,12 +110,12 @@ def test_tool_velocity_follows_the_integral_of_the_commanded_acceleration(smoke)
     logs, h = result.logs, scenario.controller.period
     assert (logs["f_normal"] == 0.0).all()  # 0.5 s of free motion
     v, x_cmd, a = logs["v_WT"], logs["x_cmd"], logs["a_cmd"]
-    # Per tick: the first command (from rest to 0.9 m/s^2) reaches the plant one 1 ms plant step
-    # late; after that the servo lands on v + h a to ~0.04 mm/s rms. Measured at most 0.55 mm/s
-    # (h a is up to 4.5 mm/s here); 2 mm/s would be ~half of the largest h a.
+    # Per tick: the first command (from rest) reaches the plant one 1 ms plant step late; after
+    # that the servo lands on v + h a closely. 2 mm/s is about half of the largest h a here: a
+    # servo realising only part of each tick's acceleration would fail it.
     np.testing.assert_allclose(v[1:], x_cmd[:-1, 3:], atol=2e-3)
-    # The velocity is the integral of the commands: measured within 1.4 mm/s after 0.5 s (0.1 m/s
-    # reached). Realising only v + h a / 2 would leave it at half the integral, 50 mm/s off.
+    # The velocity is the integral of the commands. Realising only v + h a / 2 would leave it at
+    # half the integral, far beyond the tolerance.
     v_integral = h * np.cumsum(a[:-1], axis=0)
     np.testing.assert_allclose(v[1:], v_integral, atol=5e-3)
     assert np.linalg.norm(v, axis=1).max() > 0.08  # the checks above are not vacuous
@@ -127,7 +126,7 @@ def test_leave_touches_once_slowly_at_xc(leave):
     assert m.impacts == 1 and m.hops == 0
     assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
     # The nominal DS enters the transition region fast but below Proposition 1's vn_max = 0.214
-    # m/s (rho omega), so Eq 26 holds (measured -0.190 m/s; Table I: 0.24 +- 0.04).
+    # m/s (rho omega), so Eq 26 holds (Table I: 0.24 +- 0.04).
     assert -0.2144 < m.pre_transition_velocity < -0.15
     assert m.objective1_condition
     assert m.contact_error <= POSITION_ERROR
@@ -135,24 +134,24 @@ def test_leave_touches_once_slowly_at_xc(leave):
 
 def test_leave_keeps_contact_and_lifts_off_at_xl(leave):
     """The held contact (leave's defaults: approach_depth, contact_force, departure_lead): one
-    contact interval from the touch to a physical lift-off at x^l (measured 3.7 mm off, along
-    the line: the arm gives way under the preload), carrying the preload all along."""
+    contact interval from the touch to a physical lift-off at x^l (a little off it along the
+    line: the arm gives way under the preload), carrying the preload all along."""
     m = leave.metrics
     assert m.stable and m.slide_contact_fraction == 1.0
     assert m.leave_error <= POSITION_ERROR
     F_d = leave.scenario.modulation.contact_force
-    # The force row's droop: F_d m* g / (1 + m* g) < F_d (measured mean 0.438 N for 0.5 N, the
-    # unloading after the switch included; 0.47 N held before it).
+    # The force row's droop: F_d m* g / (1 + m* g) < F_d (the mean includes the unloading after
+    # the switch).
     assert 0.8 * F_d <= m.slide_force_mean < F_d
-    # Touch speed in [0.5 |delta|, |delta|] (measured 0.80 |delta|: ideal |delta| D / (D + v/omega)).
+    # Touch speed in [0.5 |delta|, |delta|] (ideally |delta| D / (D + v/omega)).
     delta = leave.scenario.modulation.delta
     assert -abs(delta) * (1 + 0.1) <= m.pre_contact_velocity <= 0.5 * delta
 
 
 def test_plant_step_force_matches_the_contact_results(leave, leave_identity):
     """The force rebuilt from the 7 joints' generalized contact forces (tau_c = J^T W, least
-    squares over the 6 wrench components) is the contact results' force at every controller tick:
-    measured to 2e-16 N (leave, up to 0.22 N) and 1e-13 N scale (M = I, up to 320 N)."""
+    squares over the 6 wrench components) is the contact results' force at every controller tick,
+    to round-off relative to the largest force of the run."""
     for logs in (leave.logs, leave_identity.logs):
         tp, t = logs["t_plant"], logs["t"]
         k = np.searchsorted(tp, t - 1e-9)
@@ -172,8 +171,8 @@ def test_after_leaving_the_nominal_ds_lifts_the_tool_away(leave):
     logs = leave.logs
     t, xn, phase = logs["t"], logs["xn"], logs["phase"].astype(int)
     departed = np.flatnonzero(phase == Phase.DEPARTED)[0]
-    # x^t is 10 mm above the table and the coupling pulls up at x^l (0.08 m/s^2): regression
-    # guards, measured 9.4 mm 0.5 s after the departure and 73 mm at the end (2.7 s after).
+    # x^t is 10 mm above the table and the coupling pulls up at x^l: regression guards set below
+    # the heights measured 0.5 s after the departure and at the end.
     half_second = departed + round(0.5 / (t[1] - t[0]))
     assert xn[half_second] > 0.005 and xn[-1] > 0.05
     # No new contact after the departure: the last contact interval is the slide itself.
@@ -186,7 +185,7 @@ def test_stop_touches_once_slowly_at_xc_and_stops_at_xs(stop):
     assert m.impacts >= 1
     assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
     assert m.contact_error <= POSITION_ERROR
-    assert m.stop_error <= POSITION_ERROR  # measured 2.5 mm, across the line
+    assert m.stop_error <= POSITION_ERROR
 
 
 def test_stop_latches_stopped_at_xs_and_holds_the_preload(stop):
@@ -206,9 +205,9 @@ def test_stop_keeps_one_contact_to_the_end(stop):
 
 def test_without_modulation_the_tool_bounces_with_a_large_force(leave, leave_identity):
     m, modulated = leave_identity.metrics, leave.metrics
-    # Contact is lost after the first touch (measured: 3.8 s off the table, 75 mm up).
+    # Contact is lost after the first touch.
     assert m.impacts >= 2 and not m.stable
-    # The unmodulated tool hits at -0.17 m/s (the modulated at -0.008): 311 N against 0.70 N.
+    # The unmodulated tool hits at the nominal DS's speed, the modulated near delta.
     assert m.pre_contact_velocity < -0.1
     assert m.peak_normal_force > 100.0
     assert m.peak_normal_force > 100 * modulated.peak_normal_force

@@ -26,16 +26,14 @@ from drake_contact.systems.tool_pose_command import ToolPoseCommand
 
 TILTS = (20.0, 45.0)
 CURVED = ("sphere", "cylinder")
-#: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s (the servo's lag; measured
-#: -0.0015 m/s on every surface here: the law creeps in at vn ~ -omega xn below xn ~ v / omega).
+#: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s (the servo's lag).
 PRE_CONTACT_SPEED = 0.011
-#: m: Objectives 2 and 3. Measured: contact 0.1-0.25 mm, leave 0.5-1.0 mm on every surface (the
-#: departure latches on the first 5 ms tick past x^l; sliding at ~0.2 m/s that is up to 1 mm).
+#: m: Objectives 2 and 3 (the departure latches on the first 5 ms tick past x^l, so the leave
+#: error includes up to a tick of sliding).
 POSITION_ERROR = 0.005
-#: m: the curved-surface contact error, a regression guard (the brief's objective is 10 mm):
-#: measured 1.8 mm on the sphere, 2.3 mm on the cylinder (`drake-contact run sphere`, `cylinder`):
-#: Eq 16 at the entry touches ~0.5 s sooner than a fixed omega did (0.7 / 1.1 mm), with less time
-#: for Eq 6 to bring the tool over x^c.
+#: m: the curved-surface contact error, a regression guard set above the measurements of
+#: `drake-contact run sphere` and `cylinder` (the brief's objective is 10 mm): Eq 16 at the entry
+#: touches sooner than a fixed omega did, with less time for Eq 6 to bring the tool over x^c.
 CURVED_CONTACT_ERROR = 3e-3
 
 
@@ -70,13 +68,13 @@ def tool_axis_errors(setup, logs) -> np.ndarray:
 
 @pytest.fixture(scope="module")
 def tilted():
-    # Departure at ~5.8 s on every tilt: 0.7 s more shows the latch and the lift-off.
+    # Long enough past the departure on every tilt to show the latch and the lift-off.
     return {a: RunScenario(tilted_leave(a, ["duration=6.5"])) for a in TILTS}
 
 
 @pytest.fixture(scope="module")
 def tilted_identity():
-    # The unmodulated impact happens at ~1.9 s; the rebound lands again at ~5.7 s.
+    # Long enough for the unmodulated impact's rebound to land again.
     return RunScenario(without_modulation(tilted_leave(45.0, ["duration=6.5"])))
 
 
@@ -87,7 +85,7 @@ def curved():
 
 @pytest.fixture(scope="module")
 def curved_identity():
-    # The unmodulated impacts happen at ~1.47 s, the first bounce is over by ~1.62 s.
+    # Long enough for the unmodulated impact and its first bounce.
     return {
         name: RunScenario(without_modulation(load_setup(name, overrides=["duration=2.5"])))
         for name in CURVED
@@ -134,25 +132,25 @@ def test_tilted_table_is_welded_along_the_tilted_normal(angle):
 def test_tilted_leave_touches_once_slowly_at_xc_and_leaves_at_xl(tilted, angle):
     m = tilted[angle].metrics
     assert m.impacts == 1 and m.stable
-    assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0  # measured -0.008 m/s
-    assert m.pre_transition_velocity < -0.15  # the approach is leave's (measured -0.190 m/s)
-    assert m.contact_error <= POSITION_ERROR  # measured 0.2 mm
-    assert m.leave_error <= POSITION_ERROR  # measured 0.9-1.0 mm
+    assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
+    assert m.pre_transition_velocity < -0.15  # the approach is leave's
+    assert m.contact_error <= POSITION_ERROR
+    assert m.leave_error <= POSITION_ERROR
     assert tilted[angle].logs["phase"][-1] == Phase.DEPARTED
 
 
 @pytest.mark.parametrize("angle", TILTS)
 def test_tool_stays_normal_to_the_tilted_table(tilted, angle):
     result = tilted[angle]
-    # The start's IK meets the orientation to 1e-3 rad; DiffIK then holds it: measured 0.0002 deg
-    # at most (an unmodulated 300 N impact tips the tool by 0.03 deg).
+    # The start's IK meets the orientation to 1e-3 rad; DiffIK then holds it (a regression guard
+    # set above the measured error, which even an unmodulated impact stays under).
     errors = tool_axis_errors(result.setup, result.logs)
     assert errors.max() < np.radians(0.05)
 
 
 def test_tilted_leave_without_modulation_bounces(tilted, tilted_identity):
     m, modulated = tilted_identity.metrics, tilted[45.0].metrics
-    # Measured (20 deg): 2 impacts, -0.17 m/s and 297 N against the law's -0.008 m/s and 0.70 N.
+    # The unmodulated tool hits at the nominal DS's speed and bounces.
     assert m.impacts >= 2 and not m.stable
     assert m.pre_contact_velocity < -0.1
     assert m.peak_normal_force > 100 * modulated.peak_normal_force
@@ -237,7 +235,7 @@ def test_start_is_the_tool_along_the_local_normal_at_rest(name):
     n = make_surface(scenario.surface).normal_at(scenario.initial_position)
     assert np.arccos(-X.rotation().col(2) @ n) < 1e-3  # the IK's orientation tolerance
     np.testing.assert_allclose(X.translation(), scenario.initial_position, atol=1e-6)
-    # Not vacuous: the local normal at the start is far from the vertical (measured 31 / 30 deg).
+    # Not vacuous: the local normal at the start is far from the vertical.
     assert np.degrees(np.arccos(n[2])) > 25.0
 
 
@@ -246,14 +244,13 @@ def test_curved_leave_touches_once_slowly_at_xc_and_leaves_at_xl(curved, name):
     result = curved[name]
     m, p = result.metrics, result.scenario.modulation
     assert m.impacts == 1 and m.stable
-    assert p.delta - 1e-3 <= m.pre_contact_velocity <= 0.0  # measured -0.0079 / -0.0080 m/s
-    # The entry is fast but below Proposition 1's rho omega = vn_max (measured -0.192 / -0.194),
-    # so Eq 26 holds.
+    assert p.delta - 1e-3 <= m.pre_contact_velocity <= 0.0
+    # The entry is fast but below Proposition 1's rho omega = vn_max, so Eq 26 holds.
     assert -p.rho * p.omega < m.pre_transition_velocity < -0.15
     assert m.objective1_condition
     assert m.contact_error <= CURVED_CONTACT_ERROR
-    assert m.leave_error <= POSITION_ERROR  # at the physical lift-off: measured 1.4 / 1.1 mm
-    # The touch is a tap and the slide holds 0.5 N: measured 0.68 N at most (M = I: ~300-700 N).
+    assert m.leave_error <= POSITION_ERROR  # at the physical lift-off
+    # The touch is a tap and the slide holds the preload (M = I: hundreds of newtons).
     assert m.peak_normal_force < 1.0
     assert result.logs["phase"][-1] == Phase.DEPARTED
 
@@ -263,12 +260,12 @@ def test_tool_follows_the_local_normal_every_tick(curved, name):
     result = curved[name]
     logs = result.logs
     errors = tool_axis_errors(result.setup, logs)
-    # DiffIK is aimed at the normal of the commanded point: the tool axis stays within 0.003 /
-    # 0.002 deg of the local normal (measured), so the tool_tip frame is the tip sphere's point
-    # nearest the surface to ~1 um (20 mm x 5e-5 rad). Aimed at the measured point's normal
-    # instead, it lags a tick behind: measured 0.19 deg on the sphere (~1 mm / r at 0.2 m/s).
+    # DiffIK is aimed at the normal of the commanded point: the tool axis stays close to the local
+    # normal, so the tool_tip frame is the tip sphere's point nearest the surface (a regression
+    # guard set above the measured error). Aimed at the measured point's normal instead, it lags
+    # a tick behind (the slide's travel in a tick over the surface's radius).
     assert errors.max() < np.radians(0.05)
-    # Not vacuous: the normal under the tool turns by ~50 deg over the top during the slide.
+    # Not vacuous: the normal under the tool turns far over the top during the slide.
     n = logs["n_W"]
     touching = np.flatnonzero(logs["phase"] == Phase.CONTACT)
     swing = np.degrees(np.arccos(np.clip(n[touching[0]] @ n[touching[-1]], -1, 1)))
@@ -278,8 +275,7 @@ def test_tool_follows_the_local_normal_every_tick(curved, name):
 @pytest.mark.parametrize("name", CURVED)
 def test_curved_without_modulation_bounces_with_a_large_force(curved, curved_identity, name):
     m, modulated = curved_identity[name].metrics, curved[name].metrics
-    # Measured: 2 impacts on the flank ~0.1 m before x^c at -0.12 (sphere) / -0.11 m/s (cylinder),
-    # 180 / 150 N.
+    # The unmodulated tool hits the flank before x^c, fast, and bounces.
     assert m.impacts >= 2 and not m.stable
     assert m.pre_contact_velocity < -0.05
     assert m.peak_normal_force > 100.0

@@ -350,11 +350,11 @@ def test_phase_machine_latches_contact_on_the_measured_force():
 
 def test_force_latch_holds_the_preload_on_a_surface_above_the_believed_plane():
     """A short closed loop: a tool of mass m driven by the law (m xddot = m a + F_m, an arm that
-    yields to the contact force, README "A contact that is held") on a spring contact of stiffness
-    k whose surface lies eta = 5 mm above the believed plane. The position latch never fires: the
-    tool rests on the true surface pressing toward the plane, x* stays x^c. The force latch enters
-    CONTACT at the touch, holds the force row's steady state F_d m g / (1 + m g) on the true
-    surface, slides and departs at x^l."""
+    yields to the contact force, docs/theory/force-row.md "The arm: the held force fed forward") on
+    a spring contact of stiffness k whose surface lies eta = 5 mm above the believed plane. The
+    position latch never fires: the tool rests on the true surface pressing toward the plane, x*
+    stays x^c. The force latch enters CONTACT at the touch, holds the force row's steady state
+    F_d m g / (1 + m g) on the true surface, slides and departs at x^l."""
     k, m, eta, F_d, g, dt = 2.5e4, 30.0, 0.005, 2.0, 0.6, 1e-4
     xc, xl = np.array([0.0, 0.0]), np.array([0.1, 0.0])
     base = dict(

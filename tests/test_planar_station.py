@@ -47,11 +47,10 @@ def test_modulated_touches_once_slowly_at_the_contact_point(modulated, scenario)
     m = modulated.metrics
     assert m.impacts == 1 and m.hops == 0
     # Theorem 2: delta <= vn <= 0 at impact, at the plant step before the touch. The servo lags the
-    # DS by about one period, which here costs nothing measurable (measured -0.0169 m/s for
-    # delta = -0.02 m/s): no margin is allowed.
+    # DS by about one period, which here costs nothing measurable: no margin is allowed.
     assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
-    # Objective 2 as a regression guard, measured 0.08 mm at the plant step (`drake-contact run
-    # planar`, metrics.json).
+    # Objective 2 as a regression guard set above the measurement at the plant step
+    # (`drake-contact run planar`, metrics.json).
     assert m.contact_error <= 1e-3
 
 
@@ -78,7 +77,7 @@ def test_after_the_departure_the_tool_stays_off_the_plane(modulated):
 
 def test_plant_step_force_matches_the_contact_results(modulated, identity, scenario):
     """The force rebuilt from the plant-step generalized contact forces is the contact results'
-    force at every controller tick (measured to 4e-14 N with forces up to 230 N)."""
+    force at every controller tick, to round-off."""
     for logs in (modulated.logs, identity.logs):
         tp, t = logs["t_plant"], logs["t"]
         k = np.searchsorted(tp, t - 1e-9)
@@ -90,13 +89,13 @@ def test_plant_step_force_matches_the_contact_results(modulated, identity, scena
         f, xn = logs["f_normal_plant"], logs["xn_plant"]
         touching = np.flatnonzero(f[1:] > 1e-12)
         assert touching.size > 100 and (xn[touching] < 0.0).all()
-    assert identity.logs["f_normal_plant"].max() > 100.0  # not vacuous: an impact of 178 N
+    assert identity.logs["f_normal_plant"].max() > 100.0  # not vacuous: a hard impact
 
 
 def test_identity_bounces_with_a_large_force(modulated, identity):
     m = identity.metrics
     assert m.impacts >= 2 and not m.stable
-    # The unmodulated tool arrives at ~0.6 m/s; the modulated at < 0.01 m/s.
+    # The unmodulated tool arrives at the nominal DS's speed, the modulated within |delta|.
     assert m.peak_normal_force > 50 * modulated.metrics.peak_normal_force
     assert abs(m.pre_contact_velocity) > 20 * abs(modulated.metrics.pre_contact_velocity)
 
@@ -131,7 +130,7 @@ def test_servo_tracks_the_commanded_acceleration_in_free_motion(modulated, scena
     k = np.flatnonzero(free)[-1]  # the last tick before the transition region
     v_integral = h * logs["a_cmd"][:k].sum(axis=0)
     # The plant applies each command one plant step (1 ms of the 5 ms period) late and the 100 rad/s
-    # servo lags a little more. Regression guard: measured ~10 % below the integral after 0.7 s.
+    # servo lags a little more. Regression guard set above the measured lag behind the integral.
     np.testing.assert_allclose(logs["v_WT"][k], v_integral, rtol=0.15)
 
 

@@ -1,5 +1,5 @@
 """The reachability check of the iiwa task: the law's path, postures by forward kinematics, the
-start box, the map's share and the sampler's determinism (small grids: each start costs ~0.5 s)."""
+start box, the map's share and the sampler's determinism (small grids: each start costs an IK)."""
 
 import dataclasses
 

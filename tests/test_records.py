@@ -74,7 +74,7 @@ def test_table_rows_are_summarised_fields_in_row_order():
 
 
 def test_a_run_writes_the_schema(tmp_path):
-    """A short planar run (the baseline touches at 0.19 s): ``metrics.json`` holds exactly the
+    """A short planar run (the baseline touches within it): ``metrics.json`` holds exactly the
     fields, in order, each measuring step returns its own part, and ``logs.npz`` holds exactly
     the signals of ``RunLogs``, in order."""
     setup = run.without_modulation(load_setup("planar", overrides=["duration=1.0"]))

@@ -39,7 +39,7 @@ def test_restitution_labels_fall_with_dissipation_and_rise_at_low_speed(small_ma
     elastic, damped = sorted(result["cells"], key=lambda c: c["dissipation"])
     assert 0.0 < damped["cor"] < elastic["cor"] <= 1.0
     # Hunt-Crossley dissipation scales with speed: at |delta| the damped contact is far more
-    # elastic than at the unmodulated impact speed (measured 0.73 vs 0.09).
+    # elastic than at the unmodulated impact speed.
     assert damped["cor_at_delta"] > 3 * damped["cor"]
 
 

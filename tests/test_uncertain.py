@@ -21,7 +21,7 @@ def test_the_entry_takes_eq16s_omega_and_reaches_delta_at_eta_bar(near_eta_bar):
     p = near_eta_bar.scenario.modulation
     xn0, vn0 = m.entry_state
     # Eq 16 of the entry state (v = -delta). The tick measured the state one plant step after the
-    # one its logged row holds (run.logs), which moves Eq 16's omega by ~0.1 %.
+    # one its logged row holds (run.logs), which moves Eq 16's omega slightly: the tolerance.
     assert m.entry_omega == pytest.approx((p.delta - vn0) / (xn0 - p.eta_bar), rel=3e-3)
     assert m.entry_omegas == [m.entry_omega]
     # Eq 29: Eq 22 with that omega brings vn to delta exactly at eta_bar, so Eq 26's margin above
@@ -38,8 +38,7 @@ def test_surface_near_eta_bar_is_touched_once_within_delta(near_eta_bar):
     eta, result = 0.14, near_eta_bar
     m = result.metrics
     assert m.impacts == 1 and m.stable
-    # The band keeps vn in [delta, 0] below eta_bar (measured -0.0099 m/s); 1 mm/s of servo lag
-    # allowed, as for `leave`.
+    # The band keeps vn in [delta, 0] below eta_bar; 1 mm/s of servo lag allowed, as for `leave`.
     assert -0.011 <= m.pre_contact_velocity <= 0.0
     # It touched the true surface, eta above the believed one (compliant tip: < 1 mm into it).
     touch = np.argmax(result.logs["f_normal"] > 1e-4)
@@ -65,7 +64,7 @@ def test_force_latch_enters_contact_at_the_touch_of_the_true_surface(near_eta_ba
     latched = t[np.argmax(phase >= 2)]
     assert {2, 3} <= set(phase.tolist())
     # The latch follows the touch by the time the tip needs to carry 0.1 N at ~|delta| plus a
-    # 5 ms tick: a regression guard, measured 22 ms.
+    # 5 ms tick: a regression guard set above the measured lag.
     assert 0.0 <= latched - touch <= 0.05
     assert logs["xn"][np.argmax(phase >= 2)] == pytest.approx(0.14, abs=1e-3)
     position = RunScenario(

@@ -71,6 +71,6 @@ def test_law_lifts_off_at_xl(leave):
 def test_identity_hits_and_bounces(leave, leave_identity):
     law, identity = leave.metrics, leave_identity.metrics
     # M = I arrives at the nominal DS's speed and leaves the table again after the hit.
-    assert identity.pre_contact_velocity < -0.1  # measured -0.18 m/s
+    assert identity.pre_contact_velocity < -0.1
     assert identity.impacts >= 2 and identity.hops >= 1
-    assert identity.peak_normal_force > 100 * law.peak_normal_force  # 96 N against 0.53 N
+    assert identity.peak_normal_force > 100 * law.peak_normal_force

@@ -46,7 +46,7 @@ def _derived_logs(station, states, derived: dict) -> dict:
 def _frame_kinematics(station, states) -> np.ndarray:
     """``x_WF = [p_WF, v_WF]`` of the station's tool point on each plant state: the computation of
     its ``tool_kinematics`` (a ``FrameKinematics``) called directly (the numbers its ports give,
-    ~10x faster than fixing the input and evaluating the ports)."""
+    without fixing the input and evaluating the ports for every state)."""
     kinematics = station.tool_kinematics
     return np.array([kinematics.kinematics(x) for x in states])
 
@@ -77,8 +77,8 @@ def plant_step_logs(station, context, setup) -> dict:
         tau[:, rows] = logger.FindLog(context).data().T
     tool_body = station.tool_body
     # With sampled output ports the forces logged at t_k are those of the step from t_(k-1), whose
-    # Jacobian is the one at q(t_(k-1)) (at q(t_k) the reconstruction differs by ~1e-4 relative on
-    # the moving iiwa; at q(t_(k-1)) it matches the contact results to round-off).
+    # Jacobian is the one at q(t_(k-1)) (at q(t_k) the reconstruction differs from the contact
+    # results on a moving arm; at q(t_(k-1)) it matches them to round-off).
     lag = 1 if setup.scenario.plant.use_sampled_output_ports else 0
     plant_context = plant.CreateDefaultContext()
     x_WF = _frame_kinematics(station, x)
@@ -117,7 +117,7 @@ def plant_step_logs(station, context, setup) -> dict:
 
 def _least_squares_wrenches(J: np.ndarray, tau: np.ndarray) -> np.ndarray:
     """``W_k`` solving ``tau_k = J_k^T W_k`` in least squares for every k at once (what
-    ``np.linalg.lstsq`` solves step by step, ~20 us a step in a Python loop): a stacked QR of
+    ``np.linalg.lstsq`` solves one step at a time in a Python loop): a stacked QR of
     ``J_k^T`` where it has full column rank (as many joints as wrench components, or more, away
     from a singular posture), ``lstsq`` for the other steps (its minimum-norm solution)."""
     A = J.transpose(0, 2, 1)  # (n, nv, 6)

@@ -234,8 +234,8 @@ def draw_start(
     from it (the exact check, not the map). A function of (seed, index) alone.
 
     Returns ``(start, draws)``. The first draw is the one ``trials.draw_trial`` makes from the
-    same generator, so a box the arm fully reaches gives today's starts. Raises ValueError naming
-    ``initial_position_range`` after ``max_draws`` infeasible draws.
+    same generator, so a box the arm fully reaches gives the plain draw's starts. Raises
+    ValueError naming ``initial_position_range`` after ``max_draws`` infeasible draws.
     """
     centre, half = box_of(setup)
     checker = checker or TaskChecker(setup)
