@@ -31,7 +31,7 @@ from drake_contact.law import Phase
 from drake_contact.law.nominal import LinearSecondOrderDS
 
 
-class EndReason(str, enum.Enum):
+class EndReason(enum.StrEnum):
     """Why a task ended (``RunMetrics.end_reason``)."""
 
     DURATION = "duration"  # the run reached its duration first
@@ -131,9 +131,7 @@ class TaskEndMonitor:
         if self._nominal is None:
             return False
         shift = self._anchor_shift(context)
-        path = self._nominal.free_path(
-            p, v, step=self._period, horizon=self._horizon, shift=shift
-        )
+        path = self._nominal.free_path(p, v, step=self._period, horizon=self._horizon, shift=shift)
         return bool(np.min(self._surface.distance(path)) >= self._ending.clearance)
 
     def _anchor_shift(self, context):

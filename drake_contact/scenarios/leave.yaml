@@ -54,12 +54,14 @@ surface:
 nominal:
   # f = -D xdot - K (x - x^t), our own design for this arm (docs: the nominal DS): tangentially
   # critically damped, so the tool is over x^c before it touches; normally underdamped toward x^t
-  # 10 mm above x^c, so the unmodulated DS overshoots into the table and bounces, while the
+  # 30 mm above x^c, so the unmodulated DS overshoots into the table and bounces, while the
   # modulated one enters the transition region below Proposition 1's vn_max; the small coupling
   # -0.3 (y - y^t) lifts the tool after the departure at x^l.
   D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.76]]
   K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 0.9025]]
-  target: [0.45, 0.0, 0.31]   # x^t: 10 mm above x^c
+  # x^t: 30 mm above x^c, high enough that the overshoot of the free path after the departure
+  # stays off the table (a target 10 mm above it brings the tool back down onto it)
+  target: [0.45, 0.0, 0.33]
 initial_position: [0.45, -0.35, 0.6]
 # m, campaigns: starts drawn in initial_position +- this. On this placement the whole task is
 # feasible from only part of Table I's box (`drake-contact reach`), so campaigns use a small box;

@@ -2,7 +2,7 @@
 # both a circle). Gamma is the signed distance, q1 the local outward normal, rebuilt every tick.
 # Fig. 2's nominal DS cannot serve here: its target lies inside the circle (ERRATA item 5), so
 # after the departure it drives the tool back into it. The nominal DS below is leave's design in
-# the plane (tangentially critically damped, normally underdamped toward x^t 10 mm above x^c, a
+# the plane (tangentially critically damped, normally underdamped toward x^t 30 mm above x^c, a
 # coupling that lifts the tool after x^l), which keeps the paper's assumption of a target above the
 # surface; the law's parameters are Fig. 2's.
 name: planar_circle
@@ -39,7 +39,7 @@ surface:
 nominal:
   D: [[3.0, 0.0], [0.0, 0.76]]
   K: [[2.25, 0.0], [-0.3, 0.9025]]
-  target: [-0.15, -0.03]     # x^t: 10 mm above x^c, outside the circle
+  target: [-0.15, -0.01]     # x^t: 30 mm above x^c, outside the circle (as leave's, see leave.yaml)
 initial_position: [-0.6, 0.3]
 contact_point: [-0.15, -0.04019237886466844]   # centre + 0.3 (-sin 30, cos 30)
 leave_point: [0.0, 0.0]                        # the top
