@@ -96,8 +96,8 @@ def test_both_runs_keep_contact_until_xl(convergence):
 
 def test_leave_point_overshoot_is_one_controller_tick_of_sliding(convergence):
     """The departure latches on the first tick at which x + lead xdot is past x^l: that point's
-    overshoot along the slide is less than one tick of sliding in both runs, and nearly the same
-    (it is the controller's rate)."""
+    overshoot along the slide is less than one tick of sliding in both runs (it is the
+    controller's rate, whatever the plant's step), so the two differ by less than a tick's."""
     base, fine, _ = convergence
     overshoots = []
     for result in (base, fine):
@@ -107,7 +107,10 @@ def test_leave_point_overshoot_is_one_controller_tick_of_sliding(convergence):
         k = np.flatnonzero(logs["phase"] == 3)[0]  # the departure tick
         ahead = logs["p_WT"][k] + s.modulation.departure_lead * logs["v_WT"][k]
         overshoot = (ahead - s.leave_point) @ line
-        assert 0.0 <= overshoot < np.linalg.norm(logs["v_WT"][k]) * s.controller.period
-        overshoots.append(overshoot)
-    # Regression guard set above the measured difference of the two runs' overshoots.
-    assert abs(overshoots[0] - overshoots[1]) < 6e-4, overshoots
+        # The log's tool point is the state at the tick, the law's one plant step later (sampled
+        # output ports): the overshoot seen from the log may fall short by that step's travel.
+        speed = np.linalg.norm(logs["v_WT"][k])
+        assert -speed * s.plant.time_step <= overshoot < speed * s.controller.period
+        overshoots.append((overshoot, speed * (s.controller.period + s.plant.time_step)))
+    (a, tick_a), (b, tick_b) = overshoots
+    assert abs(a - b) < max(tick_a, tick_b), overshoots

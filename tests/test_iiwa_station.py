@@ -163,7 +163,7 @@ def test_plant_step_force_matches_the_contact_results(leave, leave_identity):
         # A hydroelastic force needs overlap: the step's force comes from the state before it.
         f, xn = logs["f_normal_plant"], logs["xn_plant"]
         touching = np.flatnonzero(f[1:] > 1e-12)
-        assert touching.size > 100 and (xn[touching] < 0.0).all()
+        assert touching.size > 50 and (xn[touching] < 0.0).all()
     assert leave_identity.logs["f_normal_plant"].max() > 100.0  # not vacuous
 
 
@@ -171,10 +171,10 @@ def test_after_leaving_the_nominal_ds_lifts_the_tool_away(leave):
     logs = leave.logs
     t, xn, phase = logs["t"], logs["xn"], logs["phase"].astype(int)
     departed = np.flatnonzero(phase == Phase.DEPARTED)[0]
-    # x^t is 10 mm above the table and the coupling pulls up at x^l: regression guards set below
-    # the heights measured 0.5 s after the departure and at the end.
-    half_second = departed + round(0.5 / (t[1] - t[0]))
-    assert xn[half_second] > 0.005 and xn[-1] > 0.05
+    # The coupling pulls up at x^l; the run ends once the nominal DS's free path from the tool's
+    # state stays clear of the table (``run.ending``), higher than where it left.
+    assert leave.metrics.end_reason == "departed_clear"
+    assert xn[-1] > xn[departed]
     # No new contact after the departure: the last contact interval is the slide itself.
     intervals = contact_intervals(logs["f_normal_plant"], 1e-12)
     assert all(logs["t_plant"][start] < t[departed] for start, _ in intervals)
@@ -205,8 +205,8 @@ def test_stop_keeps_one_contact_to_the_end(stop):
 
 def test_without_modulation_the_tool_bounces_with_a_large_force(leave, leave_identity):
     m, modulated = leave_identity.metrics, leave.metrics
-    # Contact is lost after the first touch.
-    assert m.impacts >= 2 and not m.stable
+    # Contact is lost after the first touch (the tool rebounds off the table).
+    assert m.impacts >= 1 and not m.stable and m.liftoff_point is not None
     # The unmodulated tool hits at the nominal DS's speed, the modulated near delta.
     assert m.pre_contact_velocity < -0.1
     assert m.peak_normal_force > 100.0

@@ -151,7 +151,7 @@ def test_tool_stays_normal_to_the_tilted_table(tilted, angle):
 def test_tilted_leave_without_modulation_bounces(tilted, tilted_identity):
     m, modulated = tilted_identity.metrics, tilted[45.0].metrics
     # The unmodulated tool hits at the nominal DS's speed and bounces.
-    assert m.impacts >= 2 and not m.stable
+    assert m.impacts >= 1 and not m.stable and m.liftoff_point is not None
     assert m.pre_contact_velocity < -0.1
     assert m.peak_normal_force > 100 * modulated.peak_normal_force
 

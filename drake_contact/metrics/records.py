@@ -188,9 +188,9 @@ class RunMetrics:
     )  # fmt: skip
     beyond_eta_bar: bool | None = metric(source="run")
     #: s: when the task ended (``run.ending``): what the metrics measure is up to it
-    task_end_time: float | None = metric(unit="s", source="run")
+    task_end_time: float | None = metric(unit="s", source="run", line="{:.4g} s")
     #: why it ended: ``departed_clear``, ``at_rest`` or ``duration`` (``run.ending.EndReason``)
-    end_reason: str | None = metric(source="run")
+    end_reason: str | None = metric(source="run", line="{}")
     sim_time: float | None = metric(unit="s", source="run")  # s: simulated (= task_end_time
     # when the run ended with its task)
     wall_time: float | None = metric(unit="s", summary=S, source="run", wall_clock=True)

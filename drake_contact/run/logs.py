@@ -25,10 +25,11 @@ def collect_logs(station, context, setup, until=None) -> dict:
     controller tick, the signals derived from them, and the plant-step signals (the
     ``metrics.signals.RunLogs``), after a run of ``setup`` simulated in ``context``; only the
     samples up to ``until`` (s) when given (the task's end, ``run.ending``)."""
-    logs = {}
+    logs = {"t": None}
     for name, logger in station.loggers.items():
         t, logs[name] = logged(logger, context, until)
-        logs.setdefault("t", t)
+        if logs["t"] is None:
+            logs["t"] = t
     # Row k is tick k: the DS's latched signals sampled at t_(k+1) are what tick k computed (from
     # the state it measured, x(t_k + time_step) with sampled output ports); the last tick's command
     # is not logged, so the last row goes.
