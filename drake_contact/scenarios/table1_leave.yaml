@@ -22,7 +22,7 @@ nominal:
   # leave's nominal DS (see leave.yaml) with the normal axis at 0.9 1/s (damping ratio 0.3).
   D: [[3.0, 0.0, 0.0], [0.0, 3.0, 0.0], [0.0, 0.0, 0.54]]
   K: [[2.25, 0.0, 0.0], [0.0, 2.25, 0.0], [0.0, -0.3, 0.81]]
-  target: [0.5, 0.0, 0.13]   # x^t: 30 mm above x^c, as leave's (see leave.yaml)
+  target: [0.5, 0.0, 0.14]   # x^t: 40 mm above x^c: a less damped normal row than leave's (see leave.yaml)
 initial_position: [0.5, 0.0, 0.4]
 initial_position_range: [0.2, 0.4, 0.1]   # m: Table I's spread
 initial_position_draw: feasible           # campaigns redraw a start whose whole task is infeasible
