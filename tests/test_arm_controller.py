@@ -44,15 +44,21 @@ def _add(nominal_posture):
 def test_adds_the_named_chain_and_closes_it_on_the_arm():
     builder, plant, controller = _add(NOMINAL_POSTURE)
     diagram = builder.Build()
-    for name in ("tool_state", "ds", "tool_pose", "diff_ik", "use_robot_state", "servo_command",
-                 "feedforward"):  # fmt: skip
+    for name in ("tick", "tool_state", "diff_ik", "use_robot_state", "servo_command",
+                 "feedforward", "actuation"):  # fmt: skip
         assert diagram.HasSubsystemNamed(name)
     # The tool's commanded orientation: +z along -normal (pointing down into the table).
-    np.testing.assert_allclose(controller.tool_pose.R_WE.col(2), [0.0, 0.0, -1.0], atol=1e-12)
-    # Its only free inputs are the DS's optional ones (X_WS, V_WS and, where it has one, F_T_W).
+    np.testing.assert_allclose(controller.tick.R_WE.col(2), [0.0, 0.0, -1.0], atol=1e-12)
+    # The tick is the DS: its free inputs are the DS's optional ones (X_WS, V_WS and, without a
+    # tool body to sense, F_T_W); it reads the plant's state itself.
+    assert controller.ds is controller.tick
     ds_inputs = {controller.ds.get_input_port(i).get_name()
                  for i in range(controller.ds.num_input_ports())}  # fmt: skip
-    assert {"p_WT", "v_WT", "X_WS", "V_WS"} <= ds_inputs
+    assert ds_inputs == {"state", "X_WS", "V_WS", "F_T_W"}
+    assert {"phase", "last_x_cmd", "X_WE_desired", "tau_contact"} <= {
+        controller.tick.get_output_port(i).get_name()
+        for i in range(controller.tick.num_output_ports())
+    }
 
 
 def test_rejects_a_posture_of_the_wrong_size():

@@ -215,11 +215,11 @@ def test_a_shared_state_context_gives_each_system_the_state_it_reads():
         np.testing.assert_array_equal(out["own"][2], out["own"][3])
 
 
-def test_the_iiwa_loop_runs_three_python_systems():
+def test_the_iiwa_loop_runs_one_python_system():
     """Structure of the closed loop, not its speed: every Python system in the Diagram costs a
     pybind11 call at every plant step (the Simulator's witness-function query), so the iiwa
-    station has one measuring and commanding the tool (``tool_pose``), the law (``ds``) and the
-    force sensor, which sums the tool's contact force itself; the rest is C++."""
+    station has one, the ``ArmTick`` (``tick``: the force sensor, the tool's measurement, the law
+    and the pose command); the rest is C++."""
     from pydrake.systems.framework import Diagram
 
     from drake_contact.scenario import load_setup
@@ -234,7 +234,7 @@ def test_the_iiwa_loop_runs_three_python_systems():
                 yield name
 
     diagram = MakeStation(load_setup("leave")).diagram
-    assert sorted(python_systems(diagram)) == ["ds", "force_sensor", "tool_pose"]
+    assert sorted(python_systems(diagram)) == ["tick"]
 
 
 def test_the_stacked_least_squares_wrench_is_lstsq_of_each_step():

@@ -28,7 +28,7 @@ from drake_contact.stations import arm_controller
 from drake_contact.stations.plant import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.station import FinishStation, Station
 from drake_contact.stations.surfaces import SURFACE, AddSurfaceModel
-from drake_contact.stations.wiring import ConnectModulatedDS, DsBlocks
+from drake_contact.stations.wiring import FORCE_SENSOR_STREAM, ConnectModulatedDS, DsBlocks
 from drake_contact.systems.tool_pose_command import turned_to_normal
 
 #: The contact tool's model instance, and the frame of it that tracks the DS (its +z points into
@@ -226,15 +226,22 @@ def MakeArmStation(arm: ArmModel, setup, meshcat=None) -> Station:
         normal=scenario.surface.normal if plane else None,
         follow_surface=not plane,
         joint_centering_gain=arm.joint_centering_gain,
+        # The wrist F/T sensor, sampled by the tick itself.
+        tool_body=tool_body,
+        force_delay=scenario.sensing.force_delay,
+        force_noise=scenario.sensing.force_noise,
+        force_seed=(scenario.seed, FORCE_SENSOR_STREAM),
     )
+    tick = controller.tick
     wiring = ConnectModulatedDS(
-        builder, plant=plant, ds=controller.ds, tool_state=controller.tool_state,
+        builder, plant=plant, ds=tick, tool_state=controller.tool_state,
         tool_body=tool_body, surface_body=surface_body, dim=3, **DsBlocks(setup),
+        sensed_force=(tick.GetOutputPort("F_T_W_sampled"), tick.GetOutputPort("F_T_W_sensed")),
     )  # fmt: skip
     wiring.ports["diff_ik.joint_positions"] = controller.diff_ik.GetOutputPort("joint_positions")
     return FinishStation(
         builder, plant=plant, scene_graph=scene_graph, wiring=wiring, tool_body=tool_body,
-        tool_kinematics=controller.tool_pose, period=scenario.controller.period, setup=setup,
+        tool_kinematics=tick, period=scenario.controller.period, setup=setup,
         meshcat=meshcat, controller=controller,
     )  # fmt: skip
 

@@ -1,4 +1,4 @@
-"""A contact controller for any arm: the measured tool point -> ``ModulatedDS`` -> tool pose ->
+"""A contact controller for any arm: the measured tool point -> the modulated DS -> tool pose ->
 differential IK -> joint velocity servo and inverse-dynamics feed-forward.
 
 Nothing here knows a particular robot: the arm is a model instance of a ``MultibodyPlant``, the
@@ -22,18 +22,18 @@ from pydrake.multibody.plant import MultibodyPlant
 from pydrake.multibody.tree import PdControllerGains
 from pydrake.solvers import Solve
 from pydrake.systems.controllers import InverseDynamics
-from pydrake.systems.primitives import Adder, ConstantValueSource, ZeroOrderHold
+from pydrake.systems.primitives import Adder, ConstantValueSource
 
-from drake_contact.systems import ModulatedDS
+from drake_contact.systems.arm_tick import ArmTick
 from drake_contact.systems.frame_state import SplitFrameState
 from drake_contact.systems.joint_servo_command import JointServoCommand, SetJointServoSample
-from drake_contact.systems.tool_pose_command import ToolPoseCommand, turned_to_normal
+from drake_contact.systems.tool_pose_command import turned_to_normal
 
 #: 1/s: DiffIK's default null-space pull toward the nominal posture (a redundant arm only).
 JOINT_CENTERING_GAIN = 2.0
 
-#: m and rad: how far ``SolveToolIK`` may miss the requested tool pose (SNOPT meets its
-#: orientation constraint to ~1e-4 rad; the first DiffIK tick corrects what remains).
+#: m and rad: how far ``SolveToolIK`` may miss the requested tool pose (the solver's orientation
+#: constraint is met to its own tolerance; the first DiffIK tick corrects what remains).
 IK_POSITION_TOLERANCE = 1e-6
 IK_ANGLE_TOLERANCE = 1e-3
 
@@ -88,18 +88,23 @@ class ContactController:
     """What ``AddContactController`` added: the subsystems (owned by the builder, then by its
     Diagram) and the constants the initial state needs."""
 
-    tool_state: object  # SplitFrameState of tool_pose's x_WF
-    ds: ModulatedDS
-    tool_pose: ToolPoseCommand
+    tick: ArmTick
+    tool_state: object  # SplitFrameState of tick's x_WF
     diff_ik: DifferentialInverseKinematicsIntegrator
     servo: object  # JointServoCommand
     feedforward: InverseDynamics
-    contact_feedforward: ZeroOrderHold  # tool_pose.tau_contact sampled at the ticks
+    actuation: Adder  # feedforward + tick.tau_contact
     control_plant: MultibodyPlant
     control_tool_frame: object  # the tool frame in control_plant
     arm: object  # ModelInstanceIndex in the station's plant
     nominal_posture: np.ndarray
     R_WE_nominal: RotationMatrix  # the tool frame's orientation at nominal_posture
+
+    @property
+    def ds(self) -> ArmTick:
+        """The system with the DS's ports (``phase``, ``gamma``, ``omega``, ``last_a_cmd``,
+        ``last_x_cmd``, the inputs ``X_WS``, ``V_WS``): the tick."""
+        return self.tick
 
 
 def AddContactController(
@@ -120,6 +125,10 @@ def AddContactController(
     normal=None,
     follow_surface: bool = False,
     joint_centering_gain: float = JOINT_CENTERING_GAIN,
+    tool_body=None,
+    force_delay: float = 0.0,
+    force_noise: float = 0.0,
+    force_seed=0,
 ) -> ContactController:
     """Adds the contact controller of one arm to ``builder``, closed on ``plant``; returns a
     ``ContactController``.
@@ -131,38 +140,44 @@ def AddContactController(
     instance name (``MakeArmControlPlant``). ``law`` (``ContactTransitionLaw``, 3-D) and
     ``nominal`` (a callable ``f(x, xdot)``) make the DS; ``period`` (s) is the controller's rate.
 
+    ``tool_body`` (a body of ``plant``, None by default) gives the controller a wrist force
+    sensor: the net contact force on it, sampled every ``period``, ``force_delay`` s late (whole
+    periods), with ``force_noise`` N per axis from ``default_rng(force_seed)``: the law's sensed
+    force (``ForceSensor``'s sampling). Without it the DS's ``F_T_W`` is an input left to the
+    caller (unconnected: no force row, no force latch).
+
     Subsystems added (their names, ``"<name>.<port>"`` in what follows):
 
-    - ``tool_state`` (``SplitFrameState``): ``x_WF`` <- ``tool_pose.x_WF``; outputs ``p_WF``,
-      ``v_WF`` (the measured tool point, world frame), split in C++: ``tool_pose`` measures the
-      tool (it is a ``FrameKinematics`` of ``tool_frame``) and commands it, one Python system.
-    - ``ds`` (``ModulatedDS(law, nominal, period, modulated, baseline, X_WS0)``): ``p_WT``,
-      ``v_WT`` <- ``tool_state``. Its optional inputs are the caller's to connect: ``X_WS``,
-      ``V_WS`` (a moving or sensed surface), and ``F_T_W`` (the sensed contact force) where the DS
-      has it. Outputs ``a_cmd``, ``x_cmd``, ``phase``, ``gamma``, ``last_a_cmd``,
-      ``last_x_cmd``.
-    - ``tool_pose`` (``ToolPoseCommand``): ``state`` <- ``plant.state``, ``x_cmd`` <-
-      ``ds.x_cmd``; outputs ``x_WF`` (the measured tool point) and ``X_WE_desired``. The tool frame's orientation is the one it has at ``nominal_posture``
-      turned by the smallest rotation that takes its +z to ``-normal`` (``turned_to_normal``:
-      the tool held normal to a plane of outward ``normal``; unturned when None), or with
-      ``follow_surface`` turned onto the local normal of ``law.surface`` at the commanded point,
-      every tick.
+    - ``tick`` (``ArmTick``: the DS ``ModulatedDS(law, nominal, period, modulated, baseline,
+      X_WS0)``, the tool's pose command and the force sensor as one Python system a tick):
+      ``state`` <- ``plant.state``, ``contact_results`` <- ``plant.contact_results`` (with
+      ``tool_body``). It measures ``tool_frame`` (``x_WF``, the measured tool point), evaluates
+      the DS on it and commands ``X_WE_desired``. The tool frame's orientation is the one it has
+      at ``nominal_posture`` turned by the smallest rotation that takes its +z to ``-normal``
+      (``turned_to_normal``: the tool held normal to a plane of outward ``normal``; unturned when
+      None), or with ``follow_surface`` turned onto the local normal of ``law.surface`` at the
+      commanded point, every tick. Its optional inputs are the caller's to connect: ``X_WS``,
+      ``V_WS`` (a moving or sensed surface), and ``F_T_W`` without ``tool_body``. Its DS outputs
+      are ``ModulatedDS``'s latched ones: ``phase``, ``gamma``, ``omega``, ``last_a_cmd``,
+      ``last_x_cmd``; the sensor's ``F_T_W_sampled``, ``F_T_W_sensed`` with ``tool_body``.
+      ``ContactController.ds`` is this system.
+    - ``tool_state`` (``SplitFrameState``): ``x_WF`` <- ``tick.x_WF``; outputs ``p_WF``,
+      ``v_WF`` (the measured tool point, world frame), split in C++; nothing in the loop reads
+      them (the tick measures the tool itself): they are for loggers.
     - ``diff_ik`` (``DifferentialInverseKinematicsIntegrator`` on ``control_plant`` at ``period``,
       integrating from the measured state: ``robot_state`` <- ``plant.<arm>_state``,
-      ``use_robot_state`` <- a constant True, ``X_AE_desired`` <- ``tool_pose.X_WE_desired``; joint position
-      and velocity limits of ``control_plant``, null-space pull ``joint_centering_gain`` toward
-      ``nominal_posture``). Output ``joint_positions`` (q_cmd).
+      ``use_robot_state`` <- a constant True, ``X_AE_desired`` <- ``tick.X_WE_desired``; joint
+      position and velocity limits of ``control_plant``, null-space pull
+      ``joint_centering_gain`` toward ``nominal_posture``). Output ``joint_positions`` (q_cmd).
     - ``servo_command`` (``JointServoCommand``, ``servo_bandwidth``, a command delay of one plant
       step): ``q_cmd`` <- ``diff_ik.joint_positions``, ``state`` <- the arm's state; output
       ``desired_state`` -> ``plant``'s desired-state input of ``arm``.
     - ``feedforward`` (``InverseDynamics`` of ``control_plant``):
       ``desired_acceleration`` <- ``servo_command``, ``estimated_state`` <- the arm's state.
-    - ``contact_feedforward`` (a ``ZeroOrderHold`` at ``period``): ``tool_pose.tau_contact``
-      with ``tool_pose.F_ff_W`` <- ``ds.F_ff_W``, the joint torques that cancel the contact force
-      the law holds (zero when it holds none), sampled at the ticks; ``actuation`` (an ``Adder``)
-      sums it with ``feedforward`` -> ``plant``'s actuation input of ``arm``. Without it the
-      velocity servo needs a velocity error to carry the held force, and the tool gives way in
-      proportion to it.
+    - ``actuation`` (an ``Adder``): ``feedforward`` + ``tick.tau_contact``, the joint torques
+      that cancel the contact force the law holds (zero when it holds none), held from tick to
+      tick -> ``plant``'s actuation input of ``arm``. Without them the velocity servo needs a
+      velocity error to carry the held force, and the tool gives way in proportion to it.
 
     Every body and frame is looked up here, none in a callback. Before simulating set the initial
     state with ``SetContactControllerState``.
@@ -189,24 +204,26 @@ def AddContactController(
     R_WE_nominal = control_tool_frame.CalcPoseInWorld(context).rotation()
     arm_state = plant.get_state_output_port(arm)
 
-    # One Python system measures the tool and commands its pose (``ToolPoseCommand`` is a
-    # ``FrameKinematics``): the plant's kinematics once a tick, and no second Python system in
-    # the loop. ``tool_state`` splits the measurement in C++.
+    # One Python system a tick: the force sampled, the tool measured, the DS evaluated and the
+    # pose commanded from one plant state read once (``ArmTick``); ``tool_state`` splits the
+    # measurement in C++ for whoever logs it.
     R_ref = R_WE_nominal if normal is None else turned_to_normal(R_WE_nominal, normal)
     surface = law.surface if follow_surface else None
-    tool_pose = builder.AddNamedSystem(
-        "tool_pose", ToolPoseCommand(plant, tool_frame, R_ref, h, surface=surface, arm=arm)
-    )
-    builder.Connect(plant.get_state_output_port(), tool_pose.GetInputPort("state"))
+    tick = builder.AddNamedSystem(
+        "tick",
+        ArmTick(
+            plant, tool_frame, law, nominal, R_ref, h, modulated=modulated, baseline=baseline,
+            X_WS0=X_WS0, surface=surface, arm=arm, tool_body=tool_body,
+            force_delay=force_delay, force_noise=force_noise, force_seed=force_seed,
+        ),
+    )  # fmt: skip
+    builder.Connect(plant.get_state_output_port(), tick.GetInputPort("state"))
+    if tool_body is not None:
+        builder.Connect(
+            plant.get_contact_results_output_port(), tick.GetInputPort("contact_results")
+        )
     tool_state = builder.AddNamedSystem("tool_state", SplitFrameState(3))
-    builder.Connect(tool_pose.GetOutputPort("x_WF"), tool_state.GetInputPort("x_WF"))
-    ds = builder.AddNamedSystem(
-        "ds",
-        ModulatedDS(law, nominal, period=h, modulated=modulated, baseline=baseline, X_WS0=X_WS0),
-    )
-    builder.Connect(tool_state.GetOutputPort("p_WF"), ds.GetInputPort("p_WT"))
-    builder.Connect(tool_state.GetOutputPort("v_WF"), ds.GetInputPort("v_WT"))
-    builder.Connect(ds.GetOutputPort("x_cmd"), tool_pose.GetInputPort("x_cmd"))
+    builder.Connect(tick.GetOutputPort("x_WF"), tool_state.GetInputPort("x_WF"))
 
     diff_ik = builder.AddNamedSystem(
         "diff_ik",
@@ -218,7 +235,7 @@ def AddContactController(
             joint_centering_gain=joint_centering_gain,
         ),
     )
-    builder.Connect(tool_pose.GetOutputPort("X_WE_desired"), diff_ik.GetInputPort("X_AE_desired"))
+    builder.Connect(tick.GetOutputPort("X_WE_desired"), diff_ik.GetInputPort("X_AE_desired"))
     builder.Connect(arm_state, diff_ik.GetInputPort("robot_state"))
     use_state = builder.AddNamedSystem(
         "use_robot_state", ConstantValueSource(AbstractValue.Make(True))
@@ -238,21 +255,17 @@ def AddContactController(
         feedforward.get_input_port_desired_acceleration(),
     )
     builder.Connect(arm_state, feedforward.get_input_port_estimated_state())
-    builder.Connect(ds.GetOutputPort("F_ff_W"), tool_pose.GetInputPort("F_ff_W"))
-    contact_feedforward = builder.AddNamedSystem("contact_feedforward", ZeroOrderHold(h, n))
-    builder.Connect(tool_pose.GetOutputPort("tau_contact"), contact_feedforward.get_input_port())
     actuation = builder.AddNamedSystem("actuation", Adder(2, n))
     builder.Connect(feedforward.get_output_port(), actuation.get_input_port(0))
-    builder.Connect(contact_feedforward.get_output_port(), actuation.get_input_port(1))
+    builder.Connect(tick.GetOutputPort("tau_contact"), actuation.get_input_port(1))
     builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port(arm))
     return ContactController(
+        tick=tick,
         tool_state=tool_state,
-        ds=ds,
-        tool_pose=tool_pose,
         diff_ik=diff_ik,
         servo=servo,
         feedforward=feedforward,
-        contact_feedforward=contact_feedforward,
+        actuation=actuation,
         control_plant=control_plant,
         control_tool_frame=control_tool_frame,
         arm=arm,

@@ -84,18 +84,21 @@ def ConnectModulatedDS(
     surface_motion=None,
     push=None,
     dim: int,
+    sensed_force=None,
 ):
     """Wires what surrounds a station's ``ds`` (a ``ModulatedDS`` already closed on
     ``tool_state``): the surface body's state, a driven surface (``surface_motion``, a
     ``SurfaceMotionConfig``: its sensed pose into the DS's ``X_WS`` and ``V_WS``) and a ``push``
     (a ``PushConfig``) when given, and the tool's contact force, which reaches the DS's ``F_T_W``
     through a ``ForceSensor`` sampling every ``period`` s (``sensing.force_noise``,
-    ``force_delay``; noise from ``seed``).
+    ``force_delay``; noise from ``seed``). ``sensed_force``, when given, is ``(F_T_W_sampled,
+    F_T_W_sensed)``: the output ports of a ``ds`` that samples the force itself (an
+    ``ArmTick``), and no ``ForceSensor`` is added.
 
     Returns the ``DsWiring``: the exported ports every station has and the surface's handle.
     """
     from drake_contact.stations.moving_surface import ConnectPush, ConnectSurfaceDrive
-    from drake_contact.systems import BodyState, ForceSensor
+    from drake_contact.systems import BodyState
 
     # The surface body's state, for a driven surface only: a welded surface's logged pose and
     # velocity are constants, and every Python system in the Diagram costs a pybind11 call per
@@ -125,7 +128,38 @@ def ConnectModulatedDS(
         ConnectPush(builder, plant=plant, body=tool_body, push=push)
     # The law's contact row tracks modulation.contact_force from what a wrist F/T sensor reads.
     # The sensor sums the tool's contact force itself, from the plant's contact results: one
-    # Python system a tick (a ToolContactForce feeding it would be a second).
+    # Python system a tick (a ToolContactForce feeding it would be a second), or none beside the
+    # DS when the DS samples the force itself.
+    if sensed_force is None:
+        sensed_force = _AddForceSensor(
+            builder, plant=plant, ds=ds, tool_body=tool_body, period=period, sensing=sensing,
+            seed=seed,
+        )  # fmt: skip
+    ports = {
+        "tool.p_WT": tool_state.GetOutputPort("p_WF"),
+        "tool.v_WT": tool_state.GetOutputPort("v_WF"),
+        # The true force at the last tick (latched by the sensor; no Python to read it).
+        "tool.F_T_W": sensed_force[0],
+        "tool.F_T_W_sensed": sensed_force[1],
+        # The command in force, latched at the last tick: reading it runs no Python.
+        "ds.a_cmd": ds.GetOutputPort("last_a_cmd"),
+        "ds.x_cmd": ds.GetOutputPort("last_x_cmd"),
+        "ds.phase": ds.GetOutputPort("phase"),
+        "ds.gamma": ds.GetOutputPort("gamma"),
+        "ds.omega": ds.GetOutputPort("omega"),
+        "plant.state": plant.get_state_output_port(),
+        "plant.contact_results": plant.get_contact_results_output_port(),
+        "surface.X_WS": surface_ports[0],
+        "surface.V_WS": surface_ports[1],
+    }
+    return DsWiring(ports, surface_state, surface_pose)
+
+
+def _AddForceSensor(builder, *, plant, ds, tool_body, period, sensing, seed) -> tuple:
+    """A ``ForceSensor`` of ``tool_body``'s net contact force into ``ds``'s ``F_T_W``; returns its
+    ``(F_W_sampled, F_W_sensed)`` output ports."""
+    from drake_contact.systems import ForceSensor
+
     force_sensor = builder.AddNamedSystem(
         "force_sensor",
         ForceSensor(
@@ -139,24 +173,7 @@ def ConnectModulatedDS(
     )
     builder.Connect(plant.get_contact_results_output_port(), force_sensor.get_input_port())
     builder.Connect(force_sensor.GetOutputPort("F_W_sensed"), ds.GetInputPort("F_T_W"))
-    ports = {
-        "tool.p_WT": tool_state.GetOutputPort("p_WF"),
-        "tool.v_WT": tool_state.GetOutputPort("v_WF"),
-        # The true force at the last tick (latched by the sensor; no Python to read it).
-        "tool.F_T_W": force_sensor.GetOutputPort("F_W_sampled"),
-        "tool.F_T_W_sensed": force_sensor.GetOutputPort("F_W_sensed"),
-        # The command in force, latched at the last tick: reading it runs no Python.
-        "ds.a_cmd": ds.GetOutputPort("last_a_cmd"),
-        "ds.x_cmd": ds.GetOutputPort("last_x_cmd"),
-        "ds.phase": ds.GetOutputPort("phase"),
-        "ds.gamma": ds.GetOutputPort("gamma"),
-        "ds.omega": ds.GetOutputPort("omega"),
-        "plant.state": plant.get_state_output_port(),
-        "plant.contact_results": plant.get_contact_results_output_port(),
-        "surface.X_WS": surface_ports[0],
-        "surface.V_WS": surface_ports[1],
-    }
-    return DsWiring(ports, surface_state, surface_pose)
+    return force_sensor.GetOutputPort("F_W_sampled"), force_sensor.GetOutputPort("F_W_sensed")
 
 
 def DsBlocks(setup) -> dict:

@@ -45,8 +45,7 @@ class ForceSensor(LeafSystem):
         tool_body=None,
     ):
         super().__init__()
-        self._ticks = int(round(delay / period))
-        self._noise = float(noise)
+        self._sampler = ForceSampler(period=period, delay=delay, noise=noise, seed=seed)
         if (plant is None) != (tool_body is None):
             raise ValueError(
                 f"plant = {plant!r} with tool_body = {tool_body!r} is invalid: allowed both or "
@@ -62,18 +61,11 @@ class ForceSensor(LeafSystem):
         # The reading reported until the next sample: a state output, read without Python.
         self._reading = self.DeclareDiscreteState(3)
         # An exact sensor (no delay, no noise) reports its sample: the reading is the whole state.
-        self._exact = self._ticks == 0 and self._noise == 0.0
+        self._exact = self._sampler.exact
         if not self._exact:
-            # Numbers only, no Python object in the context: the Simulator copies the whole
-            # state at every unrestricted update, and a generator held as abstract state costs a
-            # deepcopy there (12 % of a closed loop's CPU). The n-th sample's noise is the n-th
-            # draw of default_rng(seed), taken from a table this system extends (a function of
-            # seed and n alone); the context holds n and the last ticks + 1 samples, oldest
-            # first.
-            self._generator = np.random.default_rng(seed)
-            self._draws = np.empty((0, 3))
+            # The sample count and the buffer of ``ForceSampler`` (numbers only).
             self._count = self.DeclareDiscreteState(1)
-            self._buffer = self.DeclareDiscreteState(3 * (self._ticks + 1))
+            self._buffer = self.DeclareDiscreteState(self._sampler.buffer_size)
         self.DeclarePeriodicUnrestrictedUpdateEvent(period, 0.0, self.Sample)
         self.DeclareInitializationUnrestrictedUpdateEvent(self.Sample)
         self.DeclareStateOutputPort("F_W_sensed", self._reading)
@@ -81,14 +73,6 @@ class ForceSensor(LeafSystem):
             # The true force of the last sample: the reading itself when the sensor is exact.
             self._sampled = self._reading if self._exact else self.DeclareDiscreteState(3)
             self.DeclareStateOutputPort("F_W_sampled", self._sampled)
-
-    def _noise_draw(self, n: int) -> np.ndarray:
-        """The n-th ``normal(size=3)`` of ``default_rng(seed)`` (blocks of one ``normal`` call
-        are the same numbers as that many successive calls)."""
-        if n >= len(self._draws):
-            more = self._generator.normal(size=(max(1024, n + 1 - len(self._draws)), 3))
-            self._draws = np.concatenate([self._draws, more])
-        return self._draws[n]
 
     def Sample(self, context, state):
         if self._force is None:
@@ -102,15 +86,53 @@ class ForceSensor(LeafSystem):
         if self._force is not None:
             discrete.set_value(self._sampled, F)
         n = int(context.get_discrete_state(self._count).GetAtIndex(0))
-        if self._noise > 0.0:
-            F = F + self._noise_draw(n) * self._noise
-        size = self._ticks + 1
-        buffer = context.get_discrete_state(self._buffer).get_value().reshape(size, 3).copy()
+        buffer = self._sampler.sample(F, n, context.get_discrete_state(self._buffer).get_value())
+        state.get_mutable_discrete_state(self._count).SetAtIndex(0, n + 1)
+        state.get_mutable_discrete_state(self._buffer).SetFromVector(buffer.ravel())
+        state.get_mutable_discrete_state(self._reading).SetFromVector(buffer[0])
+
+
+class ForceSampler:
+    """A force sensor's sampling as plain numbers: ``ForceSensor``'s, and ``ArmTick``'s, which
+    samples the tool's force itself.
+
+    The delay is ``delay / period`` rounded, ``ticks`` whole periods; the n-th sample's noise is
+    the n-th ``normal(size=3)`` of ``default_rng(seed)`` times ``noise``, from a table this
+    object extends (a function of ``seed`` and n alone, so a context holds numbers only: the
+    Simulator copies the whole state at every unrestricted update, and a generator held as
+    abstract state would cost a deepcopy there). What a context holds: the sample count n and a
+    buffer of the last ``ticks + 1`` samples, oldest first (``buffer_size`` numbers); the reading
+    is the buffer's first sample. ``exact``: no delay and no noise (the reading is the sample, no
+    count nor buffer needed).
+    """
+
+    def __init__(self, *, period: float, delay: float = 0.0, noise: float = 0.0, seed=0):
+        self.ticks = int(round(delay / period))
+        self.noise = float(noise)
+        self.exact = self.ticks == 0 and self.noise == 0.0
+        self.buffer_size = 3 * (self.ticks + 1)
+        self._generator = np.random.default_rng(seed)
+        self._draws = np.empty((0, 3))
+
+    def _noise_draw(self, n: int) -> np.ndarray:
+        """The n-th ``normal(size=3)`` of ``default_rng(seed)`` (blocks of one ``normal`` call
+        are the same numbers as that many successive calls)."""
+        if n >= len(self._draws):
+            more = self._generator.normal(size=(max(1024, n + 1 - len(self._draws)), 3))
+            self._draws = np.concatenate([self._draws, more])
+        return self._draws[n]
+
+    def sample(self, F, n: int, buffer) -> np.ndarray:
+        """The buffer (``ticks + 1`` rows of 3) after the n-th sample of the true force ``F``
+        (noise added) into ``buffer`` (the last samples, flat, as a context holds them); its
+        first row is the reading."""
+        if self.noise > 0.0:
+            F = F + self._noise_draw(n) * self.noise
+        size = self.ticks + 1
+        buffer = np.asarray(buffer).reshape(size, 3).copy()
         if n < size:
             buffer[n] = F
         else:
             buffer[:-1] = buffer[1:]
             buffer[-1] = F
-        state.get_mutable_discrete_state(self._count).SetAtIndex(0, n + 1)
-        state.get_mutable_discrete_state(self._buffer).SetFromVector(buffer.ravel())
-        state.get_mutable_discrete_state(self._reading).SetFromVector(buffer[0])
+        return buffer

@@ -88,12 +88,9 @@ class ModulatedDS(LeafSystem):
         X_WS0=None,
     ):
         super().__init__()
+        self._step = LawStep(law, nominal, period, modulated, baseline, X_WS0)
         self._law = law
-        self._nominal = nominal
         self._h = float(period)
-        self._modulated = bool(modulated)
-        # A registered baseline (``drake_contact.registry``); raises ValueError naming it.
-        self._baseline = registry.baseline(baseline)
         d = law.dim
         self._d = d
         self._p = self.DeclareVectorInputPort("p_WT", d)
@@ -101,44 +98,22 @@ class ModulatedDS(LeafSystem):
         self._X_WS = self.DeclareAbstractInputPort("X_WS", AbstractValue.Make(RigidTransform()))
         self._V_WS = self.DeclareVectorInputPort("V_WS", 6)
         self._F_T_W = self.DeclareVectorInputPort("F_T_W", 3)
-        self._X_S0W = (RigidTransform() if X_WS0 is None else X_WS0).inverse()
-        # The latched evaluation of the last tick, one group per signal: state output ports
-        # copy them without a Python call.
-        self._phase = self.DeclareDiscreteState(BasicVector([float(Phase.FREE)]))
-        self._gamma = self.DeclareDiscreteState(1)
-        self._a = self.DeclareDiscreteState(d)
-        self._x_cmd = self.DeclareDiscreteState(2 * d)
-        # The law's own state beyond the phase (``ContactTransitionLaw.tick``): the approach's
-        # omega, the surface found at the touch (law frame), and the last normal force read (for
-        # its rate).
-        self._omega = self.DeclareDiscreteState(BasicVector([law.params.omega]))
-        self._offset = self.DeclareDiscreteState(d)
-        self._f_last = self.DeclareDiscreteState(1)
-        self._anchor = bool(law.params.anchor_at_touch)
+        # The latched evaluation of the last tick, one group per signal (``DsState``).
+        self._state = DsState(self, law)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self.Latch)
         self.DeclareInitializationDiscreteUpdateEvent(self.Latch)
         # Every live output is a function of the same evaluation; cache it once per context
-        # change. Only the phase is read from the state (the other groups are outputs).
+        # change. Only the law's own state is read from the state (the other groups are outputs).
         self._eval = self.DeclareCacheEntry(
             "law_evaluation",
             ValueProducer(allocate=lambda: AbstractValue.Make(()), calc=self.CalcLaw),
-            prerequisites_of_calc={
-                self.all_input_ports_ticket(),
-                self.discrete_state_ticket(self._phase),
-                self.discrete_state_ticket(self._omega),
-                self.discrete_state_ticket(self._offset),
-                self.discrete_state_ticket(self._f_last),
-            },
+            prerequisites_of_calc={self.all_input_ports_ticket()} | self._state.tickets(self),
         )
         live = {self.cache_entry_ticket(self._eval.cache_index())}
         self.DeclareVectorOutputPort("a_cmd", d, self.CalcAcceleration, prerequisites_of_calc=live)
         self.DeclareVectorOutputPort("x_cmd", 2 * d, self.CalcCommand, prerequisites_of_calc=live)
         self.DeclareVectorOutputPort("F_ff_W", 3, self.CalcHeldForce, prerequisites_of_calc=live)
-        self.DeclareStateOutputPort("phase", self._phase)
-        self.DeclareStateOutputPort("gamma", self._gamma)
-        self.DeclareStateOutputPort("omega", self._omega)
-        self.DeclareStateOutputPort("last_a_cmd", self._a)
-        self.DeclareStateOutputPort("last_x_cmd", self._x_cmd)
+        self._state.DeclareOutputPorts(self)
 
     @property
     def law(self) -> ContactTransitionLaw:
@@ -148,20 +123,7 @@ class ModulatedDS(LeafSystem):
         """``(R, t)``: the surface's rigid motion since ``X_WS0`` (None when it does not move)."""
         if not self._X_WS.HasValue(context):
             return None, None
-        return self._motion_of(self._X_WS.Eval(context))
-
-    def _motion_of(self, X_WS):
-        motion = X_WS.multiply(self._X_S0W)
-        d = self._d
-        return motion.rotation().matrix()[:d, :d], motion.translation()[:d]
-
-    def _relative(self, x, xdot, X_WS, V):
-        """The tool's velocity relative to the surface point under it, the surface body at
-        ``X_WS`` moving at ``V = [w, v]``."""
-        d = self._d
-        r = np.zeros(3)
-        r[:d] = x - X_WS.translation()[:d]
-        return xdot - (V[3:] + np.cross(V[:3], r))[:d]
+        return self._step.motion_of(self._X_WS.Eval(context))
 
     def measured_normal_force(self, context):
         """``F_T_W . n`` (N) at the measured tool position, n the normal of the law's surface as
@@ -169,30 +131,12 @@ class ModulatedDS(LeafSystem):
         if not self._F_T_W.HasValue(context):
             return None
         R, t = self._motion(context)
-        return self._normal_force(self._p.Eval(context), self._F_T_W.Eval(context), R, t)
-
-    def _normal_force(self, x, F, R, t) -> float:
-        F = F[: self._d]
-        if R is not None:  # into the frame the law was given in, as tick does
-            x, F = R.T @ (x - t), R.T @ F
-        surface = self._law.surface
-        if isinstance(surface, PlaneSurface):  # one normal everywhere: no frame to build
-            return float(F @ surface.Q[:, 0])
-        _, Q = surface.local_frame(np.atleast_2d(x))
-        return float(F @ Q[0, :, 0])
+        return self._step.normal_force(self._p.Eval(context), self._F_T_W.Eval(context), R, t)
 
     def Latch(self, context, discrete_state):
         # The cached evaluation already holds next_phase(phase, x, xdot) of this context, and the
         # consumers ticking at the same instant (DiffIK) need that evaluation anyway.
-        phase, gamma, a, x_cmd, _, omega, offset, f_read = self._cached(context)
-        discrete_state.get_mutable_vector(self._phase).SetAtIndex(0, phase)
-        discrete_state.get_mutable_vector(self._gamma).SetAtIndex(0, gamma)
-        discrete_state.set_value(self._a, a)
-        discrete_state.set_value(self._x_cmd, x_cmd)
-        discrete_state.get_mutable_vector(self._omega).SetAtIndex(0, omega)
-        discrete_state.get_mutable_vector(self._f_last).SetAtIndex(0, f_read)
-        if offset is not None:
-            discrete_state.set_value(self._offset, offset)
+        self._state.Write(discrete_state, self._cached(context))
         return EventStatus.Succeeded()
 
     def CalcLaw(self, context, cache):
@@ -200,45 +144,13 @@ class ModulatedDS(LeafSystem):
         # plant's step leaves the caches cold).
         x, xdot = self._p.Eval(context), self._v.Eval(context)
         X_WS = self._X_WS.Eval(context) if self._X_WS.HasValue(context) else None
-        R, t = (None, None) if X_WS is None else self._motion_of(X_WS)
-        state = context.get_discrete_state()
-        phase = int(state.get_vector(self._phase).GetAtIndex(0))
-        omega = state.get_vector(self._omega).GetAtIndex(0)
-        offset = None
-        if self._anchor:
-            offset = state.get_vector(self._offset).CopyToVector()
-        # The law acts on the velocity relative to the surface; the nominal DS is the world's,
-        # anchored with the law on the surface the touch found.
-        x_nominal = x if offset is None else x - (offset if R is None else R @ offset)
-        f = np.asarray(self._nominal(x_nominal, xdot), dtype=float)
-        F_T_W, f_measured, f_rate = None, None, 0.0
-        if self._F_T_W.HasValue(context):
-            F_T_W = self._F_T_W.Eval(context)
-            f_measured = self._normal_force(x, F_T_W, R, t)
-            f_rate = (f_measured - state.get_vector(self._f_last).GetAtIndex(0)) / self._h
-        xdot_rel = xdot
+        V_WS = None
         if X_WS is not None and self._V_WS.HasValue(context):
-            xdot_rel = self._relative(x, xdot, X_WS, self._V_WS.Eval(context))
-        out = self._law.tick(
-            phase, x, xdot_rel, f, f_measured, R, t, f_rate=f_rate, omega=omega, offset=offset
-        )
-        held = None
-        if self._modulated:
-            a = np.asarray(out.acceleration, dtype=float)
-            if out.holds_force and F_T_W is not None:
-                held = np.array(F_T_W, dtype=float)
-        else:
-            a = self._baseline.acceleration(f, xdot, out.fade, self._law.params)
-        h = self._h
-        x_cmd = np.concatenate([x + h * xdot + 0.5 * h * h * a, xdot + h * a])
-        # What the tick latches and the live outputs' source: (phase, gamma, a, x_cmd, the force
-        # held, omega, the law's offset, the normal force read).
-        f_read = 0.0 if f_measured is None else f_measured
-        cache.set_value(
-            (float(out.phase), float(out.gamma), a, x_cmd, held, out.omega, out.offset, f_read)
-        )
+            V_WS = self._V_WS.Eval(context)
+        F_T_W = self._F_T_W.Eval(context) if self._F_T_W.HasValue(context) else None
+        cache.set_value(self._step(x, xdot, X_WS, V_WS, F_T_W, *self._state.Read(context)))
 
-    def _cached(self, context) -> dict:
+    def _cached(self, context) -> tuple:
         return self._eval.Eval(context)
 
     def CalcAcceleration(self, context, output):
@@ -253,3 +165,138 @@ class ModulatedDS(LeafSystem):
             output.SetZero()
         else:
             output.SetFromVector(held)
+
+
+class LawStep:
+    """One tick of the modulated DS as plain numbers: what ``ModulatedDS`` and ``ArmTick``
+    evaluate from their inputs and latched state (``law.tick`` with the nominal DS, the surface's
+    motion and the sensed force around it; the baseline when ``modulated`` is false).
+
+    Called as ``step(x, xdot, X_WS, V_WS, F_T_W, phase, omega, offset, f_last)`` (None for what
+    is not connected: ``X_WS`` a ``RigidTransform``, ``V_WS`` ``[w, v]``, ``F_T_W`` the sensed
+    force; ``offset`` None unless the law anchors at the touch), it returns the evaluation
+    ``(phase, gamma, a, x_cmd, held, omega, offset, f_read)``: the next phase and ``Gamma``, the
+    acceleration and ``x_cmd = [x + h xdot + h^2 a / 2, xdot + h a]``, the sensed force held
+    (None when the law holds none), and the law's state to latch (omega, the offset, the normal
+    force read).
+    """
+
+    def __init__(self, law, nominal, period, modulated=True, baseline="identity", X_WS0=None):
+        self._law = law
+        self._nominal = nominal
+        self._h = float(period)
+        self._modulated = bool(modulated)
+        # A registered baseline (``drake_contact.registry``); raises ValueError naming it.
+        self._baseline = registry.baseline(baseline)
+        self._d = law.dim
+        self._X_S0W = (RigidTransform() if X_WS0 is None else X_WS0).inverse()
+
+    def motion_of(self, X_WS):
+        """``(R, t)``: the surface's rigid motion from ``X_WS0`` to ``X_WS``."""
+        motion = X_WS.multiply(self._X_S0W)
+        d = self._d
+        return motion.rotation().matrix()[:d, :d], motion.translation()[:d]
+
+    def _relative(self, x, xdot, X_WS, V):
+        """The tool's velocity relative to the surface point under it, the surface body at
+        ``X_WS`` moving at ``V = [w, v]``."""
+        d = self._d
+        r = np.zeros(3)
+        r[:d] = x - X_WS.translation()[:d]
+        return xdot - (V[3:] + np.cross(V[:3], r))[:d]
+
+    def normal_force(self, x, F, R, t) -> float:
+        """``F . n`` at ``x``, n the normal of the law's surface moved by ``(R, t)``."""
+        F = F[: self._d]
+        if R is not None:  # into the frame the law was given in, as tick does
+            x, F = R.T @ (x - t), R.T @ F
+        surface = self._law.surface
+        if isinstance(surface, PlaneSurface):  # one normal everywhere: no frame to build
+            return float(F @ surface.Q[:, 0])
+        _, Q = surface.local_frame(np.atleast_2d(x))
+        return float(F @ Q[0, :, 0])
+
+    def __call__(self, x, xdot, X_WS, V_WS, F_T_W, phase, omega, offset, f_last) -> tuple:
+        R, t = (None, None) if X_WS is None else self.motion_of(X_WS)
+        # The law acts on the velocity relative to the surface; the nominal DS is the world's,
+        # anchored with the law on the surface the touch found.
+        x_nominal = x if offset is None else x - (offset if R is None else R @ offset)
+        f = np.asarray(self._nominal(x_nominal, xdot), dtype=float)
+        f_measured, f_rate = None, 0.0
+        if F_T_W is not None:
+            f_measured = self.normal_force(x, F_T_W, R, t)
+            f_rate = (f_measured - f_last) / self._h
+        xdot_rel = xdot
+        if V_WS is not None:
+            xdot_rel = self._relative(x, xdot, X_WS, V_WS)
+        out = self._law.tick(
+            phase, x, xdot_rel, f, f_measured, R, t, f_rate=f_rate, omega=omega, offset=offset
+        )
+        held = None
+        if self._modulated:
+            a = np.asarray(out.acceleration, dtype=float)
+            if out.holds_force and F_T_W is not None:
+                held = np.array(F_T_W, dtype=float)
+        else:
+            a = self._baseline.acceleration(f, xdot, out.fade, self._law.params)
+        h = self._h
+        x_cmd = np.concatenate([x + h * xdot + 0.5 * h * h * a, xdot + h * a])
+        f_read = 0.0 if f_measured is None else f_measured
+        return (float(out.phase), float(out.gamma), a, x_cmd, held, out.omega, out.offset, f_read)
+
+
+class DsState:
+    """The modulated DS's latched state, declared on ``system`` (a ``ModulatedDS`` or an
+    ``ArmTick``): the last tick's phase, ``Gamma``, acceleration and ``x_cmd`` (outputs), and the
+    law's own state beyond the phase (``ContactTransitionLaw.tick``): the approach's omega, the
+    surface found at the touch (law frame), the last normal force read (for its rate). One group
+    per signal, so state output ports copy them without a Python call."""
+
+    def __init__(self, system, law):
+        d = law.dim
+        self._phase = system.DeclareDiscreteState(BasicVector([float(Phase.FREE)]))
+        self._gamma = system.DeclareDiscreteState(1)
+        self._a = system.DeclareDiscreteState(d)
+        self._x_cmd = system.DeclareDiscreteState(2 * d)
+        self._omega = system.DeclareDiscreteState(BasicVector([law.params.omega]))
+        self._offset = system.DeclareDiscreteState(d)
+        self._f_last = system.DeclareDiscreteState(1)
+        self._anchor = bool(law.params.anchor_at_touch)
+
+    def tickets(self, system) -> set:
+        """What an evaluation reads of the state (the law's own state)."""
+        return {
+            system.discrete_state_ticket(i)
+            for i in (self._phase, self._omega, self._offset, self._f_last)
+        }
+
+    def DeclareOutputPorts(self, system) -> None:
+        """``phase``, ``gamma``, ``omega``, ``last_a_cmd``, ``last_x_cmd``: state outputs."""
+        system.DeclareStateOutputPort("phase", self._phase)
+        system.DeclareStateOutputPort("gamma", self._gamma)
+        system.DeclareStateOutputPort("omega", self._omega)
+        system.DeclareStateOutputPort("last_a_cmd", self._a)
+        system.DeclareStateOutputPort("last_x_cmd", self._x_cmd)
+
+    def Read(self, context) -> tuple:
+        """``(phase, omega, offset, f_last)`` of ``context`` (offset None unless the law anchors
+        its task at the touch): ``LawStep``'s last arguments."""
+        state = context.get_discrete_state()
+        phase = int(state.get_vector(self._phase).GetAtIndex(0))
+        omega = state.get_vector(self._omega).GetAtIndex(0)
+        offset = None
+        if self._anchor:
+            offset = state.get_vector(self._offset).CopyToVector()
+        return phase, omega, offset, state.get_vector(self._f_last).GetAtIndex(0)
+
+    def Write(self, discrete_state, evaluation) -> None:
+        """Latches a ``LawStep`` evaluation into ``discrete_state``."""
+        phase, gamma, a, x_cmd, _, omega, offset, f_read = evaluation
+        discrete_state.get_mutable_vector(self._phase).SetAtIndex(0, phase)
+        discrete_state.get_mutable_vector(self._gamma).SetAtIndex(0, gamma)
+        discrete_state.set_value(self._a, a)
+        discrete_state.set_value(self._x_cmd, x_cmd)
+        discrete_state.get_mutable_vector(self._omega).SetAtIndex(0, omega)
+        discrete_state.get_mutable_vector(self._f_last).SetAtIndex(0, f_read)
+        if offset is not None:
+            discrete_state.set_value(self._offset, offset)

@@ -100,56 +100,86 @@ class ToolPoseCommand(FrameKinematics):
         arm=None,
     ):
         super().__init__(plant, frame_E, state_context=state_context)
+        self._aim = ToolAim(plant, frame_E, R_WE, period, surface=surface, arm=arm)
+        self._x_cmd = self.DeclareVectorInputPort("x_cmd", 6)
+        self.DeclareAbstractOutputPort(
+            "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self.CalcPose
+        )
+        if arm is not None:
+            self._F_ff = self.DeclareVectorInputPort("F_ff_W", 3)
+            self.DeclareVectorOutputPort(
+                "tau_contact", self._aim.num_arm_velocities, self.CalcContactTorque
+            )
+
+    @property
+    def R_WE(self) -> RotationMatrix:
+        """The fixed orientation, or the reference one when the tool follows a surface."""
+        return self._aim.R_WE
+
+    @property
+    def surface(self):
+        return self._aim.surface
+
+    def orientation_at(self, p_WE) -> RotationMatrix:
+        """The commanded ``R_WE`` with E at ``p_WE`` (the fixed one without a surface)."""
+        return self._aim.orientation_at(p_WE)
+
+    def CalcPose(self, context, output):
+        ctx = self._state_context.at(self._state.Eval(context))
+        # p_WE as x_WF holds it (cached for this state: the DS read it this tick).
+        p_WE = self._x_WF.Eval(context)[:3]
+        R, p_cmd = self._aim.pose(ctx, p_WE, self._x_cmd.Eval(context)[3:])
+        output.get_mutable_value().set(R, p_cmd)
+
+    def CalcContactTorque(self, context, output):
+        ctx = self._state_context.at(self._state.Eval(context))
+        output.SetFromVector(self._aim.contact_torque(ctx, self._F_ff.Eval(context)))
+
+
+class ToolAim:
+    """``ToolPoseCommand``'s computations as plain functions of a plant context: the pose that
+    aims frame E at the DS's next velocity, and the joint torques cancelling a force on E
+    (``ArmTick`` calls them in its one evaluation a tick). ``arm``: the model instance whose
+    velocities ``contact_torque`` covers (None: no torques)."""
+
+    def __init__(self, plant, frame_E, R_WE: RotationMatrix, period: float, surface=None, arm=None):
+        self._plant = plant
+        self._frame = frame_E
         self._world = plant.world_frame()
-        self._R_WE = RotationMatrix(R_WE)
-        self._surface = surface
+        self.R_WE = RotationMatrix(R_WE)
+        self.surface = surface
         if surface is not None and not callable(getattr(surface, "normal_at", None)):
             raise ValueError(
                 f"surface = {surface!r} is invalid: allowed None or a surface with normal_at(x)"
             )
         self._h = float(period)
         self._p_EoEo_E = np.zeros(3)
-        self._x_cmd = self.DeclareVectorInputPort("x_cmd", 6)
-        self.DeclareAbstractOutputPort(
-            "X_WE_desired", lambda: AbstractValue.Make(RigidTransform()), self.CalcPose
-        )
+        self.num_arm_velocities = 0
         if arm is not None:
             # The arm's columns of the plant's velocity vector (a driven surface has its own).
             every = np.arange(plant.num_velocities(), dtype=float)
             self._arm_v = plant.GetVelocitiesFromArray(arm, every).astype(int)
-            self._F_ff = self.DeclareVectorInputPort("F_ff_W", 3)
-            self.DeclareVectorOutputPort("tau_contact", len(self._arm_v), self.CalcContactTorque)
-
-    @property
-    def R_WE(self) -> RotationMatrix:
-        """The fixed orientation, or the reference one when the tool follows a surface."""
-        return self._R_WE
-
-    @property
-    def surface(self):
-        return self._surface
+            self.num_arm_velocities = len(self._arm_v)
 
     def orientation_at(self, p_WE) -> RotationMatrix:
         """The commanded ``R_WE`` with E at ``p_WE`` (the fixed one without a surface)."""
-        if self._surface is None:
-            return self._R_WE
-        return turned_to_normal(self._R_WE, self._surface.normal_at(np.asarray(p_WE, float)))
+        if self.surface is None:
+            return self.R_WE
+        return turned_to_normal(self.R_WE, self.surface.normal_at(np.asarray(p_WE, float)))
 
-    def CalcPose(self, context, output):
-        ctx = self._state_context.at(self._state.Eval(context))
-        # p_WE as x_WF holds it (cached for this state: the DS read it this tick).
-        p_WE = self._x_WF.Eval(context)[:3]
+    def pose(self, ctx, p_WE, v_cmd) -> tuple:
+        """``(R_WE, p_cmd)``: ``X_WE_desired`` with E measured at ``p_WE`` in the plant context
+        ``ctx`` and the DS's next velocity ``v_cmd``."""
         bias = self._plant.CalcBiasTranslationalAcceleration(
             ctx, JacobianWrtVariable.kV, self._frame, self._p_EoEo_E, self._world, self._world
         )[:, 0]
-        v_cmd = self._x_cmd.Eval(context)[3:]
         h = self._h
         p_cmd = p_WE + h * (v_cmd - h * bias)
-        output.get_mutable_value().set(self.orientation_at(p_cmd), p_cmd)
+        return self.orientation_at(p_cmd), p_cmd
 
-    def CalcContactTorque(self, context, output):
-        ctx = self._state_context.at(self._state.Eval(context))
+    def contact_torque(self, ctx, F_W) -> np.ndarray:
+        """``tau_contact = -J_v^T F_W`` over the arm's velocities in the plant context ``ctx``."""
         J = self._plant.CalcJacobianTranslationalVelocity(
             ctx, JacobianWrtVariable.kV, self._frame, self._p_EoEo_E, self._world, self._world
         )
-        output.SetFromVector(-J[:, self._arm_v].T @ self._F_ff.Eval(context))
+        return -J[:, self._arm_v].T @ F_W
