@@ -14,11 +14,11 @@ from drake_contact.bench.timing import timed_advance, timing, write_bench
 #: s: the simulated time of each timed run of the plant alone (a) and of the closed loop (b).
 STATION_SIM_TIME = 3.0
 #: The physics that a faster configuration must keep (``tests/test_iiwa_station.py``'s bounds).
-#: The leave error is reported, not checked: it is now the physical lift-off, which under the
-#: paper's law is ~110 mm before x^l (issue 10; an xfail in the tests).
+#: The leave error is reported, not checked: it is the physical lift-off, which the paper's law
+#: does not place at x^l (issue 10).
 STATION_CHECKS = {"pre_contact_velocity": 0.011, "contact_error": 0.005}
-#: s: the M = I run of the physics check: leave's unmodulated tool hits at ~1.9 s, rebounds 75 mm and
-#: lands again at ~5.7 s (``tests/test_iiwa_station.py``'s ``leave_identity``).
+#: s: the M = I run of the physics check: long enough for leave's unmodulated tool to hit, rebound
+#: and land again (``tests/test_iiwa_station.py``'s ``leave_identity``).
 IDENTITY_CHECK_DURATION = 6.5
 
 

@@ -175,10 +175,12 @@ def MakeArmStation(arm: ArmModel, setup, meshcat=None) -> Station:
     Control, a stand-in for KUKA's dynamics-compensated joint position control at 200 Hz
     (``h = controller.period``):
 
-    ``tool_state`` (FrameState of ``tool_tip``: position and body spatial velocity from the plant
-    state) -> ``ds`` (ModulatedDS) -> ``tool_pose`` (ToolPoseCommand: the tool tip aimed at
-    ``p + h (v_cmd - h Jdot v)`` with ``v_cmd = v + h a``, the tool's +z along ``-normal``: the
-    plane's, or a curved surface's local normal at that commanded point, recomputed every tick) ->
+    ``tick`` (ArmTick, ``arm_controller.AddContactController``: one Python system a tick that
+    samples the wrist force sensor (``sensing.force_delay``, ``force_noise``), measures the tool tip
+    (position and spatial velocity from the plant state), evaluates the ModulatedDS on it and aims
+    the tool tip at ``p + h (v_cmd - h Jdot v)`` with ``v_cmd = v + h a``, the tool's +z along
+    ``-normal``: the plane's, or a curved surface's local normal at that commanded point,
+    recomputed every tick) ->
     ``diff_ik`` (DifferentialInverseKinematicsIntegrator at period h, integrating from the measured
     state, joint position and velocity limits, null-space pull to the nominal posture) ->
     ``servo_command`` (JointServoCommand: ``v_ik = (q_cmd - q(t_k)) / h``, the joint velocity for
@@ -186,9 +188,11 @@ def MakeArmStation(arm: ArmModel, setup, meshcat=None) -> Station:
     servo: ``M_jj`` the mass-matrix diagonal at the nominal posture, reflected rotor inertia
     included, ``omega_s = controller.servo_bandwidth``) toward ``v(t_k) + beta (v_ik - v(t_k))``,
     plus ``feedforward`` (InverseDynamics of the joint acceleration ``(v_ik - v(t_k)) / h``: inertia,
-    Coriolis and gravity) into the actuation input. ``beta`` (0.70 at 100 rad/s, h = 5 ms, 1 ms
-    plant step) makes the two land on ``v_ik`` at the next tick, so the tool's velocity tracks the
-    DS's velocity one period ahead, ``v + h a``: its acceleration is the DS's.
+    Coriolis and gravity) into the actuation input. ``beta`` (``servo_target_fraction`` of the
+    servo's bandwidth, the period and the one-plant-step delay) makes the two land on ``v_ik`` at
+    the next tick, so the tool's velocity tracks the DS's velocity one period ahead, ``v + h a``:
+    its acceleration is the DS's. The tick's ``tau_contact`` (the held force's ``-J_v^T F``) is
+    added to the feed-forward.
 
     Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
     tip, m and m/s, world frame), ``tool.F_T_W`` (net contact force on the tool, N), ``ds.a_cmd``,

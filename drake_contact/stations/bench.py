@@ -12,10 +12,12 @@ from pydrake.multibody.tree import PdControllerGains
 from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import (
+    Adder,
     ConstantValueSource,
     ConstantVectorSource,
     LogVectorOutput,
     TrajectorySource,
+    ZeroOrderHold,
 )
 from pydrake.trajectories import PiecewisePolynomial
 
@@ -112,7 +114,10 @@ def MakeCxxYardstick(setup) -> BenchRig:
     (``Kp = 0``, ``Kd = 2 M_jj omega_s``), its ``JointServoCommand`` (C++), ``InverseDynamics``
     feed-forward on the same control plant, a ``DifferentialInverseKinematicsIntegrator`` with the
     station's parameters holding the tool tip's rest pose, and six ``VectorLogSink`` at the
-    controller period. Start it like the station, with the tool resting at x^c."""
+    controller period. Its actuation is the station's: the inverse dynamics plus a contact
+    torque held over each tick (``AddContactController``'s ``actuation`` adds the tick's latched
+    ``tau_contact``; here a ``ZeroOrderHold`` of zero torques, sampled every period, in C++),
+    through an ``Adder``. Start it like the station, with the tool resting at x^c."""
     scenario = setup.scenario
     arm = setup.station.arm
     h, w = scenario.controller.period, scenario.controller.servo_bandwidth
@@ -145,7 +150,16 @@ def MakeCxxYardstick(setup) -> BenchRig:
         feedforward.get_input_port_desired_acceleration(),
     )
     builder.Connect(arm_state, feedforward.get_input_port_estimated_state())
-    builder.Connect(feedforward.get_output_port(), plant.get_actuation_input_port(arm_instance))
+    # The contact force feed-forward path: a held torque (zero: this loop holds no sensed
+    # force) summed with the inverse dynamics, as the station's actuation is.
+    n = len(arm.joint_actuators)
+    no_force = builder.AddNamedSystem("no_contact_force", ConstantVectorSource(np.zeros(n)))
+    contact = builder.AddNamedSystem("contact_feedforward", ZeroOrderHold(h, n))
+    builder.Connect(no_force.get_output_port(), contact.get_input_port())
+    actuation = builder.AddNamedSystem("actuation", Adder(2, n))
+    builder.Connect(feedforward.get_output_port(), actuation.get_input_port(0))
+    builder.Connect(contact.get_output_port(), actuation.get_input_port(1))
+    builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port(arm_instance))
     for port in (
         plant.get_state_output_port(),
         arm_state,

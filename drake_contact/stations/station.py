@@ -99,8 +99,8 @@ def AddMeshcat(builder, plant, scene_graph, meshcat) -> None:
     from pydrake.multibody.meshcat import ContactVisualizer, ContactVisualizerParams
 
     MeshcatVisualizer.AddToBuilder(builder, scene_graph, meshcat)
-    # The contact patch only: its linear force arrow is 30 m long at an unmodulated impact and
-    # invisible at the law's hold; ``outputs.replay.AddForceArrow`` draws the force on a log scale.
+    # The contact patch only: a linear force arrow cannot show both an unmodulated impact and the
+    # law's hold; ``outputs.replay.AddForceArrow`` draws the force on a log scale.
     params = ContactVisualizerParams(force_threshold=1e12, moment_threshold=1e12)
     ContactVisualizer.AddToBuilder(builder, plant, meshcat, params)
 

@@ -70,9 +70,13 @@ class ArmTick(FrameKinematics):
     last sample, noiseless, not delayed) and ``F_T_W_sensed`` (the reading). ``x_WF`` is a
     function of ``state`` alone, for a logger or a ``SplitFrameState``; the tick does not read it.
 
-    Per tick a simulation calls Python three times (the evaluation, the latch, the pose), where
-    the separate systems need eight, and the Simulator's per-step queries see one Python system
-    instead of three. ``ModulatedDS`` stays the DS for a diagram of one's own.
+    The force is sampled in an unrestricted update, beside the plant's own (with sampled output
+    ports the plant steps in one), from the contact results before the step; the evaluation runs
+    in the discrete update after it, on the state after the step: the order the separate systems
+    have. Per tick a simulation calls Python four times (the sample, the evaluation, the latch,
+    the pose), where the separate systems need eight, and the Simulator's per-step queries see
+    one Python system instead of three. ``ModulatedDS``, ``ToolPoseCommand`` and ``ForceSensor``
+    stay the parts for a diagram of one's own.
     """
 
     def __init__(
@@ -130,6 +134,7 @@ class ArmTick(FrameKinematics):
         self._tau = None
         if arm is not None:
             self._tau = self.DeclareDiscreteState(self._aim.num_arm_velocities)
+            self._no_torque = np.zeros(self._aim.num_arm_velocities)
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self.Latch)
         self.DeclareInitializationDiscreteUpdateEvent(self.LatchInitial)
         self._eval = self.DeclareCacheEntry(
@@ -202,8 +207,9 @@ class ArmTick(FrameKinematics):
         R, p_cmd = self._aim.pose(ctx, p, ds[3][3:])
         tau = None
         if self._tau is not None:
+            # No force held: no torques (-J_v^T 0, without the Jacobian).
             held = ds[4]
-            tau = self._aim.contact_torque(ctx, np.zeros(3) if held is None else held)
+            tau = self._no_torque if held is None else self._aim.contact_torque(ctx, held)
         cache.set_value((ds, R, p_cmd, tau))
 
     def CalcPose(self, context, output):

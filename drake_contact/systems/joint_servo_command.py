@@ -14,12 +14,11 @@ def servo_target_fraction(servo_bandwidth: float, period: float, delay: float = 
     The plant sees each new command ``delay`` seconds late (one plant step: the plant's update at the
     tick itself still reads the previous command, whose target is ``v_k - (1 - beta) (v_next - v_k)``
     on a steady ramp). ``beta`` is the value that lands the velocity exactly on ``v_next`` at the next
-    tick. With ``x = omega_s h`` and no delay it is ``(1 - (1 - e^-x) / x) / (1 - e^-x)`` (0.541 at
-    x = 0.5; 1/2 as x -> 0, the period's mid-point); a 1 ms delay in a 5 ms period at 100 rad/s
-    makes it 0.703 (0.541 would then realize only 94 % of each tick's velocity change). The landing
-    is insensitive to the servo's true bandwidth: 50 to 150 rad/s land within 0.2 % with the
-    ``beta`` of 100 rad/s, where scaling the feed-forward to land on ``v_d = v_next`` instead would
-    be off by 3.5 % for a 20 % error in ``omega_s``.
+    tick. With ``x = omega_s h`` and no delay it is ``(1 - (1 - e^-x) / x) / (1 - e^-x)`` (1/2 as
+    x -> 0, the period's mid-point); a delay raises it, since the plant's update at the tick still
+    pulls toward the previous target. The landing depends little on the servo's true bandwidth,
+    which a target placed this way tolerates better than a feed-forward scaled to land on
+    ``v_d = v_next`` would.
     """
     w, h, d = float(servo_bandwidth), float(period), float(delay)
     if not 0.0 <= d < h:

@@ -77,8 +77,7 @@ class ToolPoseCommand(FrameKinematics):
     joint velocity ``v_ik`` with ``J v_ik = v_cmd - h b``; held for the period by a velocity servo,
     it gives E the velocity ``J v_ik + h Jdot v_ik = v_cmd`` at the next tick. So the tool's velocity
     tracks the DS's velocity one period ahead: the tool's acceleration is the DS's ``a``. Without
-    the ``- h b`` term the held joint velocities would add ``Jdot v`` (about 0.2 m/s^2 on the iiwa
-    at 0.3 m/s) to every command. The position half of ``x_cmd`` is not used: it is
+    the ``- h b`` term the held joint velocities would add ``Jdot v`` to every command. The position half of ``x_cmd`` is not used: it is
     ``p + h (v + v_cmd) / 2``, the period's mean velocity, which would realize only half of ``a``.
     Aiming the orientation at the normal of the commanded (next) point, not the measured one,
     keeps the tool normal while it slides over a curved surface instead of a tick behind.
