@@ -256,3 +256,63 @@ def test_the_stacked_least_squares_wrench_is_lstsq_of_each_step():
         [np.linalg.lstsq(j[:, :2].T, t[:2], rcond=None)[0] for j, t in zip(J, tau, strict=True)]
     )
     np.testing.assert_allclose(W2, expected2, rtol=0, atol=1e-12)
+
+
+def test_the_arm_tick_is_the_ds_and_the_pose_command_it_merges():
+    """``ArmTick`` outputs, bit for bit, what ``ModulatedDS`` closed on a ``ToolPoseCommand``'s
+    measurement gives, and what the pose command makes of it: the desired pose, the latched
+    DS state, and the contact torques of the force the law holds."""
+    from pydrake.math import RigidTransform
+
+    from drake_contact.scenario import load_setup
+    from drake_contact.stations.arm import TIP_FRAME
+    from drake_contact.stations.iiwa import IIWA, MakeIiwaControlPlant
+    from drake_contact.systems.arm_tick import ArmTick
+    from drake_contact.systems.tool_pose_command import ToolPoseCommand
+
+    setup = load_setup("leave")
+    law, nominal = setup.law, setup.nominal
+    plant = MakeIiwaControlPlant(gravity=setup.scenario.gravity)
+    tip = plant.GetFrameByName(TIP_FRAME)
+    arm = plant.GetModelInstanceByName(IIWA.instance)
+    R = tip.CalcPoseInWorld(plant.CreateDefaultContext()).rotation()
+    tick = ArmTick(plant, tip, law, nominal, R, H, arm=arm)
+    ds = ModulatedDS(law, nominal, period=H)
+    pose = ToolPoseCommand(plant, tip, R, H, arm=arm)
+    from drake_contact.law import Phase
+
+    rng = np.random.default_rng(3)
+    held = 0
+    for k in range(6):
+        x = rng.uniform(-1.0, 1.0, plant.num_multibody_states())
+        F = rng.normal(size=3)
+        ct, cd, cp = (
+            tick.CreateDefaultContext(),
+            ds.CreateDefaultContext(),
+            pose.CreateDefaultContext(),
+        )
+        if k % 2:  # in contact: the law holds the sensed force
+            for context in (ct, cd):
+                context.SetDiscreteState(0, [float(Phase.CONTACT)])
+        tick.GetInputPort("state").FixValue(ct, x)
+        tick.GetInputPort("F_T_W").FixValue(ct, F)
+        pose.GetInputPort("state").FixValue(cp, x)
+        x_WF = pose.GetOutputPort("x_WF").Eval(cp)
+        ds.GetInputPort("p_WT").FixValue(cd, x_WF[:3])
+        ds.GetInputPort("v_WT").FixValue(cd, x_WF[3:])
+        ds.GetInputPort("F_T_W").FixValue(cd, F)
+        pose.GetInputPort("x_cmd").FixValue(cp, ds.GetOutputPort("x_cmd").Eval(cd))
+        pose.GetInputPort("F_ff_W").FixValue(cp, ds.GetOutputPort("F_ff_W").Eval(cd))
+        X_tick = tick.GetOutputPort("X_WE_desired").Eval(ct)
+        X_pose = pose.GetOutputPort("X_WE_desired").Eval(cp)
+        assert isinstance(X_tick, RigidTransform)
+        np.testing.assert_array_equal(X_tick.GetAsMatrix4(), X_pose.GetAsMatrix4())
+        np.testing.assert_array_equal(tick.GetOutputPort("x_WF").Eval(ct), x_WF)
+        after_tick = tick.EvalUniquePeriodicDiscreteUpdate(ct)
+        after_ds = ds.EvalUniquePeriodicDiscreteUpdate(cd)
+        for i in range(after_ds.num_groups()):  # the DS's groups, in the same order
+            np.testing.assert_array_equal(after_tick.value(i), after_ds.value(i))
+        tau = pose.GetOutputPort("tau_contact").Eval(cp)
+        np.testing.assert_array_equal(after_tick.value(after_ds.num_groups()), tau)
+        held += bool(np.any(tau != 0.0))
+    assert held >= 2
