@@ -172,6 +172,11 @@ class ArmTick(FrameKinematics):
         """The commanded ``R_WE`` with E at ``p_WE`` (the fixed one without a surface)."""
         return self._aim.orientation_at(p_WE)
 
+    def anchor_offset(self, context):
+        """The shift of the law's surface that the touch found (``anchor_at_touch``; law frame,
+        m): the nominal DS's target moves with it. None without the anchor (``ModulatedDS``'s)."""
+        return self._ds_state.AnchorOffset(context)
+
     def _sensed_force(self, context):
         """The DS's ``F_T_W``: the sensor's reading, the input, or None (not connected)."""
         if self._force is not None:

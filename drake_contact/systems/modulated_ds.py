@@ -100,6 +100,7 @@ class ModulatedDS(LeafSystem):
         self._F_T_W = self.DeclareVectorInputPort("F_T_W", 3)
         # The latched evaluation of the last tick, one group per signal (``DsState``).
         self._state = DsState(self, law)
+        self._offset, self._anchor = self._state.offset, self._state.anchor
         self.DeclarePeriodicDiscreteUpdateEvent(period, 0.0, self.Latch)
         self.DeclareInitializationDiscreteUpdateEvent(self.Latch)
         # Every live output is a function of the same evaluation; cache it once per context
@@ -262,6 +263,23 @@ class DsState:
         self._offset = system.DeclareDiscreteState(d)
         self._f_last = system.DeclareDiscreteState(1)
         self._anchor = bool(law.params.anchor_at_touch)
+
+    @property
+    def offset(self):
+        """The discrete-state group of the surface shift the touch found."""
+        return self._offset
+
+    @property
+    def anchor(self) -> bool:
+        """Whether the law anchors its task at the touch (``anchor_at_touch``)."""
+        return self._anchor
+
+    def AnchorOffset(self, context):
+        """The shift of the law's surface that the touch found (law frame, m), or None without
+        the anchor."""
+        if not self._anchor:
+            return None
+        return context.get_discrete_state(self._offset).CopyToVector()
 
     def tickets(self, system) -> set:
         """What an evaluation reads of the state (the law's own state)."""
