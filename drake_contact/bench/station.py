@@ -230,7 +230,7 @@ def bench_station(
         "b_over_c_cpu": b["cpu_min_s"] / c["cpu_min_s"],
         "b_realtime_factor_cpu": sim_time / b["cpu_min_s"],
         "load_average": list(os.getloadavg()),
-        "target_b_over_c": 1.3,
+        "target_b_over_c": 1.5,  # issue 22
         "target_realtime_factor": 6.0,
         "target_controller_per_tick_us": 150.0,
     }
