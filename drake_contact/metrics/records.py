@@ -71,12 +71,12 @@ class RunMetrics:
     modulated: bool | None = metric(source="run")
     law: str | None = metric(source="run")
     impacts: int | None = metric(
-        in_map=True, summary=S, label="Impacts per trial", row=12, convergence=1.0, line="{}",
+        in_map=True, summary=S, label="Impacts per trial", row=13, convergence=1.0, line="{}",
         column=("impacts", "{}"),
     )  # fmt: skip
     stable: bool | None = metric(line="{}", column=("stable", "{}"))
-    hops: int | None = metric(summary=S, label="Hops per trial", row=13, convergence=1.0, line="{}")
-    hop_max_rise: float | None = metric(unit="m", summary=S, label="Highest hop [m]", row=14)
+    hops: int | None = metric(summary=S, label="Hops per trial", row=14, convergence=1.0, line="{}")
+    hop_max_rise: float | None = metric(unit="m", summary=S, label="Highest hop [m]", row=15)
     time_to_contact: float | None = metric(
         unit="s", summary=S, label="Time to contact [s]", row=9, convergence=0.1, line="{:.4g} s"
     )
@@ -101,29 +101,29 @@ class RunMetrics:
         convergence=1e-3,
     )
     peak_normal_force: float | None = metric(
-        in_map=True, unit="N", summary=S, label="Peak normal force [N]", row=11, convergence=0.1,
+        in_map=True, unit="N", summary=S, label="Peak normal force [N]", row=12, convergence=0.1,
         line="{:.4g} N", column=("peak force [N]", "{:.4g}"),
     )  # fmt: skip
     slide_contact_fraction: float | None = metric(
-        summary=S, label="Slide steps in contact", row=15, convergence=0.01, line="{:.4g}"
+        summary=S, label="Slide steps in contact", row=16, convergence=0.01, line="{:.4g}"
     )
     slide_force_mean: float | None = metric(
-        unit="N", summary=S, label="Slide force, mean [N]", row=16, convergence=0.1,
+        unit="N", summary=S, label="Slide force, mean [N]", row=17, convergence=0.1,
         line="{:.4g} N",
     )  # fmt: skip
     slide_force_min: float | None = metric(
-        unit="N", summary=S, label="Slide force, min [N]", row=17, convergence=0.1
+        unit="N", summary=S, label="Slide force, min [N]", row=18, convergence=0.1
     )
     slide_force_max: float | None = metric(
-        unit="N", summary=S, label="Slide force, max [N]", row=18, convergence=0.1
+        unit="N", summary=S, label="Slide force, max [N]", row=19, convergence=0.1
     )
     #: The force the law held: from 0.2 s after the touch to the departure switch (the end of the
     #: run without one), at every plant step (``metrics.analysis.held_force``).
     held_force_mean: float | None = metric(
-        unit="N", summary=S, label="Held force, mean [N]", row=19
+        unit="N", summary=S, label="Held force, mean [N]", row=20
     )
-    held_force_min: float | None = metric(unit="N", summary=S, label="Held force, min [N]", row=20)
-    held_force_max: float | None = metric(unit="N", summary=S, label="Held force, max [N]", row=21)
+    held_force_min: float | None = metric(unit="N", summary=S, label="Held force, min [N]", row=21)
+    held_force_max: float | None = metric(unit="N", summary=S, label="Held force, max [N]", row=22)
     contact_point: list | None = metric(unit="m", summary=V)
     contact_error: float | None = metric(
         unit="m", summary=S, label="Contact error [m]", row=2, convergence=1e-3, line="{:.4g} m",
@@ -156,36 +156,40 @@ class RunMetrics:
     stop_error_true: float | None = metric(unit="m", summary=S)
     stopped: bool | None = metric(line="{}")
     stop_force_min: float | None = metric(
-        unit="N", summary=S, label="Force from the stop to the end, min [N]", row=22
+        unit="N", summary=S, label="Force from the stop to the end, min [N]", row=23
     )
     stop_force_max: float | None = metric(
-        unit="N", summary=S, label="Force from the stop to the end, max [N]", row=23
+        unit="N", summary=S, label="Force from the stop to the end, max [N]", row=24
     )
     lowest_height: float | None = metric(unit="m", summary=S)
     #: Contact intervals after the physical lift-off, within the run (the nominal DS's, once the
     #: law has let the tool go); None without a lift-off.
     contacts_after_liftoff: int | None = metric(summary=S)
     ik_limited_fraction: float | None = metric(
-        summary=S, label="Ticks at a joint limit (DiffIK)", row=24, source="arm"
+        summary=S, label="Ticks at a joint limit (DiffIK)", row=25, source="arm"
     )
     max_tracking_error: float | None = metric(
-        unit="m", summary=S, label="Max tracking error [m]", row=25, source="arm"
+        unit="m", summary=S, label="Max tracking error [m]", row=26, source="arm"
     )
     tracking_error_bound: float | None = metric(unit="m", source="arm")
     arm_followed: bool | None = metric(source="arm")
     entry_state: list | None = metric(unit="[m, m/s]", source="objective1")
     objective1_condition: bool | None = metric(source="objective1")
     objective1_margin: float | None = metric(
-        unit="m", summary=S, label="Eq 26 margin at entry [m]", row=26, source="objective1"
+        unit="m", summary=S, label="Eq 26 margin at entry [m]", row=27, source="objective1"
     )
     entry_omega: float | None = metric(
-        unit="1/s", summary=S, label="omega at entry [1/s]", row=27, source="objective1"
+        unit="1/s", summary=S, label="omega at entry [1/s]", row=28, source="objective1"
     )
     entry_omegas: list | None = metric(unit="1/s", source="objective1")
     touch_time_bound: float | None = metric(
         unit="s", summary=S, label="Least time to contact (the law) [s]", row=10,
         source="objective1",
     )  # fmt: skip
+    #: time_to_contact / touch_time_bound: how much longer than the law's least time the touch took
+    touch_time_ratio: float | None = metric(
+        summary=S, label="Time to contact over its least time", row=11, source="run"
+    )
     beyond_eta_bar: bool | None = metric(source="run")
     #: s: when the task ended (``run.ending``): what the metrics measure is up to it
     task_end_time: float | None = metric(unit="s", source="run", line="{:.4g} s")

@@ -103,13 +103,16 @@ def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResul
     sim_time = context.get_time()
     logs = collect_logs(station, context, setup)
     task_logs = logs if end.time >= sim_time else collect_logs(station, context, setup, end.time)
+    impact = impact_metrics(task_logs, impact_spec(setup))
+    objective1 = objective1_metrics(task_logs, setup.law.params, scenario.surface_offset)
     metrics = RunMetrics(
         scenario=scenario.name,
         modulated=scenario.modulation.enabled,
         law=law_name(scenario),
-        **values(impact_metrics(task_logs, impact_spec(setup))),
+        **values(impact),
         **values(arm_metrics(task_logs, scenario.modulation.delta, **arm_limits(station))),
-        **values(objective1_metrics(task_logs, setup.law.params, scenario.surface_offset)),
+        **values(objective1),
+        touch_time_ratio=_ratio(impact.time_to_contact, objective1.touch_time_bound),
         beyond_eta_bar=_beyond_eta_bar(scenario),
         task_end_time=end.time,
         end_reason=end.reason.value,
@@ -140,6 +143,10 @@ def AdvanceToTaskEnd(simulator, station, setup: Setup) -> TaskEnd:
             if found is not None and ending.enabled:
                 return found
     return found or TaskEnd(duration, EndReason.DURATION)
+
+
+def _ratio(a, b) -> float | None:
+    return None if a is None or not b else float(a / b)
 
 
 def _beyond_eta_bar(scenario: Scenario) -> bool | None:
