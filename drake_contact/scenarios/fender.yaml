@@ -40,6 +40,10 @@ modulation:
   # m/s: the wiping speed. The force row follows a panel that rises and falls under the tool with
   # a force error that grows with the square of the speed (the panel's curvature under the slide).
   slide_speed: 0.15
+nominal:
+  # x^t higher than table1_leave's: on the way back from x^l the free path crosses the crown,
+  # which stands above the markers' plane.
+  target: [0.5, 0.0, 0.15]
 contact_point: [0.5, 0.0, 0.09742160055970956]   # on the panel
 leave_point: [0.5, 0.25, 0.0966327736747451]     # on the panel
 surface:
