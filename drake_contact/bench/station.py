@@ -17,8 +17,9 @@ STATION_SIM_TIME = 3.0
 #: The leave error is reported, not checked: it is the physical lift-off, which the paper's law
 #: does not place at x^l (issue 10).
 STATION_CHECKS = {"pre_contact_velocity": 0.011, "contact_error": 0.005}
-#: s: the M = I run of the physics check: long enough for leave's unmodulated tool to hit, rebound
-#: and land again (``tests/test_iiwa_station.py``'s ``leave_identity``).
+#: s: the M = I run of the physics check, an upper bound: it ends once the unmodulated tool has hit
+#: and rebounded off the table for good (``run.ending``; ``tests/test_iiwa_station.py``'s
+#: ``leave_identity``).
 IDENTITY_CHECK_DURATION = 6.5
 
 
@@ -249,13 +250,15 @@ def bench_station(
             "contact_error": m.contact_error,
             "leave_error": m.leave_error,
             "identity_impacts": identity.metrics.impacts,
+            "identity_stable": identity.metrics.stable,
             "hops": m.hops,
         }
         bounded = [(getattr(m, k), bound) for k, bound in STATION_CHECKS.items()]
         checks["ok"] = bool(
             m.impacts == 1
             and not m.hops
-            and identity.metrics.impacts >= 2
+            and identity.metrics.impacts >= 1
+            and not identity.metrics.stable
             and all(v is not None and abs(v) <= bound for v, bound in bounded)
         )
         r["physics"] = checks
@@ -327,5 +330,6 @@ def print_station(result: dict) -> None:
             f"      physics {'kept' if p['ok'] else 'CHANGED'}: law {p['modulated_impacts']} "
             f"impact(s), pre-contact {value('pre_contact_velocity', 1, 'm/s')}, contact error "
             f"{value('contact_error', 1e3, 'mm')}, leave error {value('leave_error', 1e3, 'mm')}; "
-            f"M = I {p['identity_impacts']} impacts"
+            f"M = I {p['identity_impacts']} impact(s), "
+            f"{'contact kept' if p['identity_stable'] else 'contact lost'}"
         )
