@@ -13,12 +13,11 @@ from drake_contact.law import ContactTransitionLaw
 from drake_contact.law.nominal import NominalDS
 from drake_contact.systems.contact_force import NetContactForce
 from drake_contact.systems.force_sensor import ForceSampler
-from drake_contact.systems.frame_state import FrameKinematics
 from drake_contact.systems.modulated_ds import DsState, LawStep
-from drake_contact.systems.tool_pose_command import ToolAim
+from drake_contact.systems.tool_pose_command import AimedKinematics, ToolAim
 
 
-class ArmTick(FrameKinematics):
+class ArmTick(AimedKinematics):
     """``ModulatedDS``, ``ToolPoseCommand`` and (with ``tool_body``) a ``ForceSensor`` of an arm
     as one system: one evaluation a tick, from the plant's state read once.
 
@@ -158,19 +157,6 @@ class ArmTick(FrameKinematics):
     @property
     def law(self) -> ContactTransitionLaw:
         return self._law
-
-    @property
-    def R_WE(self) -> RotationMatrix:
-        """The fixed orientation, or the reference one when the tool follows a surface."""
-        return self._aim.R_WE
-
-    @property
-    def surface(self):
-        return self._aim.surface
-
-    def orientation_at(self, p_WE) -> RotationMatrix:
-        """The commanded ``R_WE`` with E at ``p_WE`` (the fixed one without a surface)."""
-        return self._aim.orientation_at(p_WE)
 
     def anchor_offset(self, context):
         """The shift of the law's surface that the touch found (``anchor_at_touch``; law frame,

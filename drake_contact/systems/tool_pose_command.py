@@ -32,7 +32,25 @@ def turned_to_normal(R_ref: RotationMatrix, normal) -> RotationMatrix:
     return turn @ R_ref
 
 
-class ToolPoseCommand(FrameKinematics):
+class AimedKinematics(FrameKinematics):
+    """A ``FrameKinematics`` that also aims the tool: a subclass sets ``self._aim`` (a
+    ``ToolAim``), whose commanded orientation these read."""
+
+    @property
+    def R_WE(self) -> RotationMatrix:
+        """The fixed orientation, or the reference one when the tool follows a surface."""
+        return self._aim.R_WE
+
+    @property
+    def surface(self):
+        return self._aim.surface
+
+    def orientation_at(self, p_WE) -> RotationMatrix:
+        """The commanded ``R_WE`` with E at ``p_WE`` (the fixed one without a surface)."""
+        return self._aim.orientation_at(p_WE)
+
+
+class ToolPoseCommand(AimedKinematics):
     """``X_WE_desired``: where frame E must be aimed for it to reach the DS's next velocity; and
     ``x_WF``, frame E's measured kinematics (a ``FrameKinematics`` of E).
 
@@ -109,19 +127,6 @@ class ToolPoseCommand(FrameKinematics):
             self.DeclareVectorOutputPort(
                 "tau_contact", self._aim.num_arm_velocities, self.CalcContactTorque
             )
-
-    @property
-    def R_WE(self) -> RotationMatrix:
-        """The fixed orientation, or the reference one when the tool follows a surface."""
-        return self._aim.R_WE
-
-    @property
-    def surface(self):
-        return self._aim.surface
-
-    def orientation_at(self, p_WE) -> RotationMatrix:
-        """The commanded ``R_WE`` with E at ``p_WE`` (the fixed one without a surface)."""
-        return self._aim.orientation_at(p_WE)
 
     def CalcPose(self, context, output):
         ctx = self._state_context.at(self._state.Eval(context))
