@@ -233,7 +233,7 @@ class EndingConfig:
     enabled: bool = True  # false: simulate the whole duration (the same metrics, longer logs)
     check_ticks: int = 10  # controller ticks between two checks of the end
     #: m: a departed (or baseline) tool's predicted free path must stay this far above the true
-    #: surface: ten times the normal travel that Objective 1 allows a tick's tracking error
+    #: surface: room for the arm's lag behind the ideal DS and for the path's sampling at the ticks
     clearance: float = 5e-3
     rest_speed: float = 1e-3  # m/s: below it, at every plant step, the tool is at rest
     rest_time: float = 0.5  # s: how long the tool rests, phase and contact unchanged
