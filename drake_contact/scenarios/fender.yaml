@@ -41,8 +41,8 @@ modulation:
   # a force error that grows with the square of the speed (the panel's curvature under the slide).
   slide_speed: 0.15
 nominal:
-  # x^t higher than table1_leave's: on the way back from x^l the free path crosses the crown,
-  # which stands above the markers' plane.
+  # x^t 50 mm above the markers' plane, 10 mm higher than table1_leave's: the departed tool's
+  # way back passes over the panel's crown, which stands above that plane.
   target: [0.5, 0.0, 0.15]
 contact_point: [0.5, 0.0, 0.09742160055970956]   # on the panel
 leave_point: [0.5, 0.25, 0.0966327736747451]     # on the panel
