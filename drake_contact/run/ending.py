@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from drake_contact import registry
 from drake_contact.law import Phase
 from drake_contact.law.nominal import LinearSecondOrderDS
 
@@ -63,8 +64,6 @@ class TaskEndMonitor:
         self._period = float(scenario.controller.period)
         self._dt = float(station.plant.time_step())
         self._modulated = bool(scenario.modulation.enabled)
-        from drake_contact import registry
-
         baseline = registry.baseline(scenario.modulation.baseline)
         self._follows_nominal = (not self._modulated) and baseline.follows_nominal
         self._nominal = setup.nominal if isinstance(setup.nominal, LinearSecondOrderDS) else None
