@@ -21,6 +21,18 @@ from drake_contact.law.equations import (
     slide_attractor,
 )
 from drake_contact.law.params import ModulationParams, Phase, Task
+from drake_contact.law.phases import (
+    APPROACH,
+    CONTACT,
+    FORCE,
+    FREE,
+    OFF,
+    POSITION,
+    STOPPED,
+    TRANSITION,
+    UNLOAD,
+    PhaseTables,
+)
 from drake_contact.law.surfaces import PlaneSurface
 from drake_contact.law.theory import entry_omega
 
@@ -47,7 +59,7 @@ class LawEvaluation:
 class Tick(NamedTuple):
     """What a controller needs once per tick (``ContactTransitionLaw.tick``)."""
 
-    phase: int  # the new Phase, as an int
+    phase: int  # the new Phase
     acceleration: np.ndarray  # (d,) the commanded acceleration M f, m/s^2
     gamma: float  # Gamma(x), m
     fade: float  # s of Eq 3 (0 once DEPARTED)
@@ -88,6 +100,8 @@ class ContactTransitionLaw:
     phase machine; ``step`` does both, as a controller tick does. All of them accept one state
     (arrays of shape (d,)) or N states (shape (N, d), phases of shape (N,)). ``tick`` is the fast
     single-state form of ``step`` (plain floats, no ``M``): the same equations, the same result.
+    Both take their decisions (the phase machine, the normal row of each phase) from the rules
+    of ``law.phases``, written once.
 
     The acceleration is written without a basis: with ``P = I - q1 q1^T``,
     ``M f = f + s (h q1 + P w - f)``, ``w = -2 omega xdot - omega^2 (x - x*)`` (Eq 6) or ``w = f``
@@ -127,6 +141,8 @@ class ContactTransitionLaw:
         else:
             after = before
         self._x_star = np.stack([before, before, after, after, after])
+        self._force_row = params.contact_force > 0.0
+        self._tables = PhaseTables(self._force_row)
         self._init_floats()
 
     def _init_floats(self):
@@ -140,6 +156,12 @@ class ContactTransitionLaw:
         self._latch = self._xl is not None and p.departure == "latch"
         self._detect_position = p.contact_detection != "force"
         self._detect_force = p.contact_detection != "position"
+        # The tables of ``law.phases`` as nested tuples: one state's look-up, faster than a call.
+        tables = self._tables
+        self._before_contact = _nested(tables.before_contact)
+        self._in_contact = _nested(tables.in_contact)
+        self._row = _nested(tables.row)
+        self._holds = _nested(tables.holds)
         if self._xl is not None:
             line = [a - b for a, b in zip(self._xl, self._xc, strict=True)]
             self._line = line
@@ -196,119 +218,109 @@ class ContactTransitionLaw:
     def next_phase(self, phase, x, xdot, f_measured=None) -> np.ndarray:
         """The phase after observing ``(x, xdot)`` (and, with ``contact_detection`` "force" or
         "either", the measured normal force ``f_measured``, N, scalar or (N,)); CONTACT, DEPARTED
-        and STOPPED latch."""
+        and STOPPED latch (``law.phases``' rules)."""
         x = np.asarray(x, dtype=float)
         xdot = np.asarray(xdot, dtype=float)
         phase = np.asarray(phase, dtype=np.int64)
         p = self.params
         xn = self.surface.distance(x)
-        approaching = np.where(self.gamma(x) <= p.rho, Phase.TRANSITION, Phase.FREE)
-        new = np.where(phase <= Phase.TRANSITION, approaching, phase)
         touched = np.zeros(np.shape(xn), dtype=bool)
-        if p.contact_detection != "force":
+        if self._detect_position:
             touched |= xn <= p.contact_tolerance
-        if p.contact_detection != "position" and np.any(new <= Phase.TRANSITION):
+        if self._detect_force and np.any(phase <= TRANSITION):
             fm = self._measured(f_measured, "contact_detection", p.contact_detection)
             touched |= np.broadcast_to(fm, np.shape(xn)) >= p.contact_detection_force
-        new = np.where((new <= Phase.TRANSITION) & touched, Phase.CONTACT, new)
-        in_contact = new == Phase.CONTACT
-        xl, xc, xs = self.task.leave_point, self.task.contact_point, self.task.stop_point
-        if xl is not None and p.departure == "latch":
-            line = xl - xc
+        in_region = self.gamma(x) <= p.rho
+        new = self._tables.before_contact[phase, _index(in_region), _index(touched)]
+        in_contact = new == CONTACT
+        if not np.any(in_contact):
+            return new.astype(np.int64)
+        leave = np.zeros(np.shape(xn), dtype=bool)
+        if self._latch:
+            line = self.task.leave_point - self.task.contact_point
             ahead = x + p.departure_lead * xdot  # where the tool will be when it has lifted off
-            progress = ((ahead - xc) @ line) / (line @ line)
-            new = np.where(in_contact & (progress >= 1.0), Phase.DEPARTED, new)
-        if xs is not None:
+            leave = ((ahead - self.task.contact_point) @ line) / (line @ line) >= 1.0
+        stop = np.zeros(np.shape(xn), dtype=bool)
+        if self._xs is not None:
             # Reached x^s along the surface: the distance across the normal (the normal part is
             # the contact's penetration, or where the true surface lies).
             _, Q = self.surface.local_frame(np.atleast_2d(x))
-            r = np.atleast_2d(x - xs)
+            r = np.atleast_2d(x - self.task.stop_point)
             across = r - np.einsum("ni,ni->n", r, Q[:, :, 0])[:, None] * Q[:, :, 0]
             near = np.linalg.norm(across, axis=-1).reshape(np.shape(xn)) <= p.stop_tolerance
-            slow = np.linalg.norm(xdot, axis=-1) <= p.stop_speed
-            new = np.where(in_contact & near & slow, Phase.STOPPED, new)
-        return new.astype(np.int64)
+            stop = near & (np.linalg.norm(xdot, axis=-1) <= p.stop_speed)
+        after = self._tables.in_contact[_index(leave), _index(stop)]
+        return np.where(in_contact, after, new).astype(np.int64)
 
-    def _next_phase_one(self, phase: int, x, xdot, xn: float, gamma: float, f_measured, q1) -> int:
-        """``next_phase`` of one state (floats), the same rules (``q1``: the normal at ``x``)."""
+    def _phase_one(self, phase: int, x, xdot, xn: float, gamma: float, f_measured, q1) -> int:
+        """``next_phase`` of one state (floats): the same rules (``q1``: the normal at ``x``)."""
         p = self.params
-        new = phase
-        if phase <= 1:  # FREE, TRANSITION
-            new = 1 if gamma <= p.rho else 0
-            if self._detect_position and xn <= p.contact_tolerance:
-                new = 2
+        if phase <= TRANSITION:
+            touched = self._detect_position and xn <= p.contact_tolerance
             if self._detect_force:
                 fm = float(self._measured(f_measured, "contact_detection", p.contact_detection))
-                if fm >= p.contact_detection_force:
-                    new = 2
-        if new == 2:  # CONTACT
-            if self._latch:
-                lead = p.departure_lead
-                ahead = [a + lead * da for a, da in zip(x, xdot, strict=True)] if lead else x
-                along = sum(map(mul, map(sub, ahead, self._xc), self._line))
-                if along / self._line2 >= 1.0:
-                    return 3  # DEPARTED
-            if self._xs is not None:
-                r = list(map(sub, x, self._xs))
-                rn = sum(map(mul, r, q1))
-                near = math.sqrt(max(0.0, sum(map(mul, r, r)) - rn * rn))
-                speed = math.sqrt(sum(map(mul, xdot, xdot)))
-                if near <= p.stop_tolerance and speed <= p.stop_speed:
-                    return 4  # STOPPED
-        return new
+                touched = touched or fm >= p.contact_detection_force
+            phase = self._before_contact[phase][gamma <= p.rho][touched]
+        if phase != CONTACT:
+            return phase
+        leave = self._reached_leave_one(x, xdot)
+        return self._in_contact[leave][not leave and self._reached_stop_one(x, xdot, q1)]
+
+    def _reached_leave_one(self, x, xdot) -> bool:
+        """The latched departure's event: the tool ``departure_lead`` s ahead is past x^l."""
+        if not self._latch:
+            return False
+        lead = self.params.departure_lead
+        ahead = [a + lead * da for a, da in zip(x, xdot, strict=True)] if lead else x
+        return sum(map(mul, map(sub, ahead, self._xc), self._line)) / self._line2 >= 1.0
+
+    def _reached_stop_one(self, x, xdot, q1) -> bool:
+        """The stop's event: within ``stop_tolerance`` of x^s across the normal, slower than
+        ``stop_speed``."""
+        if self._xs is None:
+            return False
+        r = list(map(sub, x, self._xs))
+        rn = sum(map(mul, r, q1))
+        near = math.sqrt(max(0.0, sum(map(mul, r, r)) - rn * rn))
+        speed = math.sqrt(sum(map(mul, xdot, xdot)))
+        return near <= self.params.stop_tolerance and speed <= self.params.stop_speed
 
     # -- the law ---------------------------------------------------------------------------------
 
-    def _loaded(self, f_measured, shape) -> np.ndarray:
-        """N states: the measured force holds the tool (>= the latch's level)."""
+    def _rows(self, phases, f_measured) -> np.ndarray:
+        """N states: each one's normal row (``law.phases.normal_row``)."""
         p = self.params
-        if p.contact_force <= 0.0 or f_measured is None:
-            return np.zeros(shape, dtype=bool)
-        fm = np.broadcast_to(np.asarray(f_measured, dtype=float), shape)
-        return fm >= p.contact_detection_force
+        loaded = np.zeros(np.shape(phases), dtype=bool)
+        if self._force_row and np.any((phases == CONTACT) | (phases == STOPPED)):
+            self._measured(f_measured, "contact_force", p.contact_force)  # the row tracks it
+        if self._force_row and f_measured is not None:
+            fm = np.broadcast_to(np.asarray(f_measured, dtype=float), np.shape(phases))
+            loaded = fm >= p.contact_detection_force
+        return self._tables.row[phases, _index(loaded)]
 
-    def _unloading(self, phases, f_measured) -> np.ndarray:
-        """N states: DEPARTED while the measured force still holds the tool: the force row then
-        unloads it (docs/theory/departure.md)."""
-        return (phases == Phase.DEPARTED) & self._loaded(f_measured, np.shape(phases))
-
-    def _normal_row(self, xn, vn, phases, f_measured, f_rate=0.0, omega=None) -> np.ndarray:
-        """The normal gain h of N states: the approach (with approach_depth), the contact's
-        position law (with contact_depth) or, with contact_force > 0, its force row while the
-        tool is loaded (toward ``-contact_force`` for a departing tool; unloaded in contact, the
-        approach's band again)."""
+    def _normal_row(self, xn, vn, rows, f_measured, f_rate=0.0, omega=None) -> np.ndarray:
+        """The normal gain h of N states in their rows: the approach (with approach_depth), the
+        contact's position law (with contact_depth) or the force row (toward ``contact_force``,
+        or ``-contact_force`` for a departing tool still loaded)."""
         p = self.params
-        in_contact = (phases == Phase.CONTACT) | (phases == Phase.STOPPED)
-        approach = normal_gain(xn + p.approach_depth, vn, p, omega)
-        if p.contact_force <= 0.0:
-            held = normal_gain(xn + p.contact_depth, vn, p)
-            return np.where(in_contact, held, approach)
-        h = approach
-        if np.any(in_contact):
-            fm = self._measured(f_measured, "contact_force", p.contact_force)
-            fm = np.broadcast_to(np.asarray(fm, dtype=float), np.shape(xn))
-            loaded = self._loaded(fm, np.shape(xn))
-            h = np.where(in_contact & loaded, normal_gain_force(vn, fm, p, f_rate), h)
-        unloading = self._unloading(phases, f_measured)
-        if np.any(unloading):
-            fm = np.broadcast_to(np.asarray(f_measured, dtype=float), np.shape(xn))
-            h = np.where(unloading, normal_gain_force(vn, fm, p, f_rate, -p.contact_force), h)
+        h = normal_gain(xn + p.approach_depth, vn, p, omega)
+        if np.any(rows == POSITION):
+            h = np.where(rows == POSITION, normal_gain(xn + p.contact_depth, vn, p), h)
+        for row, target in ((FORCE, p.contact_force), (UNLOAD, -p.contact_force)):
+            if np.any(rows == row):
+                fm = np.broadcast_to(np.asarray(f_measured, dtype=float), np.shape(xn))
+                h = np.where(rows == row, normal_gain_force(vn, fm, p, f_rate, target), h)
         return h
 
-    def _normal_row_one(
-        self, xn: float, vn: float, phase: int, f_measured, f_rate=0.0, omega=None
-    ) -> float:
-        """``_normal_row`` of one state (floats); phase 3 means a departing tool still loaded."""
+    def _normal_row_one(self, xn: float, vn: float, row: int, f_measured, f_rate, omega) -> float:
+        """``_normal_row`` of one state (floats) in its ``row``."""
         p = self.params
-        if phase == 2 or phase == 4:  # CONTACT, STOPPED
-            if p.contact_force <= 0.0:
-                return normal_gain_one(xn + p.contact_depth, vn, p)
-            fm = float(self._measured(f_measured, "contact_force", p.contact_force))
-            if fm >= p.contact_detection_force:
-                return normal_gain_force(vn, fm, p, f_rate)
-        elif phase == 3:  # DEPARTED, still loaded: unload
-            return normal_gain_force(vn, float(f_measured), p, f_rate, -p.contact_force)
-        return normal_gain_one(xn + p.approach_depth, vn, p, omega)
+        if row == APPROACH:
+            return normal_gain_one(xn + p.approach_depth, vn, p, omega)
+        if row == POSITION:
+            return normal_gain_one(xn + p.contact_depth, vn, p)
+        target = p.contact_force if row == FORCE else -p.contact_force
+        return normal_gain_force(vn, float(f_measured), p, f_rate, target)
 
     def _measured(self, f_measured, option: str, value):
         if f_measured is None:
@@ -357,16 +369,14 @@ class ContactTransitionLaw:
         w = np.broadcast_to(
             np.asarray(p.omega if omega is None else omega, dtype=float), X.shape[:1]
         )
-        h = self._normal_row(xn, vn, phases, f_measured, f_rate, w)
+        rows = self._rows(phases, f_measured)
+        h = self._normal_row(xn, vn, rows, f_measured, f_rate, w)
         h = h - self.surface.normal_rate(X, V)
-        unloading = self._unloading(phases, f_measured)
-        s = fade_factor(gamma, p)
-        s = np.where((phases == Phase.DEPARTED) & ~unloading, 0.0, s)
-        loaded = self._loaded(f_measured, X.shape[:1])
-        holds = ((phases == Phase.CONTACT) | (phases == Phase.STOPPED) | unloading) & loaded
+        s = np.where(rows == OFF, 0.0, fade_factor(gamma, p))
+        holds = self._tables.holds[rows]
         if p.tangential == "attractor":
             W = -2.0 * p.omega * V - p.omega**2 * (X - x_star)  # Eq 6: g_i = q_i^T W
-            sliding = phases >= Phase.CONTACT
+            sliding = phases >= CONTACT
             if p.slide_speed is not None and np.any(sliding):
                 capped = slide_attractor(X, V, x_star, q1, p.omega, p.slide_speed)
                 W = np.where(sliding[:, None], capped, W)
@@ -412,10 +422,10 @@ class ContactTransitionLaw:
         w = np.broadcast_to(
             np.asarray(self.params.omega if omega is None else omega, float), X.shape[:1]
         ).copy()
-        if self.params.eta_bar is not None and np.any(old == Phase.FREE):
+        if self.params.eta_bar is not None and np.any(old == FREE):
             xn, Q = self.surface.local_frame(X)
             vn = np.einsum("ni,ni->n", V, Q[:, :, 0])
-            for i in np.flatnonzero(old == Phase.FREE):
+            for i in np.flatnonzero(old == FREE):
                 w[i] = entry_omega(float(xn[i]), float(vn[i]), self.params)
         if np.ndim(x) == 1:
             w = w[0]
@@ -447,61 +457,84 @@ class ContactTransitionLaw:
         entry latches it) and ``offset`` (``Tick.offset``, ``anchor_at_touch``: the law acts at
         ``x - offset``, set at the contact latch). ``f_rate`` is the measured force's rate (N/s).
         """
-        d = self.dim
-        x = _floats("x", x, d)
-        xdot = _floats("xdot", xdot, d)
-        f = _floats("f", f, d)
-        rotated = False
-        if R is not None:
-            R = np.asarray(R, dtype=float)
-            if R.shape != (d, d):
-                _v.fail("R", R, f"a {d}x{d} rotation matrix")
-            x = list(map(sub, x, _floats("t", t, d)))
-            rotated = R.tolist() != self._eye
-            if rotated:
-                # x_law = R^T (x - t), and R^T of the velocity and of f (row vectors times R).
-                x, xdot, f = np.array([x, xdot, f]).dot(R).tolist()  # .dot: less overhead than @
+        x, xdot, f, R = self._law_frame_one(x, xdot, f, R, t)
         if offset is not None:
+            offset = _floats("offset", offset, self.dim)
             x = list(map(sub, x, offset))
         p = self.params
         xn, q, vn, rate = self.surface.frame_one(x, xdot)
         gamma = self._gamma_one(x, xn)
         old = int(phase)
-        new = self._next_phase_one(old, x, xdot, xn, gamma, f_measured, q)
-        if old == 0 and p.eta_bar is not None:  # FREE: the entry's omega, latched by the entry
+        new = self._phase_one(old, x, xdot, xn, gamma, f_measured, q)
+        if old == FREE and p.eta_bar is not None:  # the entry's omega, latched by the entry
             omega = entry_omega(xn, vn, p)
         elif omega is None:
             omega = p.omega
-        if p.anchor_at_touch and old <= 1 and new == 2:
+        if p.anchor_at_touch and old <= TRANSITION and new == CONTACT:
             # The touch found the surface xn along q1: the law moves onto it from this tick on.
             shift = [xn * qi for qi in q]
             offset = shift if offset is None else list(map(sum, zip(offset, shift, strict=True)))
             x = list(map(sub, x, shift))
             xn, q, vn, rate = self.surface.frame_one(x, xdot)
             gamma = self._gamma_one(x, xn)
-        loaded = (
-            p.contact_force > 0.0
-            and f_measured is not None
-            and f_measured >= p.contact_detection_force
-        )
-        unloading = new == 3 and loaded
-        holds = loaded and (new == 2 or new == 4 or unloading)
-        if new == 3 and not unloading:  # DEPARTED: Lambda = I
+        if self._force_row and (new == CONTACT or new == STOPPED):
+            self._measured(f_measured, "contact_force", p.contact_force)  # the row tracks it
+        loaded = self._force_row and f_measured is not None
+        row = self._row[new][loaded and bool(f_measured >= p.contact_detection_force)]
+        if row == OFF:  # Lambda = I
             a, s = f, 0.0
         else:
             s = math.exp(min(0.0, (p.rho - gamma) / p.sigma))
-            h = self._normal_row_one(xn, vn, new, f_measured, f_rate, omega) - rate
-            if p.tangential == "attractor":
-                xs = self._x_star_floats[new]
-                if p.slide_speed is not None and new >= 2:
-                    w = slide_attractor([x], [xdot], [xs], [q], p.omega, p.slide_speed)[0].tolist()
-                else:
-                    w2, ww = 2.0 * p.omega, p.omega * p.omega
-                    w = [-w2 * vi - ww * (xi - si) for vi, xi, si in zip(xdot, x, xs, strict=True)]
-            else:
-                w = f
-            wn = sum(map(mul, w, q))
-            a = [fi + s * ((h - wn) * qi + wi - fi) for fi, qi, wi in zip(f, q, w, strict=True)]
+            h = self._normal_row_one(xn, vn, row, f_measured, f_rate, omega) - rate
+            a = self._acceleration_one(x, xdot, f, q, s, h, new)
         acc = np.array(a)
         offset = None if offset is None else tuple(offset)
-        return Tick(new, R.dot(acc) if rotated else acc, gamma, s, xn, vn, omega, offset, holds)
+        held = self._holds[row]
+        return Tick(new, acc if R is None else R.dot(acc), gamma, s, xn, vn, omega, offset, held)
+
+    def _law_frame_one(self, x, xdot, f, R, t):
+        """``x, xdot, f`` as float lists in the law's frame, and ``R`` where the state was
+        rotated into it (None for a static or translated surface, which needs no rotation back).
+        """
+        d = self.dim
+        x = _floats("x", x, d)
+        xdot = _floats("xdot", xdot, d)
+        f = _floats("f", f, d)
+        if R is None:
+            return x, xdot, f, None
+        R = np.asarray(R, dtype=float)
+        if R.shape != (d, d):
+            _v.fail("R", R, f"a {d}x{d} rotation matrix")
+        x = list(map(sub, x, _floats("t", t, d)))
+        if R.tolist() == self._eye:  # a translated, unrotated surface
+            return x, xdot, f, None
+        # x_law = R^T (x - t), and R^T of the velocity and of f (row vectors times R).
+        x, xdot, f = np.array([x, xdot, f]).dot(R).tolist()  # .dot: less overhead than @
+        return x, xdot, f, R
+
+    def _acceleration_one(self, x, xdot, f, q, s: float, h: float, phase: int) -> list:
+        """``M f = f + s (h q1 + P w - f)`` of one state (floats), ``w`` Eq 6's or Eq 7's."""
+        p = self.params
+        if p.tangential == "attractor":
+            xs = self._x_star_floats[phase]
+            if p.slide_speed is not None and phase >= CONTACT:
+                w = slide_attractor([x], [xdot], [xs], [q], p.omega, p.slide_speed)[0].tolist()
+            else:
+                w2, ww = 2.0 * p.omega, p.omega * p.omega
+                w = [-w2 * vi - ww * (xi - si) for vi, xi, si in zip(xdot, x, xs, strict=True)]
+        else:
+            w = f
+        wn = sum(map(mul, w, q))
+        return [fi + s * ((h - wn) * qi + wi - fi) for fi, qi, wi in zip(f, q, w, strict=True)]
+
+
+def _index(flags) -> np.ndarray:
+    """Booleans as the 0/1 indices of a ``PhaseTables`` look-up."""
+    return np.asarray(flags).astype(np.intp)
+
+
+def _nested(table: np.ndarray):
+    """A table as nested tuples of Python ints and bools (indexed by ints and bools)."""
+    if table.ndim == 0:
+        return table.item()
+    return tuple(_nested(row) for row in table)
