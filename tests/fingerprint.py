@@ -37,9 +37,7 @@ def fingerprint(name: str, baseline: bool) -> dict:
     for case, s in cases.items():
         result = RunScenario(s)
         metrics = {
-            k: repr(v)
-            for k, v in dataclasses.asdict(result.metrics).items()
-            if k not in WALL_CLOCK
+            k: repr(v) for k, v in dataclasses.asdict(result.metrics).items() if k not in WALL_CLOCK
         }
         logs = dict(result.logs.items()) if hasattr(result.logs, "items") else vars(result.logs)
         digests = {
