@@ -106,6 +106,50 @@ def test_resolve_gives_a_frozen_setup_of_a_copy_and_refuses_a_setup():
     assert setup.station.name == setup.scenario.station == "iiwa"
 
 
+def test_a_setup_cannot_drift_from_its_scenario_and_a_variant_is_resolved_again():
+    """What a setup's scenario says is what its parts were built from: changing the scenario read
+    from it changes neither; ``varied`` builds the changed scenario's own parts."""
+    setup = load_setup("planar")
+    omega = setup.law.params.omega
+    scenario = setup.scenario
+    scenario.modulation.omega = 2 * omega
+    scenario.plant.time_step = 1e-4
+    assert setup.scenario.modulation.omega == setup.law.params.omega == omega
+    assert setup.scenario.plant.time_step == load_setup("planar").scenario.plant.time_step
+    faster = setup.varied(modulation={"omega": 2 * omega}, simulator={"max_step_size": 0.02})
+    assert faster.law.params.omega == faster.scenario.modulation.omega == 2 * omega
+    assert faster.scenario.simulator.max_step_size == 0.02 and setup.law.params.omega == omega
+    with pytest.raises(ValueError, match="modulation.omega"):
+        setup.varied(modulation={"omega": -1.0})
+    with pytest.raises(ValueError, match="no_such_field"):
+        setup.varied(no_such_field=1)
+
+
+def test_the_derivation_sizes_the_force_row_on_the_press_curve_it_is_handed():
+    """``derive_parameters`` looks no station up: the force row's gains come from the press curve
+    handed to it (here a linear one of stiffness k: g = w^2 / k, tau = 2 zeta / w)."""
+    from drake_contact.law import PressCurve
+    from drake_contact.scenario import derive_parameters
+
+    from drake_contact.scenario import ModulationConfig
+
+    resolved = load_scenario("planar")
+    # The derived fields back at their defaults: the scenario as written, before the derivation.
+    derived_fields = ("force_gain", "force_rate_time", "contact_stiffness", "departure_lead")
+    written = {name: getattr(ModulationConfig(), name) for name in derived_fields}
+    raw = dataclasses.replace(resolved, modulation=dataclasses.replace(resolved.modulation, **written))
+    m = raw.modulation
+    k = 2.0e4
+    curve = PressCurve(depths=(0.0, 1e-3, 2e-3), forces=(0.0, k * 1e-3, k * 2e-3))
+    derived = derive_parameters(raw, lambda contact: curve).modulation
+    w = m.force_bandwidth
+    assert derived.force_gain == pytest.approx(w * w / k, rel=1e-12)
+    assert derived.force_rate_time == pytest.approx(2 * m.force_damping_ratio / w, rel=1e-12)
+    assert derived.contact_stiffness == pytest.approx(k, rel=1e-12)
+    with pytest.raises(ValueError, match="modulation.force_bandwidth"):
+        derive_parameters(raw, None)  # a station without a press curve
+
+
 def test_resolve_applies_the_derivations_to_a_scenario_built_by_hand():
     """A Scenario made in code (not loaded) is derived when resolved: its tilt is applied."""
     raw = dataclasses.replace(load_scenario("planar"), tilt_deg=10.0)
@@ -130,7 +174,7 @@ def test_a_run_of_a_setup_builds_no_law_surface_nor_validation_of_its_own(monkey
     ):  # fmt: skip
         monkeypatch.setattr(module, name, refuse)
     result = RunScenario(setup)
-    assert result.setup is setup and result.scenario is setup.scenario
+    assert result.setup is setup and result.scenario == setup.scenario
     assert result.logs["t"][-1] == pytest.approx(0.195)
 
 

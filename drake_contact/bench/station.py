@@ -133,10 +133,9 @@ def bench_station(
     ``IDENTITY_CHECK_DURATION`` M = I run, check that the configuration keeps the physics.
     Wall times are of ``Simulator.AdvanceTo`` alone (not building nor initializing).
     """
-    import dataclasses
 
     from drake_contact.run import RunScenario, collect_logs, without_modulation
-    from drake_contact.scenario import load_setup, resolve, scenario_to_dict
+    from drake_contact.scenario import load_setup, scenario_to_dict
     from drake_contact.stations import bench
     from drake_contact.stations.station import MakeStation
 
@@ -239,11 +238,7 @@ def bench_station(
         r = timing(samples["run"], scenario.duration)
         r.pop("cpu_s")
         m = run.metrics
-        identity = RunScenario(
-            without_modulation(
-                resolve(dataclasses.replace(scenario, duration=IDENTITY_CHECK_DURATION))
-            )
-        )
+        identity = RunScenario(without_modulation(setup.varied(duration=IDENTITY_CHECK_DURATION)))
         checks = {
             "modulated_impacts": m.impacts,
             "pre_contact_velocity": m.pre_contact_velocity,

@@ -3,12 +3,9 @@ as fine), headline metric by headline metric."""
 
 from __future__ import annotations
 
-import copy
-import dataclasses
-
 from drake_contact.metrics import records
 from drake_contact.run.simulate import RunResult, RunScenario
-from drake_contact.scenario import Setup, resolve
+from drake_contact.scenario import Setup
 
 #: Headline metrics of a convergence check, with the scale below which a change is measured
 #: against that scale instead of the value (derived from ``metrics.records.RunMetrics``).
@@ -19,14 +16,10 @@ def refined(setup: Setup) -> Setup:
     """The same setup with the plant step halved and the hydroelastic mesh twice as fine: the same
     controller (a force row sized on the coarser mesh keeps its gains) on a finer plant."""
     scenario = setup.scenario
-    contact = dataclasses.replace(
-        scenario.contact, resolution_hint=scenario.contact.resolution_hint / 2
-    )
-    plant = copy.copy(scenario.plant)  # Drake's struct: copied, then changed
-    plant.time_step = scenario.plant.time_step / 2
-    modulation = dataclasses.replace(scenario.modulation, force_bandwidth=None)
-    return resolve(
-        dataclasses.replace(scenario, plant=plant, contact=contact, modulation=modulation)
+    return setup.varied(
+        plant={"time_step": scenario.plant.time_step / 2},
+        contact={"resolution_hint": scenario.contact.resolution_hint / 2},
+        modulation={"force_bandwidth": None},
     )
 
 

@@ -20,7 +20,7 @@ from drake_contact.metrics.analysis import (
 from drake_contact.metrics.records import RunMetrics, values
 from drake_contact.run.ending import EndReason, TaskEnd, TaskEndMonitor
 from drake_contact.run.logs import collect_logs
-from drake_contact.scenario import Scenario, Setup, dump_scenario, law_name, resolve
+from drake_contact.scenario import Scenario, Setup, dump_scenario, law_name
 from drake_contact.stations.station import MakeStation, SetInitialState
 
 
@@ -156,20 +156,10 @@ def _beyond_eta_bar(scenario: Scenario) -> bool | None:
     return None if eta_bar is None else bool(abs(scenario.surface_offset) > eta_bar)
 
 
-def _varied(setup: Setup, **modulation) -> Setup:
-    """``setup``'s scenario with ``modulation`` fields changed, resolved: a variant is a Setup of
-    its own, derived and validated like any other."""
-    scenario = setup.scenario
-    return resolve(
-        dataclasses.replace(
-            scenario, modulation=dataclasses.replace(scenario.modulation, **modulation)
-        )
-    )
-
-
 def without_modulation(setup: Setup, baseline: str | None = None) -> Setup:
     """The same setup with the law off: its baseline (M = I unless ``baseline`` says else)."""
-    return _varied(setup, enabled=False, baseline=baseline or setup.scenario.modulation.baseline)
+    baseline = baseline or setup.scenario.modulation.baseline
+    return setup.varied(modulation={"enabled": False, "baseline": baseline})
 
 
 def paper_law(setup: Setup) -> Setup:
@@ -177,10 +167,10 @@ def paper_law(setup: Setup) -> Setup:
     (``modulation.approach_depth = 0``, ``contact_force = 0`` and its force row,
     ``departure_lead = 0``, no slide cap, no anchor) and omega fixed (Theorem 2: no
     ``eta_bar``)."""
-    return _varied(
-        setup, approach_depth=0.0, contact_force=0.0, departure_lead=0.0, force_bandwidth=None,
+    return setup.varied(modulation=dict(
+        approach_depth=0.0, contact_force=0.0, departure_lead=0.0, force_bandwidth=None,
         slide_speed=None, anchor_at_touch=False, eta_bar=None, entry_acceleration_limit=None,
-    )  # fmt: skip
+    ))  # fmt: skip
 
 
 def RunModes(setup: Setup) -> dict:

@@ -89,10 +89,14 @@ def apply_tilt(scenario: Scenario) -> Scenario:
     )
 
 
-def derive_parameters(scenario: Scenario) -> Scenario:
+def derive_parameters(scenario: Scenario, press_curve=None) -> Scenario:
     """Applies ``tilt_deg`` and the contact preset (``resolve_contact``), then fills rho and omega
     from Proposition 1 when ``modulation.normal_limits`` is set (ERRATA 1), Eq 16's cap from them
-    with ``eta_bar``, and the force row from the tool's press curve with ``force_bandwidth``."""
+    with ``eta_bar``, and the force row from the tool's press curve with ``force_bandwidth``.
+
+    ``press_curve(contact) -> law.PressCurve`` is what the derivation needs from the scenario's
+    station (``registry.StationEntry.press_curve``): the edge that resolves the scenario hands it
+    over (``scenario.setup.derived``); None for a station without one."""
     scenario = apply_tilt(apply_fender_plane(scenario))
     scenario = dataclasses.replace(scenario, contact=resolve_contact(scenario.contact))
     m = scenario.modulation
@@ -107,7 +111,7 @@ def derive_parameters(scenario: Scenario) -> Scenario:
         m = dataclasses.replace(m, rho=rho, omega=omega)
         scenario = dataclasses.replace(scenario, modulation=m)
     scenario = derive_paper_nominal(scenario)
-    return derive_force_row(derive_entry_limit(scenario))
+    return derive_force_row(derive_entry_limit(scenario), press_curve)
 
 
 def derive_entry_limit(scenario: Scenario) -> Scenario:
@@ -119,15 +123,14 @@ def derive_entry_limit(scenario: Scenario) -> Scenario:
     return dataclasses.replace(scenario, modulation=m)
 
 
-def derive_force_row(scenario: Scenario) -> Scenario:
+def derive_force_row(scenario: Scenario, press_curve=None) -> Scenario:
     """With ``modulation.force_bandwidth``: the force row sized on the station's tool.
 
-    The tool's press curve (``registry.StationEntry.press_curve``, with the scenario's contact
+    The tool's press curve (``press_curve(contact)``, the station's, with the scenario's contact
     properties) gives its stiffness k at ``contact_force``; ``law.force_row_gains`` makes the loop
     of that bandwidth and damping ratio (``g = w^2 / k``, ``tau = 2 zeta / w``), and
     ``law.unload_time`` of that loop on the press curve is the departure lead (the controller's
     period, its command one plant step late), so a preloaded tool lifts off at x^l."""
-    from drake_contact import registry
     from drake_contact.law import ModulationParams, force_row_gains, unload_time
 
     m = scenario.modulation
@@ -135,13 +138,14 @@ def derive_force_row(scenario: Scenario) -> Scenario:
         return scenario
     _v.positive("modulation.force_bandwidth", m.force_bandwidth)
     F_d = _v.positive("modulation.contact_force", m.contact_force)
-    entry = registry.station(scenario.station)
-    if entry.press_curve is None:
-        _v.fail("modulation.force_bandwidth", m.force_bandwidth, f"None on station {entry.name!r}")
+    if press_curve is None:
+        _v.fail(
+            "modulation.force_bandwidth", m.force_bandwidth, f"None on station {scenario.station!r}"
+        )
     from drake_contact.scenario.validate import validate_contact
 
     validate_contact(scenario.contact)  # what the press test is built from, checked first
-    press = entry.press_curve(scenario.contact)
+    press = press_curve(scenario.contact)
     k = press.stiffness(F_d)
     gain, rate_time = force_row_gains(m.force_bandwidth, m.force_damping_ratio, k)
     loop = ModulationParams(

@@ -11,9 +11,8 @@ from pathlib import Path
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 
 from drake_contact.scenario import schema
-from drake_contact.scenario.derive import derive_parameters
 from drake_contact.scenario.schema import CONTACT_PRESETS, Scenario
-from drake_contact.scenario.setup import Setup, resolve
+from drake_contact.scenario.setup import Setup, changed, derived, resolve
 
 
 def _preset_layer(data: dict, layer: dict) -> None:
@@ -210,7 +209,21 @@ def apply_overrides(scenario: Scenario, overrides) -> Scenario:
     """``scenario`` with dotted ``KEY=VALUE`` overrides applied, derived fields refreshed."""
     data = scenario_to_dict(scenario)
     _set_overrides(data, overrides)
-    return derive_parameters(_from_data(data, f"scenario {scenario.name}"))
+    return derived(_from_data(data, f"scenario {scenario.name}"))
+
+
+def trial_setup(scenario_yaml: str, overrides=(), **changes) -> Setup:
+    """A campaign trial's ``Setup`` (an edge: a worker has the campaign's scenario as text): the
+    campaign's resolved scenario, the trial's dotted ``overrides`` over it (derived there, at the
+    campaign's start, so a ``nominal.form: paper`` is fitted once for the campaign and kept),
+    then ``changes`` (its case and draws, as ``Setup.varied`` takes them), resolved."""
+    scenario = yaml_load_typed(schema=Scenario, data=scenario_yaml)
+    if overrides:
+        scenario = apply_overrides(scenario, overrides)
+    # The nominal DS as the campaign derived it (``nominal.form: paper`` is fitted from the
+    # scenario's own start): kept, so that resolving the trial does not fit it to its start.
+    kept = dataclasses.replace(scenario.nominal, form="matrices")
+    return resolve(changed(scenario, nominal=kept, **changes))
 
 
 def _resolve_base(data: dict) -> dict:

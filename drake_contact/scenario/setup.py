@@ -1,9 +1,13 @@
 """``Setup``: a scenario resolved once, what every builder, study and command takes. ``resolve`` is
-the one step from a ``Scenario`` to it: derived (``derive_parameters``), validated once
-(``validate_scenario``), its law, nominal DS, surfaces and station entry made once."""
+the one step from a ``Scenario`` to it: derived (``derive_parameters``, handed what it needs of the
+station), validated once (``validate_scenario``), its law, nominal DS, surfaces and station entry
+made once. ``Setup.varied`` makes a variant (a changed scenario, resolved the same way)."""
+
+from __future__ import annotations
 
 import copy
-from dataclasses import dataclass
+import dataclasses
+from dataclasses import dataclass, field
 
 from drake_contact import registry
 from drake_contact.law import ContactTransitionLaw
@@ -18,36 +22,75 @@ class Setup:
     """A scenario resolved once (``resolve``): what every builder, the run and its analysis read.
 
     ``scenario`` is the resolved scenario (presets applied, tilt, fender plane, the paper's nominal
-    and Proposition 4 derived, validated; a copy of its own): what is simulated and what is dumped.
-    ``law`` (its ``surface`` is the one the law believes in), ``nominal``, ``true_surface`` (the
-    physical one: moved by ``surface_offset``, or the fender's) and ``station`` (the registry entry)
-    are built from it here, once."""
+    and Proposition 4 derived, validated): what is simulated and what is dumped. Each read of it
+    is a copy, so nothing done to it can leave the parts built from it out of step;
+    ``varied(...)`` is the Setup of a changed scenario. ``law`` (its ``surface`` is the one the
+    law believes in), ``nominal``, ``true_surface`` (the physical one: moved by
+    ``surface_offset``, or the fender's) and ``station`` (the registry entry) are built from it
+    here, once."""
 
-    scenario: Scenario
+    _scenario: Scenario = field(repr=False)
     law: ContactTransitionLaw
     nominal: LinearSecondOrderDS
     true_surface: object
     station: registry.StationEntry
 
     @property
+    def scenario(self) -> Scenario:
+        """The resolved scenario (a copy: changing it changes nothing here)."""
+        return copy.deepcopy(self._scenario)
+
+    @property
     def surface(self):
         """The surface the law believes in (``law.surface``)."""
         return self.law.surface
 
+    def varied(self, **changes) -> Setup:
+        """This setup's scenario with ``changes`` (``Scenario`` fields; a block given as a dict
+        changes those of its fields only), resolved: a variant is a Setup of its own, derived and
+        validated like any other. ``setup.varied(duration=2.0, modulation={"omega": 5.0})``."""
+        return resolve(changed(self._scenario, **changes))
+
+
+def changed(scenario: Scenario, **changes) -> Scenario:
+    """``scenario`` with ``changes``: a field's new value, or for a block a dict of its fields
+    (a dataclass block replaced field by field, a Drake config struct copied and then set)."""
+    values = {}
+    for name, value in changes.items():
+        if not hasattr(scenario, name):
+            raise ValueError(f"{name} is not a field of Scenario")
+        block = getattr(scenario, name)
+        if isinstance(value, dict) and dataclasses.is_dataclass(block):
+            value = dataclasses.replace(block, **value)
+        elif isinstance(value, dict):
+            struct = copy.copy(block)
+            for key, item in value.items():
+                setattr(struct, key, item)
+            value = struct
+        values[name] = value
+    return dataclasses.replace(scenario, **values)
+
+
+def derived(scenario: Scenario) -> Scenario:
+    """``derive_parameters`` of ``scenario``, handed what it needs of the scenario's station (its
+    tool's press curve), so the derivation itself never looks a station up."""
+    station = registry.station(scenario.station)
+    return derive_parameters(scenario, station.press_curve)
+
 
 def resolve(scenario: Scenario) -> Setup:
-    """The ``Setup`` of ``scenario``: derived (``derive_parameters``), then validated once
+    """The ``Setup`` of ``scenario``: derived (``derived``), then validated once
     (``checked_parts``, which hands back the law, true surface and nominal DS it checked).
-    Raises ValueError naming a bad field; a scenario is resolved at the edge (``load_setup``, a
-    campaign's trial), never below it."""
+    Raises ValueError naming a bad field. A scenario is resolved at the edge (``load_setup``, a
+    campaign's trial ``load.trial_setup``, ``Setup.varied``), never below it."""
     if not isinstance(scenario, Scenario):
         raise TypeError(
             f"scenario = a {type(scenario).__name__} is invalid: allowed a Scenario (a Setup is resolved)"
         )
-    resolved = copy.deepcopy(derive_parameters(scenario))
+    resolved = copy.deepcopy(derived(scenario))
     law, true, nominal = checked_parts(resolved)
     return Setup(
-        scenario=resolved,
+        _scenario=resolved,
         law=law,
         nominal=nominal,
         true_surface=true,

@@ -3,18 +3,17 @@ the ``Setup`` it runs (the edge where a trial's scenario is resolved) and its re
 
 from __future__ import annotations
 
-import dataclasses
 import functools
 import traceback
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
+from pydrake.common.yaml import yaml_dump_typed
 
 from drake_contact import registry
 from drake_contact.metrics import signals
 from drake_contact.metrics.records import TrialDraw, TrialRecord
-from drake_contact.scenario import Scenario, Setup, apply_overrides, resolve
+from drake_contact.scenario import Setup, load
 
 
 @dataclass(frozen=True)
@@ -101,27 +100,21 @@ def trial_specs(setup: Setup, trials: int, seed: int, baseline: str | None) -> l
 
 def trial_setup(spec: TrialSpec) -> Setup:
     """The ``Setup`` trial ``spec`` runs: the campaign's scenario, the trial's overrides, its case
-    and its draws, resolved (a trial is an edge: its scenario is made here)."""
-    scenario = yaml_load_typed(schema=Scenario, data=spec.scenario_yaml)
-    if spec.overrides:
-        scenario = apply_overrides(scenario, spec.overrides)
+    and its draws (``scenario.load.trial_setup``, the edge where a trial's scenario is resolved).
+    Resolving measures a fender's markers again with the trial's seed: the law's plane is per
+    trial."""
     if spec.case == registry.LAW:
-        modulation = dataclasses.replace(scenario.modulation, enabled=True)
+        modulation = {"enabled": True}
     else:
-        modulation = dataclasses.replace(scenario.modulation, enabled=False, baseline=spec.case)
-    scenario = dataclasses.replace(
-        scenario,
+        modulation = {"enabled": False, "baseline": spec.case}
+    return load.trial_setup(
+        spec.scenario_yaml,
+        spec.overrides,
         modulation=modulation,
-        # The nominal DS as the campaign derived it (``nominal.form: paper`` is fitted from the
-        # scenario's own start): kept, so that resolving the trial does not fit it to its start.
-        nominal=dataclasses.replace(scenario.nominal, form="matrices"),
         initial_position=list(spec.initial_position),
         surface_offset=spec.surface_offset,
         seed=trial_seed(*spec.seed),
     )
-    # Resolving measures a fender's markers again with the trial's seed: the law's plane is per
-    # trial.
-    return resolve(scenario)
 
 
 def run_trial(spec: TrialSpec) -> dict:
