@@ -129,15 +129,15 @@ def test_the_derivation_sizes_the_force_row_on_the_press_curve_it_is_handed():
     """``derive_parameters`` looks no station up: the force row's gains come from the press curve
     handed to it (here a linear one of stiffness k: g = w^2 / k, tau = 2 zeta / w)."""
     from drake_contact.law import PressCurve
-    from drake_contact.scenario import derive_parameters
-
-    from drake_contact.scenario import ModulationConfig
+    from drake_contact.scenario import ModulationConfig, derive_parameters
 
     resolved = load_scenario("planar")
     # The derived fields back at their defaults: the scenario as written, before the derivation.
     derived_fields = ("force_gain", "force_rate_time", "contact_stiffness", "departure_lead")
     written = {name: getattr(ModulationConfig(), name) for name in derived_fields}
-    raw = dataclasses.replace(resolved, modulation=dataclasses.replace(resolved.modulation, **written))
+    raw = dataclasses.replace(
+        resolved, modulation=dataclasses.replace(resolved.modulation, **written)
+    )
     m = raw.modulation
     k = 2.0e4
     curve = PressCurve(depths=(0.0, 1e-3, 2e-3), forces=(0.0, k * 1e-3, k * 2e-3))
