@@ -3,9 +3,10 @@ scenario file or a station builder.
 
 A UR5e (``models/ur5e.sdf``) holds the contact tool above a table top; the law of
 ``drake_contact.law`` (its numpy parameters, task and surface) and a nominal DS are closed
-around it by ``arm_controller.AddContactController``: measured tool point -> ModulatedDS -> tool
-pose -> differential IK -> joint velocity servo + inverse-dynamics feed-forward. Swap the arm's
-model, its tool frame and its posture to run the same law on another robot.
+around it by ``controllers.AddContactControlLoop``: measured joint state -> tool point ->
+ModulatedDS -> tool pose -> differential IK -> joint velocity servo + inverse-dynamics
+feed-forward. Swap the arm's model, its tool frame and its posture to run the same law on another
+robot.
 
     PYTHONPATH=. python examples/compose.py --duration 10
 """
@@ -19,10 +20,10 @@ from pydrake.systems.analysis import Simulator
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import LogVectorOutput
 
+from drake_contact import controllers
 from drake_contact.law import ContactTransitionLaw, ModulationParams, PlaneSurface, Task
 from drake_contact.law.nominal import LinearSecondOrderDS
 from drake_contact.resources import MakeParser, model_url
-from drake_contact.stations import arm_controller
 from drake_contact.systems.tool_pose_command import turned_to_normal
 
 TABLE_HEIGHT = 0.3  # m: the table top is the plane z = 0.3
@@ -42,7 +43,7 @@ def add_arm_and_tool(plant):
 
 
 def build(servo_bandwidth=100.0, period=0.005):
-    """The closed loop; returns ``(diagram, controller, plant, logger)``."""
+    """The closed loop; returns ``(diagram, loop, plant, loggers)``."""
     builder = DiagramBuilder()
     config = MultibodyPlantConfig(time_step=1e-3, discrete_contact_approximation="lagged")
     plant, _ = AddMultibodyPlant(config, builder)
@@ -54,12 +55,12 @@ def build(servo_bandwidth=100.0, period=0.005):
     )
 
     # What DiffIK and the feed-forward see: the arm and its tool alone.
-    control = arm_controller.MakeArmControlPlant(lambda p: add_arm_and_tool(p))
+    control = controllers.MakeControlPlant(lambda p: add_arm_and_tool(p))
     names = ("shoulder_pan", "shoulder_lift", "elbow", "wrist_1", "wrist_2", "wrist_3")
     joints = [f"ur5e_{name}_joint" for name in names]  # each joint's actuator has its name
-    arm_controller.SetVelocityServoGains(
+    controllers.SetVelocityServoGains(
         plant, arm=arm, joint_actuators=joints,
-        M_jj=arm_controller.mass_matrix_diagonal(control, POSTURE), servo_bandwidth=servo_bandwidth,
+        M_jj=controllers.mass_matrix_diagonal(control, POSTURE), servo_bandwidth=servo_bandwidth,
     )  # fmt: skip
     plant.Finalize()
 
@@ -71,33 +72,35 @@ def build(servo_bandwidth=100.0, period=0.005):
     nominal = LinearSecondOrderDS(
         D=8.0 * np.eye(3), K=[[2, 0, 0], [0, 2, 0], [0, -6, 2]], target=[0.45, 0.0, 0.4]
     )
-    controller = arm_controller.AddContactController(
+    loop = controllers.AddContactControlLoop(
         builder, plant=plant, arm=arm, tool_frame=plant.GetFrameByName("tool_tip", tool),
         control_plant=control, law=law, nominal=nominal, period=period,
         servo_bandwidth=servo_bandwidth, nominal_posture=POSTURE, normal=surface.normal,
     )  # fmt: skip
+    controller = loop.controller
     # Once a tick: the tool point's position and velocity, and the DS's command in force.
     loggers = {
         "p_WT": LogVectorOutput(controller.tool_state.GetOutputPort("p_WF"), builder, period),
         "v_WT": LogVectorOutput(controller.tool_state.GetOutputPort("v_WF"), builder, period),
         "x_cmd": LogVectorOutput(controller.ds.GetOutputPort("last_x_cmd"), builder, period),
     }
-    return builder.Build(), controller, plant, loggers
+    return builder.Build(), loop, plant, loggers
 
 
 def main(argv=None):
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=10.0, help="simulated seconds")
     args = parser.parse_args(argv)
-    diagram, controller, plant, loggers = build()
+    diagram, loop, plant, loggers = build()
+    controller = loop.controller
     simulator = Simulator(diagram)
     context = simulator.get_mutable_context()
     # Start 0.3 m above the table, at rest, the tool normal to it.
     R_WE = turned_to_normal(controller.R_WE_nominal, [0.0, 0.0, 1.0])
-    q0 = arm_controller.SolveToolIK(
+    q0 = controllers.SolveToolIK(
         controller.control_plant, controller.control_tool_frame, [0.45, -0.35, 0.6], R_WE, POSTURE
     )
-    arm_controller.SetContactControllerState(controller, plant, context, q0=q0, v0=np.zeros(6))
+    controllers.SetContactControlLoopState(loop, plant, context, q0=q0, v0=np.zeros(6))
     simulator.AdvanceTo(args.duration)
     logs = {name: logger.FindLog(context).data().T for name, logger in loggers.items()}
     ds_context = controller.ds.GetMyContextFromRoot(context)

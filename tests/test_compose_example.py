@@ -1,5 +1,5 @@
 """The README's "Your own diagram" example (examples/compose.py), executed: a short span on the
-UR5e through ``arm_controller.AddContactController``; and the README's lines are the example's."""
+UR5e through ``controllers.AddContactControlLoop``; and the README's lines are the example's."""
 
 import importlib.util
 import re

@@ -76,7 +76,7 @@ def test_docs_site_in_chromium(browser, site):  # noqa: F811
     page, _ = _check(browser, site / "getting-started" / "first-run.html")
     assert "drake-contact run leave --compare" in page.inner_text("article")
     page, _ = _check(browser, site / "guide" / "compose.html")
-    assert "AddContactController" in page.inner_text("article")  # the example, included
+    assert "AddContactControlLoop" in page.inner_text("article")  # the example, included
     page, _ = _check(browser, site / "tutorials" / "notebooks" / "01_planar_example.html")
     assert page.locator("div.cell").count() >= 3  # the notebook's cells, not executed
     page, _ = _check(browser, site / "theory" / "law.html")

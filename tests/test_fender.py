@@ -244,7 +244,7 @@ def test_tip_on_the_panel_makes_a_hydroelastic_contact_surface():
     from pydrake.geometry import HydroelasticContactRepresentation
     from pydrake.systems.framework import DiagramBuilder
 
-    from drake_contact.stations.arm import AddArmPlant, PlantBlocks, SolveToolIK
+    from drake_contact.stations.arm import AddArmPlant, PlantBlocks, SolveToolNormalIK
     from drake_contact.stations.iiwa import IIWA, MakeIiwaControlPlant
 
     setup = load_setup("fender")
@@ -256,7 +256,7 @@ def test_tip_on_the_panel_makes_a_hydroelastic_contact_surface():
     context = diagram.CreateDefaultContext()
     # The tip 0.5 mm into the panel at x^c (along z, about its normal there).
     p = np.array(scenario.contact_point) - [0.0, 0.0, 5e-4]
-    q = SolveToolIK(
+    q = SolveToolNormalIK(
         MakeIiwaControlPlant(gravity=scenario.gravity), IIWA, p, scenario.surface.normal
     )
     plant.SetPositions(plant.GetMyMutableContextFromRoot(context), arm, q)

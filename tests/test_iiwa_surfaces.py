@@ -294,7 +294,7 @@ def test_station_command_and_start_use_the_same_turn():
     scenario = setup.scenario
     station = MakeIiwaStation(setup)
     plant = station.plant
-    command = station.controller.tick
+    command = station.control_loop.controller.tick
     assert command.surface is not None
     n = make_surface(scenario.surface).normal_at(scenario.initial_position)
     R_start = tool_orientation(plant, IIWA, plant.GetFrameByName(TIP_FRAME), n)

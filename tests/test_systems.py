@@ -215,11 +215,13 @@ def test_a_shared_state_context_gives_each_system_the_state_it_reads():
         np.testing.assert_array_equal(out["own"][2], out["own"][3])
 
 
-def test_the_iiwa_loop_runs_one_python_system():
+def test_the_iiwa_loop_runs_one_python_system_a_side():
     """Structure of the closed loop, not its speed: every Python system in the Diagram costs a
     pybind11 call at every plant step (the Simulator's witness-function query), so the iiwa
-    station has one, the ``ArmTick`` (``tick``: the force sensor, the tool's measurement, the law
-    and the pose command); the rest is C++."""
+    station has one on each side of the controller's measured inputs: the controller's
+    ``ArmTick`` (``tick``: the tool's measurement, the law and the pose command) and the
+    simulated wrist sensor (``force_sensor``: the tool's net contact force, which no C++ system
+    sums); the rest is C++."""
     from pydrake.systems.framework import Diagram
 
     from drake_contact.scenario import load_setup
@@ -234,7 +236,7 @@ def test_the_iiwa_loop_runs_one_python_system():
                 yield name
 
     diagram = MakeStation(load_setup("leave")).diagram
-    assert sorted(python_systems(diagram)) == ["tick"]
+    assert sorted(python_systems(diagram)) == ["force_sensor", "tick"]
 
 
 def test_the_stacked_least_squares_wrench_is_lstsq_of_each_step():
@@ -264,10 +266,10 @@ def test_the_arm_tick_is_the_ds_and_the_pose_command_it_merges():
     DS state, and the contact torques of the force the law holds."""
     from pydrake.math import RigidTransform
 
+    from drake_contact.controllers import ArmTick
     from drake_contact.scenario import load_setup
     from drake_contact.stations.arm import TIP_FRAME
     from drake_contact.stations.iiwa import IIWA, MakeIiwaControlPlant
-    from drake_contact.systems.arm_tick import ArmTick
     from drake_contact.systems.tool_pose_command import ToolPoseCommand
 
     setup = load_setup("leave")
@@ -276,7 +278,7 @@ def test_the_arm_tick_is_the_ds_and_the_pose_command_it_merges():
     tip = plant.GetFrameByName(TIP_FRAME)
     arm = plant.GetModelInstanceByName(IIWA.instance)
     R = tip.CalcPoseInWorld(plant.CreateDefaultContext()).rotation()
-    tick = ArmTick(plant, tip, law, nominal, R, H, arm=arm)
+    tick = ArmTick(plant, tip, law, nominal, R, H)  # on the control plant: the arm's torques
     ds = ModulatedDS(law, nominal, period=H)
     pose = ToolPoseCommand(plant, tip, R, H, arm=arm)
     from drake_contact.law import Phase

@@ -63,7 +63,7 @@ def test_law_keeps_one_contact_through_the_departure(leave):
 
 
 def test_law_lifts_off_at_xl(leave):
-    # The held force enters the feed-forward (arm_controller.AddContactController): the light
+    # The held force enters the feed-forward (controllers.AddJointServo's actuation): the light
     # wrist no longer gives way across the slide under it.
     assert leave.metrics.leave_error <= POSITION_ERROR
 

@@ -63,10 +63,10 @@ def impact_spec(setup: Setup) -> ImpactSpec:
 def arm_limits(station) -> dict:
     """``arm_metrics``' joint limits: the arm's joints (the position indices of its model
     instance in the plant's state, with the limits its DiffIK uses) on an arm station (its
-    ``controller``); none on the planar station, which has no IK."""
-    if station.controller is None:
+    ``control_loop``); none on the planar station, which has no IK."""
+    if station.control_loop is None:
         return {}
-    plant, arm = station.plant, station.controller.arm
+    plant, arm = station.plant, station.control_loop.arm
     joints = plant.GetPositionsFromArray(arm, np.arange(plant.num_positions(), dtype=float))
     return {
         "q_lower": plant.GetPositionsFromArray(arm, plant.GetPositionLowerLimits()),

@@ -1,6 +1,6 @@
 # Scenario 1 (leave) on the UR5e (models/ur5e.sdf, Universal Robots' published DH parameters and
 # link masses): the same table, task and law as `leave`, through the same generic controller
-# (stations/arm_controller.py), on a 6-joint arm welded at the world origin.
+# (drake_contact/controllers/), on a 6-joint arm welded at the world origin.
 base: leave
 name: ur5e_leave
 station: ur5e

@@ -1,6 +1,6 @@
 """What every arm station shares: the arm and its contact tool in the station's plant (one builder
-for every arm), its velocity servo, the closed loop of ``arm_controller.AddContactController``
-around the DS, and the initial state with the tool normal to the surface.
+for every arm), its velocity servo, the contact controller closed on it
+(``controllers.AddContactControlLoop``), and the initial state with the tool normal to the surface.
 
 An arm is an ``ArmModel`` (its model file, frames, joint actuators and nominal posture); a station
 is one ``ArmModel`` and a registry entry (``stations.iiwa``, ``stations.ur5e``)."""
@@ -17,6 +17,16 @@ from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_contact import checks as _v
+from drake_contact.controllers import (
+    JOINT_CENTERING_GAIN,
+    AddContactControlLoop,
+    MakeControlPlant,
+    MakeToolDiffIK,
+    SetContactControlLoopState,
+    SetVelocityServoGains,
+    SolveToolIK,
+    mass_matrix_diagonal,
+)
 from drake_contact.scenario import (
     ContactConfig,
     FenderConfig,
@@ -24,11 +34,11 @@ from drake_contact.scenario import (
     SurfaceMotionConfig,
     surface_is_flat,
 )
-from drake_contact.stations import arm_controller
 from drake_contact.stations.plant import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.station import FinishStation, Station
 from drake_contact.stations.surfaces import SURFACE, AddSurfaceModel
 from drake_contact.stations.wiring import FORCE_SENSOR_STREAM, ConnectModulatedDS, DsBlocks
+from drake_contact.systems.frame_state import FrameKinematics
 from drake_contact.systems.tool_pose_command import turned_to_normal
 
 #: The contact tool's model instance, and the frame of it that tracks the DS (its +z points into
@@ -51,22 +61,30 @@ class ArmModel:
     joint_actuators: tuple[str, ...]
     nominal_posture: np.ndarray
     #: 1/s: DiffIK's null-space pull toward the nominal posture (a redundant arm only).
-    joint_centering_gain: float = arm_controller.JOINT_CENTERING_GAIN
+    joint_centering_gain: float = JOINT_CENTERING_GAIN
 
 
-def AddArmAndTool(plant, arm: ArmModel):
-    """``arm`` with its contact tool in ``plant``; returns ``(parser, arm instance, tool)``."""
-    return arm_controller.AddArmAndTool(
-        plant, arm_model=arm.model_file, base_frame=arm.base_frame, flange_frame=arm.flange_frame
+def AddArmWithTool(plant, arm: ArmModel):
+    """``arm`` (its model file of ``models/``) with its base frame welded to the world and
+    drake_contact's contact tool welded to its flange, in ``plant``; returns ``(parser, arm
+    instance, tool instance)``."""
+    from drake_contact.resources import AddPackageModel, MakeParser
+
+    parser = MakeParser(plant)
+    (arm_instance,) = AddPackageModel(parser, arm.model_file)
+    (tool,) = AddPackageModel(parser, "contact_tool.sdf")
+    plant.WeldFrames(plant.world_frame(), plant.GetFrameByName(arm.base_frame, arm_instance))
+    plant.WeldFrames(
+        plant.GetFrameByName(arm.flange_frame, arm_instance),
+        plant.GetFrameByName("tool_mount", tool),
     )
+    return parser, arm_instance, tool
 
 
-def MakeArmControlPlant(arm: ArmModel, *, gravity=None) -> MultibodyPlant:
+def MakeStationControlPlant(arm: ArmModel, *, gravity=None) -> MultibodyPlant:
     """The arm and its tool alone (no surface), finalized, under ``gravity`` (m/s^2, world; Drake's
     default when None): what DiffIK, the feed-forward and the reach checks use."""
-    return arm_controller.MakeArmControlPlant(
-        lambda plant: AddArmAndTool(plant, arm), gravity=gravity
-    )
+    return MakeControlPlant(lambda plant: AddArmWithTool(plant, arm), gravity=gravity)
 
 
 def nominal_mass_matrix_diagonal(arm: ArmModel) -> np.ndarray:
@@ -78,7 +96,7 @@ def nominal_mass_matrix_diagonal(arm: ArmModel) -> np.ndarray:
 @functools.cache
 def _mass_matrix_diagonal(arm: ArmModel) -> np.ndarray:
     # A constant of the models: computed once a process (a campaign worker runs many stations).
-    return arm_controller.mass_matrix_diagonal(MakeArmControlPlant(arm), arm.nominal_posture)
+    return mass_matrix_diagonal(MakeStationControlPlant(arm), arm.nominal_posture)
 
 
 def AddArmPlant(
@@ -99,7 +117,7 @@ def AddArmPlant(
     arm instance, tool_body)``; also what ``bench station`` times (``PlantBlocks`` gives the
     keyword arguments)."""
     plant, scene_graph = AddStationPlant(builder, plant_config=plant_config, gravity=gravity)
-    parser, arm_instance, tool = AddArmAndTool(plant, arm)
+    parser, arm_instance, tool = AddArmWithTool(plant, arm)
     instance = AddSurfaceModel(
         plant, parser, surface=surface, true_surface=true_surface,
         surface_motion=surface_motion, fender=fender,
@@ -133,11 +151,11 @@ def PlantBlocks(setup) -> dict:
 
 def AddServoedArmPlant(builder, arm: ArmModel, setup):
     """The station's plant (``AddArmPlant`` of ``PlantBlocks(setup)``) with its joints' velocity
-    servo (``arm_controller.SetVelocityServoGains``, Kd = 2 M_jj ``controller.servo_bandwidth``),
+    servo (``controllers.SetVelocityServoGains``, Kd = 2 M_jj ``controller.servo_bandwidth``),
     finalized and named ``"plant"``: what the station simulates and what ``bench station`` times
     apart. Returns ``(plant, scene_graph, arm instance, tool_body)``."""
     plant, scene_graph, arm_instance, tool_body = AddArmPlant(builder, arm, **PlantBlocks(setup))
-    arm_controller.SetVelocityServoGains(
+    SetVelocityServoGains(
         plant,
         arm=arm_instance,
         joint_actuators=arm.joint_actuators,
@@ -149,10 +167,10 @@ def AddServoedArmPlant(builder, arm: ArmModel, setup):
     return plant, scene_graph, arm_instance, tool_body
 
 
-def MakeDiffIK(arm: ArmModel, control, period: float):
-    """The station's differential IK of the tool tip on ``control`` (``MakeArmControlPlant``) at
-    ``period``: joint position and velocity limits, null-space pull to the nominal posture."""
-    return arm_controller.MakeDiffIK(
+def MakeStationDiffIK(arm: ArmModel, control, period: float):
+    """The station's differential IK of the tool tip on ``control`` (``MakeStationControlPlant``)
+    at ``period``: joint position and velocity limits, null-space pull to the nominal posture."""
+    return MakeToolDiffIK(
         control,
         control.GetFrameByName(TIP_FRAME),
         period=period,
@@ -172,27 +190,22 @@ def MakeArmStation(arm: ArmModel, setup, meshcat=None) -> Station:
     for ``surface.shape`` sphere or cylinder, a welded rigid body (``AddCurvedSurfaceBody``); a
     compliant-hydroelastic tool tip on a rigid surface, properties from ``contact``.
 
-    Control, a stand-in for KUKA's dynamics-compensated joint position control at 200 Hz
-    (``h = controller.period``):
-
-    ``tick`` (ArmTick, ``arm_controller.AddContactController``: one Python system a tick that
-    samples the wrist force sensor (``sensing.force_delay``, ``force_noise``), measures the tool tip
-    (position and spatial velocity from the plant state), evaluates the ModulatedDS on it and aims
-    the tool tip at ``p + h (v_cmd - h Jdot v)`` with ``v_cmd = v + h a``, the tool's +z along
-    ``-normal``: the plane's, or a curved surface's local normal at that commanded point,
-    recomputed every tick) ->
-    ``diff_ik`` (DifferentialInverseKinematicsIntegrator at period h, integrating from the measured
-    state, joint position and velocity limits, null-space pull to the nominal posture) ->
-    ``servo_command`` (JointServoCommand: ``v_ik = (q_cmd - q(t_k)) / h``, the joint velocity for
-    the next tick) -> the plant's joint PD with ``Kp = 0``, ``Kd = 2 M_jj omega_s`` (a velocity
-    servo: ``M_jj`` the mass-matrix diagonal at the nominal posture, reflected rotor inertia
-    included, ``omega_s = controller.servo_bandwidth``) toward ``v(t_k) + beta (v_ik - v(t_k))``,
-    plus ``feedforward`` (InverseDynamics of the joint acceleration ``(v_ik - v(t_k)) / h``: inertia,
-    Coriolis and gravity) into the actuation input. ``beta`` (``servo_target_fraction`` of the
-    servo's bandwidth, the period and the one-plant-step delay) makes the two land on ``v_ik`` at
-    the next tick, so the tool's velocity tracks the DS's velocity one period ahead, ``v + h a``:
-    its acceleration is the DS's. The tick's ``tau_contact`` (the held force's ``-J_v^T F``) is
-    added to the feed-forward.
+    Control (``controllers.AddContactControlLoop``), a stand-in for KUKA's dynamics-compensated
+    joint position control at 200 Hz (``h = controller.period``): the contact controller
+    measures the arm's joint state (the plant's ``<arm>_state``) and the wrist force
+    (``force_sensor``: the tool's net contact force sampled every h, ``sensing.force_delay``
+    late, ``force_noise`` per axis). Its ``tick`` measures the tool tip, evaluates the
+    ModulatedDS on it and aims the tool tip at ``p + h (v_cmd - h Jdot v)`` with
+    ``v_cmd = v + h a``, the tool's +z along ``-normal`` (the plane's, or a curved surface's local
+    normal at that commanded point, every tick); ``diff_ik`` turns that pose into ``q_cmd``.
+    The station's servo realizes it: ``servo_command`` (JointServoCommand:
+    ``v_ik = (q_cmd - q(t_k)) / h``) -> the plant's joint PD with ``Kp = 0``,
+    ``Kd = 2 M_jj omega_s`` (a velocity servo: ``M_jj`` the mass-matrix diagonal at the nominal
+    posture, ``omega_s = controller.servo_bandwidth``) toward ``v(t_k) + beta (v_ik - v(t_k))``,
+    plus ``feedforward`` (InverseDynamics of ``(v_ik - v(t_k)) / h``) and the tick's
+    ``tau_contact`` (the held force's ``-J_v^T F``) into the actuation input. ``beta``
+    (``servo_target_fraction``) lands both on ``v_ik`` at the next tick, so the tool's
+    acceleration is the DS's.
 
     Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
     tip, m and m/s, world frame), ``tool.F_T_W`` (net contact force on the tool, N), ``ds.a_cmd``,
@@ -202,16 +215,42 @@ def MakeArmStation(arm: ArmModel, setup, meshcat=None) -> Station:
     named ``"logger.<name>"`` (``metrics.signals.logged``), sampled every controller period;
     ``p_WT`` and ``v_WT`` are derived after the run from the logged state.
     """
-    scenario = setup.scenario
     builder = DiagramBuilder()
     plant, scene_graph, arm_instance, tool_body = AddServoedArmPlant(builder, arm, setup)
+    tip = plant.GetFrameByName(TIP_FRAME, tool_body.model_instance())
+    surface_body = plant.GetBodyByName(SURFACE)
+    loop = _AddStationControlLoop(
+        builder, arm, setup, plant=plant, arm_instance=arm_instance, tip=tip,
+        tool_body=tool_body, surface_body=surface_body,
+    )  # fmt: skip
+    controller = loop.controller
+    sensor = loop.force_sensor
+    wiring = ConnectModulatedDS(
+        builder, plant=plant, ds=controller.tick, tool_state=controller.tool_state,
+        tool_body=tool_body, surface_body=surface_body, dim=3, **DsBlocks(setup),
+        sensed_force=(sensor.GetOutputPort("F_W_sampled"), sensor.GetOutputPort("F_W_sensed")),
+    )  # fmt: skip
+    wiring.ports["diff_ik.joint_positions"] = controller.position_command
+    # What the run derives the tool's logs from (the plant's logged states): the station plant's
+    # own kinematics of the tip, the numbers the tick measures from the arm's state.
+    tool_kinematics = FrameKinematics(plant, tip)
+    return FinishStation(
+        builder, plant=plant, scene_graph=scene_graph, wiring=wiring, tool_body=tool_body,
+        tool_kinematics=tool_kinematics, period=setup.scenario.controller.period, setup=setup,
+        meshcat=meshcat, control_loop=loop,
+    )  # fmt: skip
+
+
+def _AddStationControlLoop(
+    builder, arm: ArmModel, setup, *, plant, arm_instance, tip, tool_body, surface_body
+):
+    """``controllers.AddContactControlLoop`` of ``setup`` on the station's plant."""
+    scenario = setup.scenario
     # DiffIK and the feed-forward see the arm and its tool alone (a control plant): a driven
     # surface's joints are not the robot's.
     control = setup.station.make_control_plant(gravity=scenario.gravity)
-    tip = plant.GetFrameByName(TIP_FRAME, tool_body.model_instance())
-    surface_body = plant.GetBodyByName(SURFACE)
     plane = surface_is_flat(scenario.surface)
-    controller = arm_controller.AddContactController(
+    return AddContactControlLoop(
         builder,
         plant=plant,
         arm=arm_instance,
@@ -230,24 +269,12 @@ def MakeArmStation(arm: ArmModel, setup, meshcat=None) -> Station:
         normal=scenario.surface.normal if plane else None,
         follow_surface=not plane,
         joint_centering_gain=arm.joint_centering_gain,
-        # The wrist F/T sensor, sampled by the tick itself.
+        # The wrist F/T sensor.
         tool_body=tool_body,
         force_delay=scenario.sensing.force_delay,
         force_noise=scenario.sensing.force_noise,
         force_seed=(scenario.seed, FORCE_SENSOR_STREAM),
     )
-    tick = controller.tick
-    wiring = ConnectModulatedDS(
-        builder, plant=plant, ds=tick, tool_state=controller.tool_state,
-        tool_body=tool_body, surface_body=surface_body, dim=3, **DsBlocks(setup),
-        sensed_force=(tick.GetOutputPort("F_T_W_sampled"), tick.GetOutputPort("F_T_W_sensed")),
-    )  # fmt: skip
-    wiring.ports["diff_ik.joint_positions"] = controller.diff_ik.GetOutputPort("joint_positions")
-    return FinishStation(
-        builder, plant=plant, scene_graph=scene_graph, wiring=wiring, tool_body=tool_body,
-        tool_kinematics=tick, period=scenario.controller.period, setup=setup,
-        meshcat=meshcat, controller=controller,
-    )  # fmt: skip
 
 
 def nominal_tool_orientation(plant, arm: ArmModel, tip_frame) -> RotationMatrix:
@@ -269,14 +296,14 @@ def tool_orientation(plant, arm: ArmModel, tip_frame, normal) -> RotationMatrix:
     return turned_to_normal(nominal_tool_orientation(plant, arm, tip_frame), normal)
 
 
-def SolveToolIK(plant, arm: ArmModel, p_WT, normal, q_seed=None) -> np.ndarray | None:
+def SolveToolNormalIK(plant, arm: ArmModel, p_WT, normal, q_seed=None) -> np.ndarray | None:
     """Joint positions putting the tool tip at ``p_WT`` with the tool normal to the surface
-    (``tool_orientation``), from ``arm_controller.SolveToolIK`` seeded with ``q_seed`` (the
+    (``tool_orientation``), from ``controllers.SolveToolIK`` seeded with ``q_seed`` (the
     nominal posture when None); None when no such posture exists within the joint limits."""
     tip = plant.GetFrameByName(TIP_FRAME, plant.GetModelInstanceByName(TOOL))
     R_WE = tool_orientation(plant, arm, tip, normal)
     q_seed = arm.nominal_posture if q_seed is None else q_seed
-    return arm_controller.SolveToolIK(plant, tip, p_WT, R_WE, q_seed)
+    return SolveToolIK(plant, tip, p_WT, R_WE, q_seed)
 
 
 def start_normal(setup) -> np.ndarray:
@@ -294,7 +321,7 @@ def SetArmInitialState(station: Station, context, setup) -> None:
     ``initial_velocity``.
 
     Normal to the surface means along the local normal there (``start_normal``) on a curved
-    surface. The posture comes from ``arm_controller.SolveToolIK`` (seeded with the controller's
+    surface. The posture comes from ``controllers.SolveToolIK`` (seeded with the controller's
     nominal posture, the tool turned from its nominal orientation onto that normal); the joint
     velocity is the least-squares one giving the tool tip ``initial_velocity`` (default rest) and
     the angular velocity that keeps the tool along the local normal as it moves (none on a plane).
@@ -302,13 +329,12 @@ def SetArmInitialState(station: Station, context, setup) -> None:
     ``initial_position`` when the arm cannot reach it with the tool normal to the surface.
     """
     scenario = setup.scenario
-    controller = station.controller
+    loop = station.control_loop
+    controller = loop.controller
     control, tip = controller.control_plant, controller.control_tool_frame
     normal = start_normal(setup)
     R_WE = turned_to_normal(controller.R_WE_nominal, normal)
-    q0 = arm_controller.SolveToolIK(
-        control, tip, scenario.initial_position, R_WE, controller.nominal_posture
-    )
+    q0 = SolveToolIK(control, tip, scenario.initial_position, R_WE, controller.nominal_posture)
     if q0 is None:
         _v.fail(
             "initial_position",
@@ -330,7 +356,7 @@ def SetArmInitialState(station: Station, context, setup) -> None:
         v_start = np.asarray(scenario.initial_velocity, float)
         V = np.concatenate([_normal_turn_rate(setup, normal, v_start), v_start])
         v0 = np.linalg.lstsq(J, V, rcond=None)[0]
-    arm_controller.SetContactControllerState(controller, station.plant, context, q0=q0, v0=v0)
+    SetContactControlLoopState(loop, station.plant, context, q0=q0, v0=v0)
 
 
 def _normal_turn_rate(setup, normal, velocity) -> np.ndarray:

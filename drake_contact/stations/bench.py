@@ -26,9 +26,9 @@ from drake_contact.stations.arm import (
     TIP_FRAME,
     AddArmPlant,
     AddServoedArmPlant,
-    MakeDiffIK,
+    MakeStationDiffIK,
     PlantBlocks,
-    SolveToolIK,
+    SolveToolNormalIK,
     nominal_mass_matrix_diagonal,
 )
 from drake_contact.systems.joint_servo_command import JointServoCommand
@@ -51,8 +51,10 @@ class BenchRig:
 
 def StationRig(station) -> BenchRig:
     """An arm ``stations.Station`` as a ``BenchRig``."""
-    c = station.controller
-    return BenchRig(station.diagram, station.plant, c.arm, c.diff_ik, c.servo)
+    loop = station.control_loop
+    return BenchRig(
+        station.diagram, station.plant, loop.arm, loop.controller.diff_ik, loop.servo.command
+    )
 
 
 def rest_posture(plant, setup, in_contact: bool = True) -> np.ndarray:
@@ -67,7 +69,7 @@ def rest_posture(plant, setup, in_contact: bool = True) -> np.ndarray:
     p = c + (n @ (table - c) - REST_DEPTH) * n
     if not in_contact:
         p = np.asarray(scenario.initial_position, float)
-    q0 = SolveToolIK(plant, setup.station.arm, p, n)
+    q0 = SolveToolNormalIK(plant, setup.station.arm, p, n)
     if q0 is None:
         raise ValueError(
             f"{p.tolist()} is out of the arm's reach with the tool normal to the table"
@@ -115,7 +117,7 @@ def MakeCxxYardstick(setup) -> BenchRig:
     feed-forward on the same control plant, a ``DifferentialInverseKinematicsIntegrator`` with the
     station's parameters holding the tool tip's rest pose, and six ``VectorLogSink`` at the
     controller period. Its actuation is the station's: the inverse dynamics plus a contact
-    torque held over each tick (``AddContactController``'s ``actuation`` adds the tick's latched
+    torque held over each tick (``AddJointServo``'s ``actuation`` adds the tick's latched
     ``tau_contact``; here a ``ZeroOrderHold`` of zero torques, sampled every period, in C++),
     through an ``Adder``. Start it like the station, with the tool resting at x^c."""
     scenario = setup.scenario
@@ -128,7 +130,7 @@ def MakeCxxYardstick(setup) -> BenchRig:
     control_context = control.CreateDefaultContext()
     control.SetPositions(control_context, q0)
     X_WE = control.GetFrameByName(TIP_FRAME).CalcPoseInWorld(control_context)
-    diff_ik = builder.AddNamedSystem("diff_ik", MakeDiffIK(arm, control, h))
+    diff_ik = builder.AddNamedSystem("diff_ik", MakeStationDiffIK(arm, control, h))
     pose = builder.AddNamedSystem("pose", ConstantValueSource(AbstractValue.Make(X_WE)))
     use_state = builder.AddNamedSystem("use_state", ConstantValueSource(AbstractValue.Make(True)))
     arm_state = plant.get_state_output_port(arm_instance)

@@ -11,8 +11,8 @@ import numpy as np
 from drake_contact.registry import StationEntry, register_station
 from drake_contact.stations.arm import (
     ArmModel,
-    MakeArmControlPlant,
     MakeArmStation,
+    MakeStationControlPlant,
     SetArmInitialState,
 )
 from drake_contact.stations.plant import ToolPressCurve
@@ -38,7 +38,7 @@ def MakeIiwaStation(setup, meshcat=None):
 
 def MakeIiwaControlPlant(*, gravity=None):
     """The iiwa and its tool alone, finalized: what DiffIK, the feed-forward and reach use."""
-    return MakeArmControlPlant(IIWA, gravity=gravity)
+    return MakeStationControlPlant(IIWA, gravity=gravity)
 
 
 STATION = register_station(

@@ -18,8 +18,8 @@ class Station:
     logs the plant's state at every step and ``contact_loggers`` the generalized contact forces
     of each model instance that moves, ``(instance, logger)``. A driven surface has its
     ``BodyState`` (``surface_state``); a welded one its constant pose ``[p_WS, R_WS row by row]``
-    (``surface_pose``). ``ds`` is the ``ModulatedDS`` in the loop; an arm station has its
-    ``arm_controller.ContactController``."""
+    (``surface_pose``). ``ds`` is the system with the DS's ports in the loop (a ``ModulatedDS``, or
+    an arm's ``ArmTick``); an arm station has its ``controllers.ContactControlLoop``."""
 
     diagram: object  # Diagram
     plant: object  # MultibodyPlant, finalized
@@ -30,7 +30,7 @@ class Station:
     contact_loggers: tuple
     surface_state: object | None = None  # BodyState
     surface_pose: np.ndarray | None = None
-    controller: object | None = None  # ContactController
+    control_loop: object | None = None  # ContactControlLoop
     ds: object | None = None  # ModulatedDS
 
 
@@ -118,7 +118,7 @@ def FinishStation(
     period: float,
     setup,
     meshcat=None,
-    controller=None,
+    control_loop=None,
     ds=None,
 ) -> Station:
     """Exports and logs ``wiring.ports`` (every ``period`` s) and the plant's steps, adds Meshcat
@@ -140,6 +140,6 @@ def FinishStation(
         contact_loggers=contact_loggers,
         surface_state=wiring.surface_state,
         surface_pose=wiring.surface_pose,
-        controller=controller,
-        ds=ds if ds is not None or controller is None else controller.ds,
+        control_loop=control_loop,
+        ds=ds if ds is not None or control_loop is None else control_loop.controller.ds,
     )

@@ -11,8 +11,8 @@ import numpy as np
 from drake_contact.registry import StationEntry, register_station
 from drake_contact.stations.arm import (
     ArmModel,
-    MakeArmControlPlant,
     MakeArmStation,
+    MakeStationControlPlant,
     SetArmInitialState,
 )
 from drake_contact.stations.plant import ToolPressCurve
@@ -42,7 +42,7 @@ def MakeUR5eStation(setup, meshcat=None):
 
 def MakeUR5eControlPlant(*, gravity=None):
     """The UR5e and its tool alone, finalized."""
-    return MakeArmControlPlant(UR5E, gravity=gravity)
+    return MakeStationControlPlant(UR5E, gravity=gravity)
 
 
 STATION = register_station(

@@ -92,8 +92,8 @@ def ConnectModulatedDS(
     (a ``PushConfig``) when given, and the tool's contact force, which reaches the DS's ``F_T_W``
     through a ``ForceSensor`` sampling every ``period`` s (``sensing.force_noise``,
     ``force_delay``; noise from ``seed``). ``sensed_force``, when given, is ``(F_T_W_sampled,
-    F_T_W_sensed)``: the output ports of a ``ds`` that samples the force itself (an
-    ``ArmTick``), and no ``ForceSensor`` is added.
+    F_T_W_sensed)``: the output ports of the force sensor already feeding ``ds`` (an arm's
+    control loop has its own), and no ``ForceSensor`` is added.
 
     Returns the ``DsWiring``: the exported ports every station has and the surface's handle.
     """

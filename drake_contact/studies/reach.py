@@ -6,7 +6,7 @@ The path a start must follow is the law's own (``studies.ideal_path``).
 A start can do the task when at every point of that path, ``step`` of path length apart:
 
 - there is an IK posture with the tool normal to the surface within the joint limits (less
-  ``joint_margin``): the first is ``SolveToolIK`` seeded with the arm's nominal posture, as the station
+  ``joint_margin``): the first is ``SolveToolNormalIK`` seeded with the arm's nominal posture, as the station
   starts, each next one seeded with (and pulled toward) the previous posture;
 - the arm keeps up with the DS: ``|dq_i| <= qdot_max_i dt`` between successive points, ``dt`` the
   DS's time between them (a branch switch or a near-singular posture fails this), and the joint
@@ -28,7 +28,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 from drake_contact import checks as _v
 from drake_contact.law import Phase
 from drake_contact.scenario import Scenario, Setup
-from drake_contact.stations.arm import TIP_FRAME, SolveToolIK
+from drake_contact.stations.arm import TIP_FRAME, SolveToolNormalIK
 from drake_contact.studies.ideal_path import (
     HORIZON,
     PATH_STEP,
@@ -95,7 +95,9 @@ class TaskChecker:
         """Checks the task from ``start`` along ``path`` (its ``ideal_path`` by default)."""
         points, postures = [], []
         if path is None:
-            if SolveToolIK(self.plant, self.arm, start, self.normal) is None:  # before the path
+            if (
+                SolveToolNormalIK(self.plant, self.arm, start, self.normal) is None
+            ):  # before the path
                 n = self.plant.num_positions()
                 return TaskCheck(False, "start: no IK", np.zeros((0, 3)), np.zeros((0, n)), 0.0)
             path = ideal_path(self.setup, start, self.step)
@@ -110,10 +112,10 @@ class TaskChecker:
             return fail(f"incomplete: the task does not end within {HORIZON} s")
         for t, p, v, phase in zip(path.t, path.x, path.v, path.phase, strict=True):
             where = "start" if q_prev is None else Phase(int(phase)).name
-            q = SolveToolIK(self.plant, self.arm, p, self.normal, q_prev)
+            q = SolveToolNormalIK(self.plant, self.arm, p, self.normal, q_prev)
             if q is None and q_prev is not None:
                 # The solver can miss from one seed; the timing check below still applies.
-                q = SolveToolIK(self.plant, self.arm, p, self.normal)
+                q = SolveToolNormalIK(self.plant, self.arm, p, self.normal)
             if q is None:
                 return fail(f"{where}: no IK")
             if np.any(q < self.lower) or np.any(q > self.upper):

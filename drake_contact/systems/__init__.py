@@ -1,6 +1,5 @@
 """Drake LeafSystems, one a module; each wraps plain-numpy logic from the package."""
 
-from drake_contact.systems.arm_tick import ArmTick
 from drake_contact.systems.body_state import BodyState
 from drake_contact.systems.contact_force import ToolContactForce
 from drake_contact.systems.force_pulse import ForcePulse
@@ -14,7 +13,6 @@ from drake_contact.systems.surface_trajectory import SurfaceTrajectory
 from drake_contact.systems.tool_pose_command import ToolPoseCommand
 
 __all__ = [
-    "ArmTick",
     "BodyState",
     "ForcePulse",
     "ForceSensor",

@@ -93,8 +93,8 @@ class ForceSensor(LeafSystem):
 
 
 class ForceSampler:
-    """A force sensor's sampling as plain numbers: ``ForceSensor``'s, and ``ArmTick``'s, which
-    samples the tool's force itself.
+    """A force sensor's sampling as plain numbers: ``ForceSensor``'s (and the robot side's F/T
+    channel's, which samples the same way).
 
     The delay is ``delay / period`` rounded, ``ticks`` whole periods; the n-th sample's noise is
     the n-th ``normal(size=3)`` of ``default_rng(seed)`` times ``noise``, from a table this

@@ -8,6 +8,10 @@ from pydrake.multibody.tree import JacobianWrtVariable
 
 from drake_contact.systems.frame_state import FrameKinematics
 
+#: ``ToolAim``'s ``arm`` for torques over every velocity of its plant: a control plant's, which are
+#: all the arm's.
+ALL_VELOCITIES = "all velocities"
+
 
 def turned_to_normal(R_ref: RotationMatrix, normal) -> RotationMatrix:
     """``R_ref`` turned by the smallest rotation that takes its +z to ``-normal``.
@@ -144,7 +148,8 @@ class ToolAim:
     """``ToolPoseCommand``'s computations as plain functions of a plant context: the pose that
     aims frame E at the DS's next velocity, and the joint torques cancelling a force on E
     (``ArmTick`` calls them in its one evaluation a tick). ``arm``: the model instance whose
-    velocities ``contact_torque`` covers (None: no torques)."""
+    velocities ``contact_torque`` covers, ``ALL_VELOCITIES`` (every velocity of ``plant``), or
+    None (no torques)."""
 
     def __init__(self, plant, frame_E, R_WE: RotationMatrix, period: float, surface=None, arm=None):
         self._plant = plant
@@ -159,7 +164,10 @@ class ToolAim:
         self._h = float(period)
         self._p_EoEo_E = np.zeros(3)
         self.num_arm_velocities = 0
-        if arm is not None:
+        if arm is ALL_VELOCITIES:
+            self._arm_v = np.arange(plant.num_velocities())
+            self.num_arm_velocities = len(self._arm_v)
+        elif arm is not None:
             # The arm's columns of the plant's velocity vector (a driven surface has its own).
             every = np.arange(plant.num_velocities(), dtype=float)
             self._arm_v = plant.GetVelocitiesFromArray(arm, every).astype(int)
