@@ -103,14 +103,10 @@ def test_the_ds_law_sees_the_sensed_normal_force(name):
     context = simulator.get_mutable_context()
     SetInitialState(station, context, setup)
     simulator.AdvanceTo(setup.scenario.duration)
-    if diagram.HasSubsystemNamed("tick"):  # an arm: its tick is the DS and samples the force
-        ds = sensor = diagram.GetSubsystemByName("tick")
-        reading = "F_T_W_sensed"
-    else:
-        ds = diagram.GetSubsystemByName("ds")
-        sensor = diagram.GetSubsystemByName("force_sensor")
-        reading = "F_W_sensed"
-    F = sensor.GetOutputPort(reading).Eval(sensor.GetMyContextFromRoot(context))
+    # An arm's tick is its DS; both stations' wrist sensor is ``force_sensor``.
+    ds = diagram.GetSubsystemByName("tick" if diagram.HasSubsystemNamed("tick") else "ds")
+    sensor = diagram.GetSubsystemByName("force_sensor")
+    F = sensor.GetOutputPort("F_W_sensed").Eval(sensor.GetMyContextFromRoot(context))
     assert np.linalg.norm(F) > 0.5  # free flight: only the noise (std 2 N per axis)
     n = np.zeros(3)
     n[: ds.law.dim] = ds.law.surface.normal
