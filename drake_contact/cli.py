@@ -34,6 +34,12 @@ def _bench(args) -> int:
             trials = 30 if args.trials is None else args.trials
             result = bench_assess(args.scenario or "leave", trials, args.workers, output_dir=out)
             print_assess(result)
+    elif args.what == "hardware":
+        from drake_contact.bench.hardware import bench_hardware, print_hardware
+
+        print_hardware(
+            bench_hardware(args.scenario or "leave", duration=args.duration, output_dir=out)
+        )
     elif args.what == "station":
         from drake_contact.bench.station import bench_station, print_station
 
@@ -41,6 +47,56 @@ def _bench(args) -> int:
             args.scenario or "leave", args.set or [], repeats=args.repeats, output_dir=out
         )
         print_station(result)
+    return 0
+
+
+def _hardware(args) -> int:
+    from drake_contact.hardware.run import (
+        RunControllerSide,
+        RunRobotSide,
+        check_hardware,
+        robot_logs,
+    )
+    from drake_contact.outputs.hardware_results import write_controller_run, write_robot_run
+    from drake_contact.scenario import load_setup
+
+    overrides = list(args.set or [])
+    if getattr(args, "force", None):
+        overrides.append(f"hardware.force={args.force}")
+    if getattr(args, "approach", False):
+        overrides.append("hardware.safety.approach=true")
+    setup = load_setup(args.scenario, args.scenario_file, overrides)
+    drivers = check_hardware(setup)
+    name = setup.scenario.name
+    if args.side == "sim":
+        out = Path(args.output_dir or Path("out") / f"hardware_sim_{name}")
+        robot, context = RunRobotSide(setup, until=args.duration)
+        write_robot_run(robot_logs(robot, context, setup), setup, drivers, out)
+        print(f"robot side of {name}: simulated {context.get_time():.3f} s")
+    else:
+        from drake_contact.hardware.safety import StartRefusedError
+
+        out = Path(args.output_dir or Path("out") / f"hardware_{name}")
+        try:
+            record, logs, loop = RunControllerSide(setup, timeout=args.timeout)
+        except StartRefusedError as error:
+            raise CliError(str(error)) from None
+        write_controller_run(record, logs, setup, drivers, out)
+        if record.metrics.impacts is not None:
+            print(_summary_line(record.metrics))
+        lp = record.loop
+        latency = (
+            "n/a"
+            if lp.latency_p95 is None
+            else f"{lp.latency_median * 1e3:.3g}/{lp.latency_p95 * 1e3:.3g}/{lp.latency_max * 1e3:.3g} ms"
+        )
+        print(
+            f"loop: {lp.statuses} statuses ({lp.statuses_missed} missed, {lp.statuses_stale} stale), "
+            f"status-to-command median/p95/max {latency}, step bound {lp.step_limited}, "
+            f"torque bound {lp.torque_limited}; ended: {lp.end_reason}"
+            + (f" ({lp.message})" if lp.message else "")
+        )
+    print(f"wrote {out}/")
     return 0
 
 
@@ -292,6 +348,37 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {' '.join(message.split())}\n")
 
 
+def _add_hardware_parser(sub) -> None:
+    """``drake-contact hardware sim|control NAME``."""
+    hardware = sub.add_parser(
+        "hardware", help="the controller on a robot over LCM: its robot side or its controller side"
+    )
+    hardware.add_argument(
+        "side", choices=["sim", "control"],
+        help="sim: the simulated robot and its driver; control: the controller side",
+    )  # fmt: skip
+    hardware.add_argument("scenario", help="a named scenario on the iiwa (leave, stop, ...)")
+    hardware.add_argument(
+        "--force", choices=["channel", "torque_external"], default=None,
+        help="control: the wrist force from the F/T channel (default) or the status's external torques",
+    )  # fmt: skip
+    hardware.add_argument(
+        "--approach", action="store_true",
+        help="control: approach a start off the scenario's at hardware.safety.approach_speed",
+    )  # fmt: skip
+    hardware.add_argument(
+        "--duration", type=float, default=None,
+        help="sim: seconds to simulate (default: the start guard, the task and 1 s)",
+    )  # fmt: skip
+    hardware.add_argument(
+        "--timeout", type=float, default=10.0, help="control: seconds to wait for a first status"
+    )
+    hardware.add_argument("--output-dir", default=None)
+    hardware.add_argument("--scenario-file", default=None)
+    hardware.add_argument("--set", action="append", metavar="KEY=VALUE")
+    hardware.set_defaults(handler=_hardware)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(
         prog="drake-contact",
@@ -395,8 +482,10 @@ def build_parser() -> argparse.ArgumentParser:
     cor.add_argument("--approximation", default="lagged", help="sap, lagged or similar")
     cor.set_defaults(handler=_restitution)
 
+    _add_hardware_parser(sub)
+
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, not in tests)")
-    bench.add_argument("what", choices=["law", "campaign", "station"])
+    bench.add_argument("what", choices=["law", "campaign", "station", "hardware"])
     bench.add_argument(
         "--scenario", default=None, help="scenario for 'campaign' and 'station' (default leave)"
     )
@@ -415,6 +504,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="'campaign': the same unpaired campaign on 1 and on 2 workers instead",
     )  # fmt: skip
     bench.add_argument("--dim", type=int, default=3, help="state dimension for 'law' (default 3)")
+    bench.add_argument(
+        "--duration", type=float, default=10.0,
+        help="'hardware': the task's seconds over two processes (default 10)",
+    )  # fmt: skip
     bench.add_argument("--output-dir", default=None, help="write bench.json here")
     bench.set_defaults(handler=_bench)
     return parser

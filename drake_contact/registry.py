@@ -64,7 +64,10 @@ class StationEntry:
     ``supports_fender``: it can hold the fender of set-up 2; ``supports_reach``: ``drake-contact
     reach`` and feasible start draws can check its tasks. ``press_curve(contact) ->
     law.PressCurve`` is its tool's normal force against penetration with a scenario's ``contact``
-    block (``stations.plant.ToolPressCurve``): what the force row's gains are sized with."""
+    block (``stations.plant.ToolPressCurve``): what the force row's gains are sized with.
+    ``drivers(scenario) -> {model instance: driver config}``: the robot-side drivers of a station
+    that runs on a robot over LCM (``drake-contact hardware``) when its scenario's
+    ``model_drivers`` is empty; None: no hardware path."""
 
     name: str
     dim: int
@@ -76,6 +79,7 @@ class StationEntry:
     supports_fender: bool = False
     supports_reach: bool = False
     press_curve: Callable[..., Any] | None = None
+    drivers: Callable[..., Any] | None = None
     description: str = ""
 
 

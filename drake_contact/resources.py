@@ -38,13 +38,15 @@ def AddDrakeContactPackage(parser) -> None:
 
 
 @contextlib.contextmanager
-def _package_map_networking_allowed():
+def package_map_networking_allowed():
     """Temporarily adds "package_map" to a restrictive DRAKE_ALLOW_NETWORK.
 
     With DRAKE_ALLOW_NETWORK=meshcat, Drake 1.51 cannot even construct a Parser: its default
     PackageMap registers the remote package drake_models with PackageMap::AddRemote(), which throws when
     package_map networking is disabled and the download cache holds no copy. Registering the
-    remote downloads nothing; resolving it would, so MakeParser removes it right after.
+    remote downloads nothing; resolving it would, so MakeParser removes it right after. Drake's
+    own builders that make a parser of their own (``ApplyDriverConfigs``'s control plant, which
+    parses the arm's file by its path) are run inside it too.
     """
     old = os.environ.get("DRAKE_ALLOW_NETWORK")
     if old and "package_map" not in old.split(":"):  # unset or "" means: all allowed
@@ -65,7 +67,7 @@ def MakeParser(plant, scene_graph=None):
     """
     from pydrake.multibody.parsing import Parser
 
-    with _package_map_networking_allowed():
+    with package_map_networking_allowed():
         parser = Parser(plant) if scene_graph is None else Parser(plant, scene_graph)
     if parser.package_map().Contains("drake_models"):
         parser.package_map().Remove("drake_models")

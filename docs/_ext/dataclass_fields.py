@@ -122,7 +122,10 @@ def is_drake_struct(t) -> bool:
 
 
 def block_class(t):
-    """The dataclass or Drake struct of a field's type (``X`` or ``X | None``), else None."""
+    """The dataclass or Drake struct of a field's type (``X`` or ``X | None``; of each value of a
+    ``dict[str, X]``, or of its first block ``X`` of ``dict[str, X | Y]``), else None."""
+    if typing.get_origin(t) is dict:
+        t = typing.get_args(t)[1]
     candidates = (
         typing.get_args(t)
         if isinstance(t, types.UnionType) or typing.get_origin(t) is typing.Union
@@ -157,8 +160,12 @@ def dataclass_rows(cls) -> list[Row]:
         block = block_class(hints.get(f.name, f.type))
         if not meaning and block is not None:
             meaning = _first_sentence(block.__doc__ if dataclasses.is_dataclass(block) else "")
+        block_default = default
+        if isinstance(default, dict):  # a mapping of blocks: its first entry's, if of the block
+            first = next(iter(default.values()), None)
+            block_default = first if isinstance(first, block or ()) else None
         rows.append(
-            Row(f.name, annotations.get(f.name, str(f.type)), default, unit, meaning, block, default)
+            Row(f.name, annotations.get(f.name, str(f.type)), default, unit, meaning, block, block_default)
         )  # fmt: skip
     return rows
 
@@ -198,7 +205,7 @@ def yaml_text(value) -> str:
     if isinstance(value, str):
         return value if value else '""'
     if isinstance(value, (int, float, list, tuple, dict)):
-        return json.dumps(value)
+        return json.dumps(value, default=lambda o: f"{type(o).__name__}(...)")
     return f"{type(value).__name__}(...)"
 
 

@@ -409,3 +409,38 @@ def _is_record(record, cases) -> bool:
         and record.get("case") in cases
         and record.get("status") in ("ok", "failed")
     )
+
+
+@dataclass(frozen=True)
+class LoopMetrics:
+    """A hardware run's loop (``drake-contact hardware control``): its timing, what it received
+    and what its safety bounds did. Latencies are wall-clock (s), from a status's receipt to the
+    command that answers it leaving."""
+
+    statuses: int | None = None  # fresh statuses received
+    statuses_missed: int | None = None  # statuses the status times skip over
+    statuses_stale: int | None = None  # statuses whose time was not after the last one's
+    force_messages: int | None = None  # F/T messages received
+    latency_median: float | None = None
+    latency_p95: float | None = None
+    latency_max: float | None = None
+    step_limited: int | None = None  # commands the joint-step bound changed
+    torque_limited: int | None = None  # commands the torque bound changed
+    approach_steps: int | None = None  # commands of the approach move
+    end_reason: str | None = None  # hardware.loop.END_REASONS
+    message: str | None = None
+
+
+@dataclass(frozen=True)
+class HardwareRunRecord:
+    """``metrics.json`` of a hardware run: the analysis of what the controller measured
+    (``metrics``: the same analysis as a simulated run, its contacts counted on the F/T channel's
+    samples, ``force_period`` apart, above ``force_floor`` N, against the surface the law believes
+    in) and the loop's ``LoopMetrics``."""
+
+    metrics: RunMetrics
+    loop: LoopMetrics
+    force_source: str
+    force_period: float
+    force_floor: float
+    contacts_counted_at: str = "the F/T channel's samples"

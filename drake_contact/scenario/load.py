@@ -75,6 +75,15 @@ def _check_keys(data, cls, prefix: str = "") -> None:
         dotted = f"{prefix}{key}"
         if key not in fields:
             raise _unknown_key(dotted, fields)
+        entries = _mapping_of(fields[key])
+        if entries is not None and isinstance(value, dict):
+            # A mapping of blocks (Drake's ``lcm_buses``, ``model_drivers``): each value one, of
+            # the type its YAML tag names (``!IiwaDriver``), the first one without a tag.
+            for name, item in value.items():
+                _check_keys(
+                    _untagged(item), _tagged(item, entries, f"{dotted}.{name}"), f"{dotted}.{name}."
+                )
+            continue
         block = _block_of(fields[key])
         if block is not None:
             _check_keys(value, block, dotted + ".")
@@ -132,8 +141,39 @@ def _fields_of(cls) -> dict:
     return {f.name: f.type for f in cls.__fields__}
 
 
+def _mapping_of(field_type):
+    """The blocks a value of a ``dict[str, X]`` (or ``dict[str, X | Y]``) field may be, in order,
+    or None for any other field."""
+    if typing.get_origin(field_type) is dict:
+        _, value = typing.get_args(field_type)
+        options = typing.get_args(value) or (value,)
+        blocks = tuple(t for t in options if isinstance(t, type) and _is_block(t))
+        if blocks:
+            return blocks
+    return None
+
+
+def _tagged(item, blocks, where: str):
+    """The block a mapping's value is: the one its ``!Tag`` names, or the first."""
+    tag = item.get("_tag") if isinstance(item, dict) else None
+    if tag is None:
+        return blocks[0]
+    for block in blocks:
+        if tag == f"!{block.__name__}":
+            return block
+    names = ", ".join(f"!{b.__name__}" for b in blocks)
+    raise ValueError(f"{where} = {tag} is unknown: allowed one of {names}")
+
+
+def _untagged(item):
+    return {k: v for k, v in item.items() if k != "_tag"} if isinstance(item, dict) else item
+
+
 def _block_of(field_type):
-    """The block a field holds (``X`` or ``X | None``), or None for a plain value."""
+    """The block a field holds (``X`` or ``X | None``), or None for a plain value (a mapping of
+    blocks included: ``_mapping_of``)."""
+    if _mapping_of(field_type) is not None:
+        return None
     if isinstance(field_type, str):
         field_type = getattr(schema, field_type, None)
     if isinstance(field_type, type) and _is_block(field_type):

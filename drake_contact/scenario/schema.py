@@ -4,6 +4,8 @@
 from dataclasses import dataclass, field
 
 from pydrake.common.yaml import yaml_dump_typed
+from pydrake.lcm import DrakeLcmParams
+from pydrake.manipulation import IiwaDriver
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
@@ -240,6 +242,72 @@ class EndingConfig:
 
 
 @dataclass
+class SafetyConfig:
+    """The controller side's rules on a robot (``drake-contact hardware control``): what it sends,
+    and when it stops sending (``hardware.safety``; each rule has a fault-injection test)."""
+
+    #: s, > 0: nothing is sent before the first status, nor within this long after it: the real
+    #: driver aborts on a command within its ``--start_command_guard`` (0.25 s by default).
+    start_guard: float = 0.5
+    #: m, > 0: the measured tool tip farther than this from ``initial_position`` (or its axis
+    #: farther than start_angle_tolerance_deg from the start's): the start is refused.
+    start_tolerance: float = 0.005
+    start_angle_tolerance_deg: float = 3.0  # deg, > 0
+    #: true: a start off the scenario's is first approached, in joint space at no more than
+    #: approach_speed (rad/s) on any joint, instead of refused.
+    approach: bool = False
+    approach_speed: float = 0.1  # rad/s, > 0
+    #: (0, 1]: each tick's commanded joint step stays within this fraction of the joint velocity
+    #: limits times the period (from the last command sent).
+    joint_velocity_fraction: float = 1.0
+    #: N m, > 0: the driver's external-torque stop (``--ext_trq_limit``), scaled per joint by
+    #: ``hardware.safety.EXT_TORQUE_SCALE``; the commanded torque stays within torque_fraction of it.
+    ext_torque_limit: float = 60.0
+    torque_fraction: float = 0.5  # (0, 1)
+    #: > 0: no fresh status (missing, or with a time not after the last one's) for more than this
+    #: many periods: the controller holds the last measured position, stops the task and says so.
+    status_timeout_periods: int = 5
+
+
+@dataclass
+class StationServoDriver:
+    """A robot-side driver (``model_drivers``, tag ``!StationServoDriver``): the station's own joint
+    velocity servo and inverse-dynamics feed-forward (``controllers.AddJointServo``'s) behind the
+    iiwa's LCM messages, in place of Drake's ``IiwaDriver``. It realizes each ``IIWA_COMMAND``
+    relative to the status it answers (the command's ``utime``), publishes ``IIWA_STATUS`` every
+    ``lcm_status_period`` and the contact's joint torques low-passed by ``ext_joint_filter_tau``
+    (s) as the external torques, as the iiwa's simulated driver does."""
+
+    lcm_bus: str = "default"
+    lcm_status_period: float = 0.005  # s: the status period; the controller's period
+    ext_joint_filter_tau: float = 0.01  # s, > 0
+    servo_bandwidth: float | None = None  # rad/s, > 0; None: controller.servo_bandwidth
+
+
+@dataclass
+class HardwareConfig:
+    """The LCM channels and rates beside Drake's own driver blocks (``lcm_buses``,
+    ``model_drivers``) for ``drake-contact hardware sim`` (the robot side) and ``hardware
+    control`` (the controller side)."""
+
+    #: The wrist F/T sensor's channel (``lcmt_force_torque``: the contact force on the tool in
+    #: the tool mount's frame, N), on the arm driver's bus.
+    force_channel: str = "FT_SENSOR"
+    force_period: float = 0.001  # s, > 0: the simulated F/T sensor's publishing period
+    #: Where the controller's measured wrist force comes from: "channel" (the F/T channel) or
+    #: "torque_external" (``pinv(J^T) tau_ext`` of the status's external joint torques).
+    force: str = "channel"
+    #: N, >= 0, or None: the analysis counts a contact where the measured normal force exceeds
+    #: this (None: 1e-12 N without force noise, else 5 sensing.force_noise).
+    contact_force_floor: float | None = None
+    realtime_rate: float = 1.0  # > 0: the robot side's pace (1: real time)
+    #: m, or None: where the simulated robot's tool tip starts (None: initial_position), held
+    #: normal to the surface: a start the controller must refuse or approach.
+    robot_start: list[float] | None = None
+    safety: SafetyConfig = field(default_factory=SafetyConfig)
+
+
+@dataclass
 class Scenario:
     name: str = "custom"  # the scenario's name: its output folder (out/NAME) and its tables' label
     station: str = "planar"  # a registered station: "planar", "iiwa", "ur5e", ...
@@ -287,6 +355,16 @@ class Scenario:
     #: The row of the paper's tables this task reproduces (a key of ``scenario.paper.PAPER``): its
     #: values are the paper column beside ours. None when the paper has no such task.
     paper: str | None = None
+    #: Drake's LCM buses, ``{name: DrakeLcmParams}`` (``ApplyLcmBusConfig``), for the hardware
+    #: commands; the default bus is LCM's default URL.
+    lcm_buses: dict[str, DrakeLcmParams] = field(
+        default_factory=lambda: {"default": DrakeLcmParams()}
+    )
+    #: Drake's driver configs by model instance (``ApplyDriverConfigs``): the arm's
+    #: ``IiwaDriver`` on the robot side, whose ``lcm_bus`` the controller side uses too. Empty:
+    #: the station's own (its registry entry's ``drivers``), written beside a hardware run.
+    model_drivers: dict[str, StationServoDriver | IiwaDriver] = field(default_factory=dict)
+    hardware: HardwareConfig = field(default_factory=HardwareConfig)
 
     def __eq__(self, other):
         # Drake's config structs compare by identity: two scenarios are equal when they dump the

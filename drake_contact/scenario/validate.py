@@ -160,6 +160,7 @@ def checked_parts(scenario: Scenario):
             sensing.force_delay,
             f"a whole multiple of controller.period = {period}",
         )
+    validate_hardware(scenario)
     return law, true, nominal
 
 
@@ -253,3 +254,52 @@ def validate_simulator(config: SimulatorConfig) -> None:
     if config.start_time != 0.0:
         _v.fail("simulator.start_time", config.start_time, "0 (a run starts at t = 0 s)")
     _v.nonnegative("simulator.target_realtime_rate", config.target_realtime_rate)
+
+
+def validate_hardware(scenario: Scenario) -> None:
+    """The hardware path's blocks (``lcm_buses``, ``model_drivers``, ``hardware``), each failure
+    naming its field: checked with the rest of the scenario, before anything runs."""
+    from drake_contact.scenario.schema import StationServoDriver
+
+    hw = scenario.hardware
+    _v.choice("hardware.force", hw.force, ("channel", "torque_external"))
+    _v.positive("hardware.force_period", hw.force_period)
+    _v.positive("hardware.realtime_rate", hw.realtime_rate)
+    if hw.contact_force_floor is not None:
+        _v.nonnegative("hardware.contact_force_floor", hw.contact_force_floor)
+    if hw.robot_start is not None:
+        _v.vector("hardware.robot_start", hw.robot_start, len(scenario.initial_position))
+    s = hw.safety
+    _v.positive("hardware.safety.start_guard", s.start_guard)
+    _v.positive("hardware.safety.start_tolerance", s.start_tolerance)
+    _v.positive("hardware.safety.start_angle_tolerance_deg", s.start_angle_tolerance_deg)
+    _v.positive("hardware.safety.approach_speed", s.approach_speed)
+    if not 0.0 < s.joint_velocity_fraction <= 1.0:
+        _v.fail("hardware.safety.joint_velocity_fraction", s.joint_velocity_fraction, "(0, 1]")
+    _v.positive("hardware.safety.ext_torque_limit", s.ext_torque_limit)
+    if not 0.0 < s.torque_fraction < 1.0:
+        _v.fail("hardware.safety.torque_fraction", s.torque_fraction, "(0, 1)")
+    if not (isinstance(s.status_timeout_periods, int) and s.status_timeout_periods > 0):
+        _v.fail(
+            "hardware.safety.status_timeout_periods", s.status_timeout_periods, "an integer > 0"
+        )
+    if not scenario.lcm_buses:
+        _v.fail("lcm_buses", scenario.lcm_buses, "at least one bus")
+    period = scenario.controller.period
+    for name, driver in scenario.model_drivers.items():
+        where = f"model_drivers.{name}"
+        _v.choice(f"{where}.lcm_bus", driver.lcm_bus, tuple(scenario.lcm_buses))
+        if abs(driver.lcm_status_period - period) > 1e-12:
+            _v.fail(
+                f"{where}.lcm_status_period", driver.lcm_status_period,
+                f"controller.period = {period:g} s (the controller steps once per status)",
+            )  # fmt: skip
+        if isinstance(driver, StationServoDriver):
+            _v.positive(f"{where}.ext_joint_filter_tau", driver.ext_joint_filter_tau)
+            if driver.servo_bandwidth is not None:
+                _v.positive(f"{where}.servo_bandwidth", driver.servo_bandwidth)
+        elif driver.control_mode != "position_and_torque":
+            _v.fail(
+                f"{where}.control_mode", driver.control_mode,
+                "position_and_torque (the contact feed-forward is a joint torque)",
+            )  # fmt: skip

@@ -249,31 +249,45 @@ def _AddStationControlLoop(
     # DiffIK and the feed-forward see the arm and its tool alone (a control plant): a driven
     # surface's joints are not the robot's.
     control = setup.station.make_control_plant(gravity=scenario.gravity)
-    plane = surface_is_flat(scenario.surface)
     return AddContactControlLoop(
         builder,
         plant=plant,
         arm=arm_instance,
         tool_frame=tip,
         control_plant=control,
-        law=setup.law,
-        nominal=setup.nominal,
-        period=scenario.controller.period,
         servo_bandwidth=scenario.controller.servo_bandwidth,
-        nominal_posture=arm.nominal_posture,
-        modulated=scenario.modulation.enabled,
-        baseline=scenario.modulation.baseline,
-        X_WS0=surface_body.EvalPoseInWorld(plant.CreateDefaultContext()),
-        # On a plane the tool is held along -normal; on a curved surface it follows the local
-        # normal of the surface the law believes in (the true one is concentric: the same normals).
-        normal=scenario.surface.normal if plane else None,
-        follow_surface=not plane,
-        joint_centering_gain=arm.joint_centering_gain,
         # The wrist F/T sensor.
         tool_body=tool_body,
         force_delay=scenario.sensing.force_delay,
         force_noise=scenario.sensing.force_noise,
         force_seed=(scenario.seed, FORCE_SENSOR_STREAM),
+        **ContactControllerBlocks(
+            arm, setup, X_WS0=surface_body.EvalPoseInWorld(plant.CreateDefaultContext())
+        ),
+    )
+
+
+def ContactControllerBlocks(arm: ArmModel, setup, X_WS0=None) -> dict:
+    """What ``controllers.AddContactController`` takes of ``setup`` on ``arm`` (beside its control
+    plant and tool frame): the law, the nominal DS, the period, the arm's posture and null-space
+    pull, the baseline switch and how the tool is held. The station and the controller side of a
+    robot (``hardware.control``) both close the same controller with these. ``X_WS0``: the
+    surface body's pose (a moving surface's motion is measured from it)."""
+    scenario = setup.scenario
+    plane = surface_is_flat(scenario.surface)
+    return dict(
+        law=setup.law,
+        nominal=setup.nominal,
+        period=scenario.controller.period,
+        nominal_posture=arm.nominal_posture,
+        modulated=scenario.modulation.enabled,
+        baseline=scenario.modulation.baseline,
+        X_WS0=X_WS0,
+        # On a plane the tool is held along -normal; on a curved surface it follows the local
+        # normal of the surface the law believes in (the true one is concentric: the same normals).
+        normal=scenario.surface.normal if plane else None,
+        follow_surface=not plane,
+        joint_centering_gain=arm.joint_centering_gain,
     )
 
 

@@ -36,6 +36,15 @@ def MakeIiwaStation(setup, meshcat=None):
     return MakeArmStation(IIWA, setup, meshcat)
 
 
+def IiwaRobotDrivers(scenario) -> dict:
+    """The iiwa's robot-side driver (``drake-contact hardware sim``) when the scenario names none:
+    the station's own servo behind the iiwa's LCM messages (``StationServoDriver``), its status
+    every controller period, on the bus ``default``."""
+    from drake_contact.scenario.schema import StationServoDriver
+
+    return {IIWA.instance: StationServoDriver(lcm_status_period=scenario.controller.period)}
+
+
 def MakeIiwaControlPlant(*, gravity=None):
     """The iiwa and its tool alone, finalized: what DiffIK, the feed-forward and reach use."""
     return MakeStationControlPlant(IIWA, gravity=gravity)
@@ -53,6 +62,7 @@ STATION = register_station(
         supports_fender=True,
         supports_reach=True,
         press_curve=functools.partial(ToolPressCurve, "contact_tool.sdf"),
+        drivers=IiwaRobotDrivers,
         description="a KUKA iiwa 14 with its contact tool, DiffIK and a joint velocity servo",
     )
 )

@@ -99,3 +99,57 @@ def SetJointServoSample(servo: Diagram, root_context, state) -> None:
     """Sets the held sample ``[q(t_0), v(t_0)]`` of a ``JointServoCommand`` in ``root_context``."""
     sample = servo.GetSubsystemByName("sample")
     sample.GetMyMutableContextFromRoot(root_context).SetDiscreteState(np.asarray(state, float))
+
+
+def StatusServoCommand(
+    num_joints: int, period: float, servo_bandwidth: float, command_delay: float = 0.0
+) -> Diagram:
+    """``JointServoCommand``'s outputs for a command that arrives over a link: computed from the
+    state it answers (``status_state``, the ``[q, v]`` its status carried) and realized from the
+    state the joints have when it takes effect (``state``, sampled at the ticks), all in C++.
+
+    .. pydrake_system::
+
+        name: StatusServoCommand
+        input_ports:
+        - q_cmd
+        - status_state
+        - state
+        output_ports:
+        - desired_state
+        - desired_acceleration
+
+    With ``[q_s, v_s]`` the status state, ``v_ik = (q_cmd - q_s) / h`` is the velocity the command
+    asks for one period after its status: ``desired_acceleration`` ``(v_ik - v_s) / h`` and
+    ``desired_state`` ``[q_cmd, v(t_k) + beta (v_ik - v_s)]``, ``v(t_k)`` the velocity sampled at
+    the tick (a ``ZeroOrderHold`` named ``sample``; ``SetJointServoSample`` sets its first value).
+    With ``status_state`` the sample itself it is ``JointServoCommand``.
+    """
+    n, h = int(num_joints), float(period)
+    beta = servo_target_fraction(servo_bandwidth, period, command_delay)
+    builder = DiagramBuilder()
+    sample = builder.AddNamedSystem("sample", ZeroOrderHold(h, 2 * n))
+    stack = builder.AddNamedSystem("stack", Multiplexer([n, 2 * n, 2 * n]))
+    builder.Connect(sample.get_output_port(), stack.get_input_port(2))
+    eye, zero = np.eye(n), np.zeros((n, n))
+    # u = [q_cmd, q_s, v_s, q_k, v_k].
+    D_state = np.block(
+        [
+            [eye, zero, zero, zero, zero],
+            [beta / h * eye, -beta / h * eye, -beta * eye, zero, eye],
+        ]
+    )
+    D_accel = np.block([[eye / h**2, -eye / h**2, -eye / h, zero, zero]])
+    desired_state = builder.AddNamedSystem("desired_state", MatrixGain(D_state))
+    desired_accel = builder.AddNamedSystem("desired_acceleration", MatrixGain(D_accel))
+    builder.Connect(stack.get_output_port(), desired_state.get_input_port())
+    builder.Connect(stack.get_output_port(), desired_accel.get_input_port())
+    builder.ExportInput(stack.get_input_port(0), "q_cmd")
+    builder.ExportInput(stack.get_input_port(1), "status_state")
+    builder.ExportInput(sample.get_input_port(), "state")
+    builder.ExportOutput(desired_state.get_output_port(), "desired_state")
+    builder.ExportOutput(desired_accel.get_output_port(), "desired_acceleration")
+    diagram = builder.Build()
+    diagram.set_name("StatusServoCommand")
+    diagram.beta = beta
+    return diagram
