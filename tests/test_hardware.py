@@ -248,6 +248,14 @@ def test_the_wrist_force_from_external_torques_is_the_wrench_they_balance():
     np.testing.assert_allclose(system.get_output_port().Eval(context), F, atol=1e-9)
 
 
+def test_the_controller_side_builds_with_either_force_source():
+    from drake_contact.hardware.control import MakeControllerSide
+
+    for source in ("channel", "torque_external"):
+        side = MakeControllerSide(load_setup("leave", overrides=[f"hardware.force={source}"]))
+        assert side.diagram.HasSubsystemNamed("wrist_force") and side.force_source == source
+
+
 def test_bad_hardware_fields_are_named_before_anything_runs():
     for bad, field in [
         ("hardware.safety.torque_fraction=1.5", "hardware.safety.torque_fraction"),

@@ -68,10 +68,11 @@ def MakeControllerSide(setup) -> ControllerSide:
         force = WristForceFromChannel(control, control.GetFrameByName(SENSOR_FRAME))
     else:
         force = WristForceFromExternalTorque(control, control.GetFrameByName(TIP_FRAME))
+    builder.AddNamedSystem("wrist_force", force)
+    if source == "torque_external":
         builder.Connect(
             status.GetOutputPort("torque_external"), force.GetInputPort("torque_external")
         )
-    builder.AddNamedSystem("wrist_force", force)
     builder.Connect(measured.get_output_port(), force.GetInputPort("state"))
     builder.Connect(force.get_output_port(), controller.measured_force)
     diagram = builder.Build()

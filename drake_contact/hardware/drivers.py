@@ -99,11 +99,14 @@ class StatusStateSample(LeafSystem):
         input_ports:
         - state
         - command_time
+        - q_cmd
         output_ports:
         - status_state
 
-    A command older than the last two statuses (none came since) is realized from the newest: the
-    arm goes to its position and holds there, as a driver holds its last command. The captured
+    A command one period late (its successor lost or late) lets the arm coast at its velocity
+    (the state asking ``q_cmd`` for no acceleration); an older one (none came since) is realized
+    from the newest state: the arm goes to its position and holds there, as a driver holds its
+    last command. The captured
     states are a short history held by the system, not by its context (a helper of the
     simulated robot, whose publish events cannot write the context): ``SetStart`` resets it.
     """
@@ -112,6 +115,8 @@ class StatusStateSample(LeafSystem):
         super().__init__()
         self._state = self.DeclareVectorInputPort("state", num_states)
         self._time = self.DeclareVectorInputPort("command_time", 1)
+        self._q_cmd = self.DeclareVectorInputPort("q_cmd", num_states // 2)
+        self._h = float(period)
         self._half = 0.5 * float(period)
         self._history = deque(maxlen=4)  # (status time, state), newest last
         self.DeclarePeriodicPublishEvent(period, 0.0, self.Capture)
@@ -122,15 +127,24 @@ class StatusStateSample(LeafSystem):
 
     def CalcState(self, context, output):
         t_command = self._time.Eval(context)[0]
+        history = list(self._history)
         # A command answers the latest status, or the one before while the latest's answer is on
-        # its way; an older one (its successor lost or late) is realized from the newest state:
-        # the servo takes the arm back to the commanded position and holds it there, as a driver
-        # holds its last command, instead of repeating its acceleration.
-        for t, x in list(self._history)[-2:]:
+        # its way: realized from the state it answers.
+        for t, x in history[-2:]:
             if abs(t - t_command) < self._half:
                 output.SetFromVector(x)
                 return
-        output.SetFromVector(self._history[-1][1])
+        newest = history[-1][1]
+        if len(history) >= 3 and abs(history[-3][0] - t_command) < self._half:
+            # One period late (its successor lost or late): the arm coasts at its velocity, the
+            # state that makes the command ask for no acceleration.
+            n = len(newest) // 2
+            q_cmd = self._q_cmd.Eval(context)
+            output.SetFromVector(np.concatenate([q_cmd - self._h * newest[n:], newest[n:]]))
+            return
+        # Older (no command came since): the servo takes the arm to the commanded position and
+        # holds it there, as a driver holds its last command.
+        output.SetFromVector(newest)
 
     def SetStart(self, x0) -> None:
         """The history: the state ``x0`` at time 0."""
@@ -171,6 +185,7 @@ def AddStationServoDriver(builder, driver: StationServoDriver, *, plant, instanc
     sample = builder.AddNamedSystem("status_state", StatusStateSample(2 * n, period=h))
     builder.Connect(arm_state, sample.GetInputPort("state"))
     builder.Connect(receiver.GetOutputPort("time"), sample.GetInputPort("command_time"))
+    builder.Connect(receiver.GetOutputPort("position"), sample.GetInputPort("q_cmd"))
     servo = builder.AddNamedSystem(
         "servo_command",
         StatusServoCommand(n, h, servo_bandwidth_of(driver, scenario), plant.time_step()),

@@ -78,6 +78,7 @@ class ControllerLoop:
         self._first = None
         self._k = 0
         self._q_sent = None
+        self._k_sent = None  # the task step of the last command sent
         self._q_measured = None
         controller = self.side.controller
         control = controller.control_plant
@@ -248,9 +249,10 @@ class ControllerLoop:
         if self.fault is not None:
             self.fault(self)
         q_cmd, tau = self.pending
-        limited = self._limits.apply(q_cmd, tau, self._q_sent)
+        periods = 1 if self._k_sent is None else self._k - self._k_sent
+        limited = self._limits.apply(q_cmd, tau, self._q_sent, periods)
         published = self._send(limited.q, limited.tau)
-        self._q_sent = limited.q
+        self._q_sent, self._k_sent = limited.q, self._k
         self._record(q_cmd, tau, limited, published)
         self._k += 1
         if self._k * self.h >= self.setup.scenario.duration - 1e-9:

@@ -29,7 +29,7 @@ class Limited:
 class CommandLimits:
     """The bounds on each command sent: the joint step from the last command sent within
     ``joint_velocity_fraction`` of the joint velocity limits ``v_limit`` (rad/s) times the
-    ``period``; each torque within ``torque_fraction`` of the driver's external-torque stop
+    ``period`` (times the periods since the last command sent); each torque within ``torque_fraction`` of the driver's external-torque stop
     ``ext_torque_limit * EXT_TORQUE_SCALE`` (N m)."""
 
     def __init__(
@@ -39,9 +39,12 @@ class CommandLimits:
         scale = EXT_TORQUE_SCALE[: len(self.max_step)]
         self.max_torque = float(torque_fraction) * float(ext_torque_limit) * scale
 
-    def apply(self, q_cmd, tau, q_last) -> Limited:
+    def apply(self, q_cmd, tau, q_last, periods: int = 1) -> Limited:
+        """The command bounded from ``q_last``, the last one sent ``periods`` periods before (a
+        status missed between them leaves the joints that much more room)."""
         q_cmd, tau, q_last = (np.asarray(x, float) for x in (q_cmd, tau, q_last))
-        q = np.clip(q_cmd, q_last - self.max_step, q_last + self.max_step)
+        step = max(1, int(periods)) * self.max_step
+        q = np.clip(q_cmd, q_last - step, q_last + step)
         t = np.clip(tau, -self.max_torque, self.max_torque)
         return Limited(q, t, bool(np.any(q != q_cmd)), bool(np.any(t != tau)))
 
