@@ -78,6 +78,8 @@ RESULTS: list[Result] = [
     ),
     # Table II: the uncertain surface, both signs of eta.
     campaign("uncertain", "table2", "uncertain", extra=("versus_surface_offset.png",)),
+    # Table II at the paper's start spread (its feasible part for each trial's eta).
+    campaign("table2", "table2", "table2", extra=("versus_surface_offset.png",)),
     # Fig. 2: the paper's 2-D example.
     Result("fig2", "fig2", ("run", "planar", "--compare"), RUN_COMPARE),
     Result("fig2_paper_law", "fig2", ("run", "planar", *PAPER_LAW), ("metrics.json",)),

@@ -182,3 +182,24 @@ def test_proposition1_limits_give_rho_and_omega_and_are_recorded():
     assert s.modulation.rho * s.modulation.omega == pytest.approx(vn_max)
     with pytest.raises(ValueError, match="modulation.normal_limits"):
         load_setup("leave", overrides=["modulation.normal_limits=[-0.2, 1.0]"])
+
+
+def test_on_an_uncertain_table_each_start_is_drawn_for_the_trials_true_table():
+    """table2: a trial draws eta first, then a start whose whole task is feasible on its true
+    table: above it, and the law's path moved onto it reachable. A start below the true table is
+    refused whatever the arm can reach; eta = 0 is the plain check."""
+    setup = load_setup("table2")
+    checker = TaskChecker(setup)
+    s = setup.scenario
+    n, p0 = np.array([0.0, 0.0, 1.0]), np.array(s.surface.point)
+    low = np.array(s.initial_position) - np.array([0.0, 0.0, s.initial_position_range[2]])
+    eta = (low - p0) @ n + 0.01  # the true table 10 mm above the lowest start
+    refused = checker.check_on_true_surface(low, eta)
+    assert not refused.feasible and refused.reason == "start: below the true surface"
+    plain = checker.check(s.initial_position)
+    same = checker.check_on_true_surface(s.initial_position, 0.0)
+    np.testing.assert_array_equal(same.postures, plain.postures)
+    for index in range(4):
+        position, offset, _ = draw_trial(setup, 0, index, checker)
+        assert (np.asarray(position) - p0) @ n > offset  # above the trial's true table
+        assert checker.check_on_true_surface(position, offset).feasible

@@ -131,6 +131,27 @@ class TaskChecker:
             q_prev, t_prev = q, t
         return TaskCheck(True, "", np.array(points), np.array(postures), worst, *times)
 
+    def check_on_true_surface(self, start, surface_offset: float) -> TaskCheck:
+        """``check`` of the task on a true surface ``surface_offset`` (eta, m) along the normal
+        from the believed one: the start must lie above it, and the path is the law's ideal path
+        from ``start - eta n`` moved by ``eta n`` (the law anchors its task on the surface it
+        touches, so the slide and the departure run on the true surface)."""
+        if surface_offset == 0.0:
+            return self.check(start)
+        start = np.asarray(start, float)
+        shift = surface_offset * self.normal
+        point = np.asarray(self.scenario.surface.point, float)
+        if not (start - point - shift) @ self.normal > 0.0:
+            n = self.plant.num_positions()
+            return TaskCheck(
+                False, "start: below the true surface", np.zeros((0, 3)), np.zeros((0, n)), 0.0
+            )
+        if SolveToolIK(self.plant, self.arm, start, self.normal) is None:
+            n = self.plant.num_positions()
+            return TaskCheck(False, "start: no IK", np.zeros((0, 3)), np.zeros((0, n)), 0.0)
+        path = ideal_path(self.setup, start - shift, self.step)
+        return self.check(start, dataclasses.replace(path, x=path.x + shift))
+
 
 def box_of(setup: Setup) -> tuple[np.ndarray, np.ndarray]:
     """``(centre, half_widths)`` of the start box: ``initial_position +- initial_position_range``,
@@ -231,9 +252,11 @@ def draw_start(
     *,
     checker: TaskChecker | None = None,
     max_draws: int = MAX_DRAWS,
+    surface_offset: float = 0.0,
 ) -> tuple[list[float], int]:
     """Trial ``index``'s start: uniform in the start box, redrawn until the whole task is feasible
-    from it (the exact check, not the map). A function of (seed, index) alone.
+    from it (the exact check, not the map) on the true surface, ``surface_offset`` (eta, m) along
+    the normal from the believed one. A function of (seed, index) and eta alone.
 
     Returns ``(start, draws)``. The first draw is the one ``trials.draw_trial`` makes from the
     same generator, so a box the arm fully reaches gives the plain draw's starts. Raises
@@ -244,7 +267,7 @@ def draw_start(
     rng = np.random.default_rng([seed, index])
     for k in range(1, int(max_draws) + 1):
         start = centre + rng.uniform(-1.0, 1.0, 3) * half
-        if checker.check(start).feasible:
+        if checker.check_on_true_surface(start, surface_offset).feasible:
             return [float(x) for x in start], k
     _v.fail(
         "initial_position_range",

@@ -39,8 +39,9 @@ def draw_trial(
     offset, and overrides for a push or a surface motion whose direction is random.
 
     With ``initial_position_draw: feasible`` the start is ``studies.reach.draw_start``'s (redrawn
-    until the whole task is feasible; ``checker`` is its ``TaskChecker``, built once per campaign);
-    the other draws come from the same generator after the box's first draw, as before."""
+    until the whole task is feasible on the trial's true surface; ``checker`` is its
+    ``TaskChecker``, built once per campaign); the other draws come from the same generator after
+    the box's first draw."""
     scenario = setup.scenario
     rng = np.random.default_rng([seed, index])
     center = np.asarray(scenario.initial_position, float)
@@ -48,13 +49,13 @@ def draw_trial(
     if scenario.initial_position_range is not None:
         spread = np.asarray(scenario.initial_position_range, float)
     position = center + rng.uniform(-1.0, 1.0, center.shape) * spread
-    if scenario.initial_position_draw == "feasible":
-        from drake_contact.studies.reach import draw_start
-
-        position, _ = draw_start(setup, seed, index, checker=checker)
     offset = scenario.surface_offset
     if scenario.surface_offset_range is not None:
         offset = float(rng.uniform(*scenario.surface_offset_range))
+    if scenario.initial_position_draw == "feasible":
+        from drake_contact.studies.reach import draw_start
+
+        position, _ = draw_start(setup, seed, index, checker=checker, surface_offset=offset)
     overrides = []
     d = center.shape[0]
     push, motion = scenario.push, scenario.surface_motion
