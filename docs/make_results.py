@@ -3,6 +3,7 @@
     python docs/make_results.py                 # every result (hours: the 30-trial campaigns)
     python docs/make_results.py --only fig2     # one result (repeatable)
     python docs/make_results.py --list          # the results, their commands and their state
+    python docs/make_results.py --check         # fails naming each result older than its code
 
 Each result runs one ``drake-contact`` command into a temporary folder, then keeps under
 ``docs/results/<name>/`` exactly the files its page needs (``keep``: every one must have been
@@ -11,13 +12,21 @@ as ``output.txt`` where the page shows it, and ``command.txt`` (the command and 
 ``RESULTS`` below is the one list of results: ``docs/conf.py`` builds a results page only once
 every result it shows has its ``command.txt``, and the results index lists the rest as not
 generated yet. No number on a results page is typed by hand.
+
+A result is stale once what produced it changed after it was generated: its command, or the files
+of ``Result.produced_by`` (the package's code and models, and ``pyproject.toml``'s pins).
+``command.txt`` records the commit it was generated at and a digest of those files there;
+``--check`` compares them with HEAD (the digest first, so a result generated before a rebase
+still checks; else the commit's history) and exits 1 naming every stale result.
 """
 
 from __future__ import annotations
 
 import argparse
 import glob
+import hashlib
 import platform
+import re
 import shutil
 import subprocess
 import sys
@@ -41,6 +50,11 @@ MAP = (
 #: The paper's law on a scenario that holds its contact by default (``run.paper_law``).
 PAPER_LAW = ("--paper-law",)
 
+#: What produces a result (git pathspecs, relative to the repository's root): the package and its
+#: models, and the pins of its dependencies. The benchmarks' code produces only the benchmarks.
+PRODUCER = ("drake_contact", "models", "pyproject.toml", ":(exclude)drake_contact/bench")
+BENCH_PRODUCER = ("drake_contact", "models", "pyproject.toml")
+
 
 @dataclass(frozen=True)
 class Result:
@@ -52,6 +66,7 @@ class Result:
     keep: tuple[str, ...]  # files (or globs) of the output folder
     stdout: bool = False  # keep the printed output as output.txt
     cost: str = "seconds"  # "seconds", "minutes" or "hours" (on this 2-core machine)
+    produced_by: tuple[str, ...] = PRODUCER  # git pathspecs of what produces it (``--check``)
 
 
 def campaign(name, page, scenario, trials=30, workers=2, extra=()):
@@ -119,7 +134,13 @@ RESULTS: list[Result] = [
     ),
     # Benchmarks (speed on this machine; the load average is in bench.json).
     Result(
-        "bench_law", "benchmarks", ("bench", "law"), ("bench.json",), stdout=True, cost="minutes"
+        "bench_law",
+        "benchmarks",
+        ("bench", "law"),
+        ("bench.json",),
+        stdout=True,
+        cost="minutes",
+        produced_by=BENCH_PRODUCER,
     ),
     Result(
         "bench_station",
@@ -128,6 +149,7 @@ RESULTS: list[Result] = [
         ("bench.json",),
         stdout=True,
         cost="minutes",
+        produced_by=BENCH_PRODUCER,
     ),
     Result(
         "bench_campaign",
@@ -136,6 +158,7 @@ RESULTS: list[Result] = [
         ("bench.json",),
         stdout=True,
         cost="hours",
+        produced_by=BENCH_PRODUCER,
     ),
 ]
 
@@ -166,26 +189,85 @@ def command_line(result: Result) -> str:
     return "drake-contact " + " ".join(result.argv)
 
 
-def _versions() -> str:
+def _git(*args, cwd: Path = DOCS) -> str:
+    return subprocess.run(
+        ["git", *args], cwd=cwd, capture_output=True, text=True, check=True
+    ).stdout
+
+
+def _dirty(cwd: Path = DOCS) -> bool:
+    """A change to the code, not to the results this script writes."""
+    changed = _git(
+        "status", "--porcelain", "--untracked-files=no", "--", "..", ":(exclude)results", cwd=cwd
+    )
+    return bool(changed.strip())
+
+
+def producer_digest(result: Result, commit: str = "HEAD", cwd: Path = DOCS) -> str:
+    """A digest of the files that produce ``result`` at ``commit`` (their paths and blobs)."""
+    top = Path(_git("rev-parse", "--show-toplevel", cwd=cwd).strip())
+    paths = [p for p in result.produced_by if not p.startswith(":(exclude)")]
+    excluded = tuple(
+        p.removeprefix(":(exclude)") + "/" for p in result.produced_by if p not in paths
+    )
+    listing = _git("ls-tree", "-r", commit, "--", *paths, cwd=top).splitlines()
+    kept = [line for line in listing if not line.split("\t", 1)[1].startswith(excluded)]
+    return hashlib.sha1("\n".join(kept).encode()).hexdigest()[:16]
+
+
+def _versions(result: Result) -> str:
     from importlib.metadata import version
 
     import drake_contact
 
-    def git(*args):
-        return subprocess.run(
-            ["git", *args], cwd=DOCS, capture_output=True, text=True, check=True
-        ).stdout
-
     try:
-        # Dirty: a change to the code, not to the results this script writes.
-        changed = git(
-            "status", "--porcelain", "--untracked-files=no", "--", "..", ":(exclude)results"
-        )
-        commit = git("rev-parse", "--short", "HEAD").strip() + ("-dirty" if changed.strip() else "")
+        dirty = _dirty()
+        commit = _git("rev-parse", "--short", "HEAD").strip() + ("-dirty" if dirty else "")
+        digest = "dirty" if dirty else producer_digest(result)
     except (OSError, subprocess.CalledProcessError):
-        commit = "unknown"
+        commit = digest = "unknown"
     return (f"drake_contact {drake_contact.__version__} (git {commit}), "
-            f"drake {version('drake')}, python {platform.python_version()}")  # fmt: skip
+            f"drake {version('drake')}, python {platform.python_version()}\n"
+            f"produced by {digest}")  # fmt: skip
+
+
+def staleness(result: Result, root: Path = RESULTS_DIR, cwd: Path = DOCS) -> str | None:
+    """Why ``result`` is stale (None when it is not, or not generated): its command changed, or
+    what produced it changed after the commit it was generated at."""
+    path = root / result.name / "command.txt"
+    if not path.is_file():
+        return None
+    lines = path.read_text().splitlines()
+    if not lines or lines[0] != command_line(result):
+        return f"its command changed (now: {command_line(result)})"
+    recorded = next((ln.split()[-1] for ln in lines if ln.startswith("produced by ")), None)
+    if recorded not in (None, "dirty", "unknown"):
+        if recorded == producer_digest(result, cwd=cwd):
+            return None
+    found = re.search(r"\(git ([0-9a-f]+)(-dirty)?\)", "\n".join(lines[1:]))
+    if found is None or found.group(2) or recorded == "dirty":
+        return "generated from uncommitted code"
+    commit = found.group(1)
+    top = _git("rev-parse", "--show-toplevel", cwd=cwd).strip()
+    try:
+        _git("cat-file", "-e", f"{commit}^{{commit}}", cwd=cwd)
+    except subprocess.CalledProcessError:
+        return f"generated at {commit}, a commit not in this history"
+    changes = _git("log", "--format=%h", f"{commit}..HEAD", "--", *result.produced_by, cwd=top)
+    if not changes.split():
+        return None
+    newest = changes.split()[0]
+    return f"generated at {commit}; what produced it changed since (last in {newest})"
+
+
+def check(root: Path = RESULTS_DIR, cwd: Path = DOCS) -> list[str]:
+    """A line for each stale result (``staleness``)."""
+    lines = []
+    for result in RESULTS:
+        why = staleness(result, root, cwd)
+        if why is not None:
+            lines.append(f"docs/results/{result.name}: stale: {why}")
+    return lines
 
 
 def generate(result: Result, root: Path = RESULTS_DIR) -> float:
@@ -215,7 +297,7 @@ def generate(result: Result, root: Path = RESULTS_DIR) -> float:
             shutil.copy2(path, destination)
         if result.stdout:
             (target / "output.txt").write_text(done.stdout.replace(str(out), "OUT"))
-        (target / "command.txt").write_text(f"{command_line(result)}\n{_versions()}\n")
+        (target / "command.txt").write_text(f"{command_line(result)}\n{_versions(result)}\n")
     print(f"[{result.name}] {wall:.0f} s: kept {', '.join(p.name for p in kept)}", flush=True)
     return wall
 
@@ -224,9 +306,19 @@ def main(argv=None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--only", action="append", metavar="NAME", help="one result (repeatable)")
     parser.add_argument("--list", action="store_true", help="list the results and their state")
+    parser.add_argument(
+        "--check", action="store_true", help="fail naming each result older than what produced it"
+    )
     parser.add_argument("--results-dir", default=str(RESULTS_DIR), help=argparse.SUPPRESS)
     args = parser.parse_args(argv)
     root = Path(args.results_dir)
+    if args.check:
+        stale = check(root)
+        for line in stale:
+            print(line)
+        generated = sum(is_generated(r, root) for r in RESULTS)
+        print(f"{len(stale)} of {generated} generated results are stale")
+        return 1 if stale else 0
     if args.list:
         for r in RESULTS:
             state = "generated" if is_generated(r, root) else "not generated"
