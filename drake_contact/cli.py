@@ -151,7 +151,7 @@ def _run(args) -> int:
         results.append(result)
         print(_summary_line(result.metrics))
     if args.check_convergence:
-        from drake_contact.run import convergence_report, refined
+        from drake_contact.studies.convergence import convergence_report, refined
 
         for result in results:
             where = out / law_name(result.scenario) if args.compare else out

@@ -11,6 +11,11 @@ from pathlib import Path
 
 PACKAGE_NAME = "drake_contact"
 
+#: Set-up 2's panel: the committed mesh of ``law.surfaces.FENDER`` (``scenario.fender`` writes it),
+#: loaded through its model file.
+FENDER_MESH = "fender.obj"
+FENDER_MODEL = "fender.sdf"
+
 
 def models_dir() -> Path:
     """The folder holding ``package.xml`` and the model files.

@@ -18,8 +18,8 @@ The measurements (base, refined and the relative change of every headline metric
 import numpy as np
 import pytest
 
-from drake_contact.run import CheckConvergence
 from drake_contact.scenario import load_setup
+from drake_contact.studies.convergence import CheckConvergence
 
 #: Relative change (``convergence_report``) allowed per headline metric, and the measured change.
 #: Regression guards (see the module docstring), except ``impacts``.

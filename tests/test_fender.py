@@ -6,7 +6,8 @@ import math
 import numpy as np
 import pytest
 
-from drake_contact.resources import models_dir
+from drake_contact.law.surfaces import FENDER, FenderSurface, fender_gradient, fender_height
+from drake_contact.resources import FENDER_MESH, models_dir
 from drake_contact.scenario import (
     apply_fender_plane,
     dump_scenario,
@@ -16,12 +17,7 @@ from drake_contact.scenario import (
     validate_scenario,
 )
 from drake_contact.scenario.fender import (
-    FENDER,
-    FENDER_MESH,
-    FenderSurface,
     chord_error_bound,
-    fender_gradient,
-    fender_height,
     fender_obj_text,
     plane_through_points,
 )

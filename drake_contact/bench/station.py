@@ -1,6 +1,6 @@
 """``drake-contact bench station``: the iiwa station's cost over its plant's, in one process.
 
-The diagrams it times are the stations' (``stations.bench``): the plant alone, an all-C++
+The diagrams it times beside the station are ``bench.yardstick``'s: the plant alone, an all-C++
 yardstick loop, and the station's plant replayed open loop."""
 
 import os
@@ -61,12 +61,12 @@ def _rest(rig, q):
 def _plant_replay(setup, rig, set_state, sim_time: float, simulator_config):
     """(b)'s plant alone: the station's plant driven open loop by the desired state and actuation
     its plant received at every plant step of (b), recorded here in a run of (b) stepped one
-    plant step at a time (``stations.bench.MakePlantReplay``). The same motion, bit for bit
+    plant step at a time (``bench.yardstick.MakePlantReplay``). The same motion, bit for bit
     (checked: the final states are equal), so its time is what (b)'s plant costs alone: the
     sliding, lifting tool of (b), not (a)'s resting one. Returns ``(rig, x_final_of_b)``."""
     from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
 
-    from drake_contact.stations.bench import MakePlantReplay
+    from drake_contact.bench.yardstick import MakePlantReplay
 
     plant, arm = rig.plant, rig.arm
     simulator = Simulator(rig.diagram)
@@ -100,13 +100,13 @@ def check_arm(setup, scenario_name: str) -> None:
 
 def time_yardstick(setup, sim_time: float = STATION_SIM_TIME, repeats: int = 3) -> dict:
     """(c) alone: the all-C++ yardstick loop of ``bench_station``
-    (``stations.bench.MakeCxxYardstick``) from the same rest state, best of ``repeats`` runs of
+    (``bench.yardstick.MakeCxxYardstick``) from the same rest state, best of ``repeats`` runs of
     ``sim_time`` s (``timing``'s dict: ``realtime_factor`` is RTF(c), what ``bench campaign``
     measures a campaign against)."""
-    from drake_contact.stations import bench
+    from drake_contact.bench import yardstick as diagrams
 
-    yardstick = bench.MakeCxxYardstick(setup)
-    state = _rest(yardstick, bench.rest_posture(yardstick.plant, setup))
+    yardstick = diagrams.MakeCxxYardstick(setup)
+    state = _rest(yardstick, diagrams.rest_posture(yardstick.plant, setup))
     samples = [
         timed_advance(yardstick.diagram, state, sim_time, setup.scenario.simulator)[:2]
         for _ in range(repeats)
@@ -124,29 +124,29 @@ def bench_station(
 ) -> dict:
     """An arm station's cost over its plant's, in one process, best of ``repeats``.
 
-    (a) the plant alone (``stations.bench.MakePlantAlone``), (c) the all-C++ yardstick loop
+    (a) the plant alone (``bench.yardstick.MakePlantAlone``), (c) the all-C++ yardstick loop
     (``MakeCxxYardstick``), (b) the full closed loop (the station) and (b)'s plant replayed open
     loop (``MakePlantReplay``), interleaved, all from the same state: at rest, the tool tip
-    ``stations.bench.REST_DEPTH`` into the table at the contact point, for ``sim_time`` s; in (b)
+    ``bench.yardstick.REST_DEPTH`` into the table at the contact point, for ``sim_time`` s; in (b)
     the law slides the tool to x^l and lifts it off. With ``full_run`` also the scenario as
     ``RunScenario`` runs it (its own start and duration), whose metrics, with those of an
     ``IDENTITY_CHECK_DURATION`` M = I run, check that the configuration keeps the physics.
     Wall times are of ``Simulator.AdvanceTo`` alone (not building nor initializing).
     """
 
+    from drake_contact.bench import yardstick as diagrams
     from drake_contact.run import RunScenario, collect_logs, without_modulation
     from drake_contact.scenario import load_setup, scenario_to_dict
-    from drake_contact.stations import bench
     from drake_contact.stations.station import MakeStation
 
     setup = load_setup(scenario_name, overrides=list(overrides))
     scenario = setup.scenario
     check_arm(setup, scenario_name)
-    plant_alone, q0, tool_body = bench.MakePlantAlone(setup)
-    plant_free, q_free, _ = bench.MakePlantAlone(setup, in_contact=False)
-    yardstick = bench.MakeCxxYardstick(setup)
+    plant_alone, q0, tool_body = diagrams.MakePlantAlone(setup)
+    plant_free, q_free, _ = diagrams.MakePlantAlone(setup, in_contact=False)
+    yardstick = diagrams.MakeCxxYardstick(setup)
     station = MakeStation(setup)
-    closed_loop = bench.StationRig(station)
+    closed_loop = diagrams.StationRig(station)
 
     def rest(rig, q=q0):
         return _rest(rig, q)
@@ -219,7 +219,7 @@ def bench_station(
         "contact": scenario_to_dict(scenario)["contact"],
         "collision_geometry": scenario.surface.collision_geometry,
         "start": "both at rest, tool tip at the contact point "
-        f"{bench.REST_DEPTH * 1e3:g} mm into the table",
+        f"{diagrams.REST_DEPTH * 1e3:g} mm into the table",
         "a_plant_alone": a,
         "a_plant_alone_free": a_free,
         "b_plant_replay": b_plant,

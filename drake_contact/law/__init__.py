@@ -35,6 +35,7 @@ from drake_contact.law.nominal import LinearSecondOrderDS, NominalDS
 from drake_contact.law.params import ModulationParams, Phase, Task
 from drake_contact.law.surfaces import (
     CurvedSurface,
+    FenderSurface,
     PlaneSurface,
     orthonormal_bases,
     orthonormal_basis,
@@ -59,6 +60,7 @@ __all__ = [
     "F_ZERO",
     "ContactTransitionLaw",
     "CurvedSurface",
+    "FenderSurface",
     "LawEvaluation",
     "LinearSecondOrderDS",
     "ModulationParams",

@@ -69,10 +69,10 @@ def make_nominal(scenario: Scenario) -> LinearSecondOrderDS:
 
 
 def true_surface(scenario: Scenario, law_surface=None):
-    """The physical surface: the fender's (``scenario.fender.FenderSurface``), or the law's moved by
+    """The physical surface: the fender's (``law.surfaces.FenderSurface``), or the law's moved by
     ``surface_offset`` along its normal (``law_surface`` itself, when given, for no offset)."""
     if scenario.fender is not None:
-        from drake_contact.scenario.fender import FenderSurface
+        from drake_contact.law.surfaces import FenderSurface
 
         return FenderSurface(tuple(_v.vector("fender.point", scenario.fender.point, 3)))
     if law_surface is not None and scenario.surface_offset == 0.0:

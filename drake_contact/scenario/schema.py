@@ -107,7 +107,7 @@ class SurfaceConfig:
 
 @dataclass
 class FenderConfig:
-    """Set-up 2 (Section IV): the TRUE surface is the bumpy panel ``drake_contact.scenario.fender.FENDER``
+    """Set-up 2 (Section IV): the TRUE surface is the bumpy panel ``drake_contact.law.surfaces.FENDER``
     (its mesh ``models/fender.obj``) with its frame at ``point`` (world, no rotation); the law's
     ``surface`` is the plane through the three ``markers`` (on the true surface), each measured
     with Gaussian noise of ``marker_noise`` (m, per coordinate) drawn from the scenario's ``seed``.

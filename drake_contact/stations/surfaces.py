@@ -8,7 +8,7 @@ from pydrake.geometry import ProximityProperties
 from pydrake.math import RigidTransform, RotationMatrix
 
 from drake_contact import registry
-from drake_contact.resources import AddPackageModel, model_url
+from drake_contact.resources import FENDER_MODEL, AddPackageModel, model_url
 from drake_contact.scenario import (
     FenderConfig,
     SurfaceConfig,
@@ -62,8 +62,6 @@ def AddFenderModel(parser, plant, *, fender: FenderConfig):
     mesh ``models/fender.obj``), welded with its frame at ``fender.point``; returns its model
     instance. ``ApplyContactProperties`` then sets its proximity properties like the table's (a
     rigid mesh is used as written: the resolution hint has no effect on it)."""
-    from drake_contact.scenario.fender import FENDER_MODEL
-
     (instance,) = parser.AddModels(url=model_url(FENDER_MODEL))
     X_WF = RigidTransform(np.asarray(fender.point, float))
     plant.WeldFrames(plant.world_frame(), plant.GetBodyByName(SURFACE, instance).body_frame(), X_WF)

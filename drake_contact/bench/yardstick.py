@@ -1,5 +1,5 @@
-"""The diagrams ``drake-contact bench station`` times beside an arm station: its plant alone, the
-all-C++ yardstick loop, and its plant replayed open loop. Each is built from the station's own
+"""The diagrams ``drake-contact bench station`` times beside an arm station (``bench.station``): its
+plant alone, the all-C++ yardstick loop, and its plant replayed open loop. Each is built from the station's own
 plant builder and parameters (``stations.arm``), so the comparison is of like with like."""
 
 from __future__ import annotations
@@ -21,7 +21,6 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
-from drake_contact.scenario import make_surface
 from drake_contact.stations.arm import (
     TIP_FRAME,
     AddArmPlant,
@@ -65,7 +64,8 @@ def rest_posture(plant, setup, in_contact: bool = True) -> np.ndarray:
     n = np.asarray(scenario.surface.normal, float)
     n = n / np.linalg.norm(n)
     c = np.asarray(scenario.contact_point, float)
-    table = make_surface(scenario.surface, scenario.surface_offset).point
+    # The table top: the law's plane moved by surface_offset (a fender's: its markers' plane).
+    table = setup.surface.point + scenario.surface_offset * setup.surface.normal
     p = c + (n @ (table - c) - REST_DEPTH) * n
     if not in_contact:
         p = np.asarray(scenario.initial_position, float)
