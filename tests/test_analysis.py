@@ -4,11 +4,14 @@ Every gap in the force between the first touch and the lift-off is a hop, howeve
 no rise or duration threshold decides a result.
 """
 
+import dataclasses
+
 import numpy as np
 import pytest
 
 from drake_contact.law import Phase
 from drake_contact.metrics.analysis import ImpactSpec, contact_intervals, impact_metrics
+from drake_contact.metrics.signals import RunLogs
 
 H = 0.005  # s, one controller tick
 DT = 0.001  # s, one plant step
@@ -45,20 +48,20 @@ def synthetic(touch_at=1.0, v_touch=-0.01, depart_at=2.0, t_end=3.0, edit=None):
         t >= depart_at, Phase.DEPARTED, np.where(t >= touch_at, Phase.CONTACT, Phase.TRANSITION)
     )
     phase = np.where(gamma > SPEC.rho, Phase.FREE, phase)
-    return {
-        "t": t,
-        "p_WT": p[ticks],
-        "xn": y[ticks],
-        "vn": vy[ticks],
-        "f_normal": f[ticks],
-        "gamma": gamma,
-        "phase": phase.astype(float),
-        "t_plant": tp,
-        "f_normal_plant": f,
-        "xn_plant": y,
-        "vn_plant": vy,
-        "p_task_plant": p,
-    }
+    return RunLogs(
+        t=t,
+        p_WT=p[ticks],
+        xn=y[ticks],
+        vn=vy[ticks],
+        f_normal=f[ticks],
+        gamma=gamma,
+        phase=phase.astype(float),
+        t_plant=tp,
+        f_normal_plant=f,
+        xn_plant=y,
+        vn_plant=vy,
+        p_task_plant=p,
+    )
 
 
 def gap(t0, t1, rise=0.0):
@@ -93,7 +96,7 @@ def test_clean_touch():
 
 def test_time_to_contact_counts_from_entering_the_region():
     logs = synthetic()
-    logs["gamma"] = np.where(logs["t"] < 0.4, 1.0, logs["gamma"])
+    logs = dataclasses.replace(logs, gamma=np.where(logs.t < 0.4, 1.0, logs.gamma))
     assert impact_metrics(logs, SPEC).time_to_contact == pytest.approx(0.6)
 
 
@@ -182,7 +185,7 @@ def test_a_rebound_that_does_not_land_again_is_not_stable():
         y[t >= 1.1] = 0.03 * np.sin(np.pi * np.minimum(t[t >= 1.1] - 1.1, 1.0))
 
     logs = synthetic(edit=rebound)
-    logs["phase"][:] = Phase.TRANSITION  # a baseline never switches
+    logs.phase[:] = Phase.TRANSITION  # a baseline never switches
     m = impact_metrics(logs, SPEC)
     assert m.impacts == 1 and m.hops == 0 and not m.stable
     assert m.liftoff_point is not None and m.departure_switch_point is None
@@ -208,9 +211,9 @@ def test_held_force_runs_from_the_settling_time_to_the_switch():
     f[tp >= 1.5] = 0.05  # the unloading after the switch at 1.5 s is not held
     t = np.arange(0.0, 2.0, 0.005)
     phase = np.where(t >= 1.5, 3, 2)
-    logs = {"t_plant": tp, "f_normal_plant": f, "t": t, "phase": phase}
+    logs = RunLogs(t_plant=tp, f_normal_plant=f, t=t, phase=phase)
     held = held_force(logs, settling=0.2)
     window = f[(tp >= 0.5 + 0.2) & (tp < 1.5)]
     assert (held.mean, held.min, held.max) == (window.mean(), window.min(), window.max())
     assert held.min > 0.85  # the unloading is outside
-    assert held_force({**logs, "f_normal_plant": np.zeros_like(tp)}) is None
+    assert held_force(dataclasses.replace(logs, f_normal_plant=np.zeros_like(tp))) is None

@@ -18,6 +18,7 @@ from drake_contact.law.integration import rk4_step
 from drake_contact.metrics.analysis import arm_metrics, objective1_metrics
 from drake_contact.metrics.assessment import summarize
 from drake_contact.metrics.records import TrialRecord
+from drake_contact.metrics.signals import RunLogs
 from drake_contact.outputs.tables import table_markdown
 
 #: leave's law with its approach depth (rho 0.2, omega 1.4, v = -delta = 0.01).
@@ -80,8 +81,8 @@ def test_objective1_condition_of_the_measured_entries():
 
 
 def test_objective1_metrics_read_the_first_tick_inside():
-    logs = {"gamma": np.array([0.3, 0.21, 0.199, 0.15]), "xn": np.array([0.3, 0.21, 0.199, 0.15]),
-            "vn": np.array([-0.3, -0.31, -0.3173, -0.2])}  # fmt: skip
+    logs = RunLogs(gamma=np.array([0.3, 0.21, 0.199, 0.15]), xn=np.array([0.3, 0.21, 0.199, 0.15]),
+                   vn=np.array([-0.3, -0.31, -0.3173, -0.2]))  # fmt: skip
     out = objective1_metrics(logs, LEAVE)
     assert out.entry_state == [0.199, -0.3173]
     assert out.objective1_condition is False and out.objective1_margin < 0.0
@@ -96,7 +97,7 @@ def _arm_logs(n=200, h=0.005, dt=0.001, offset=0.0):
     land = 0.1 * (t + h + dt)
     x_cmd = np.column_stack([land + offset, 0 * t, 0 * t, 0.1 + 0 * t, 0 * t, 0 * t])
     state = np.zeros((n, 4))
-    return {"t": t, "t_plant": tp, "p_WT_plant": p_plant, "x_cmd": x_cmd, "state": state}
+    return RunLogs(t=t, t_plant=tp, p_WT_plant=p_plant, x_cmd=x_cmd, state=state)
 
 
 def test_arm_metrics_tracking_error_and_bound():
@@ -115,7 +116,7 @@ def test_arm_metrics_count_ticks_at_a_joint_limit():
     state[10:30, 2] = 1.0  # joint 1 at its 1 rad/s limit for 20 ticks
     state[50:55, 1] = 2.0 - 1e-6  # joint 2 at its upper position limit for 5 ticks
     state[60:70, 3] = 0.98  # 98 % of the limit: not at it
-    logs["state"] = state
+    logs = dataclasses.replace(logs, state=state)
     out = arm_metrics(logs, -0.01, q_lower=[-2, -2], q_upper=[2, 2], v_limit=[1.0, 1.0])
     assert out.ik_limited_fraction == pytest.approx(25 / 100)
 
@@ -215,10 +216,10 @@ def test_tracking_error_ignores_periods_in_contact():
     # arm failing to follow: only periods spent out of contact count.
     logs = _arm_logs(n=100)
     blocked = slice(40, 60)
-    logs["x_cmd"][blocked, 0] += 4e-5
-    f = np.zeros(len(logs["t_plant"]))
+    logs.x_cmd[blocked, 0] += 4e-5
+    f = np.zeros(len(logs.t_plant))
     f[40 * 5 : 62 * 5] = 1.0  # in contact from tick 40 to past the last blocked command's landing
-    logs["f_normal_plant"] = f
+    logs = dataclasses.replace(logs, f_normal_plant=f)
     assert arm_metrics(logs, -0.01).max_tracking_error == pytest.approx(0.0, abs=1e-12)
     f[55 * 5 :] = 0.0  # the last five blocked commands land out of contact: counted
     assert arm_metrics(logs, -0.01).max_tracking_error == pytest.approx(4e-5, rel=1e-9)

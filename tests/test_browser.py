@@ -139,23 +139,23 @@ def test_replay_in_chromium(browser, tmp_path):
     assert scene["tool"] == 2 and scene["surface"] >= 1 and scene["arrow"] == 2
     assert all(n == 1 for n in scene["markers"])
     # The animation spans the run (Meshcat's 64 frames per second) and plays.
-    assert scene["duration"] == pytest.approx(logs["t"][-1], abs=2 / 64)
+    assert scene["duration"] == pytest.approx(logs.t[-1], abs=2 / 64)
     page.evaluate("() => { viewer.animator.reset(); viewer.animator.play(); }")
     page.wait_for_function("() => viewer.animator.time > 0.05", timeout=20_000)
     # At the frame of the peak contact force the arrow is as long as the logged force says,
     # points along it (up, off the table) and ends at the tool point.
-    F = np.linalg.norm(logs["F_T_W"], axis=1)
-    frame = round(float(logs["t"][np.argmax(F)]) * 64)
-    k = min(int(np.searchsorted(logs["t"], frame / 64)), len(F) - 1)
+    F = np.linalg.norm(logs.F_T_W, axis=1)
+    frame = round(float(logs.t[np.argmax(F)]) * 64)
+    k = min(int(np.searchsorted(logs.t, frame / 64)), len(F) - 1)
     assert F[k] > 1.0
-    start = np.asarray(logs["p_WT"][0], float)
+    start = np.asarray(logs.p_WT[0], float)
     tip_top = start + [0.0, 0.0, 0.02]  # the tip's 20 mm radius above its lowest point
     at = page.evaluate(AT_JS, [frame / 64, [start.tolist(), tip_top.tolist()]])
     assert at["visible"]
     assert at["length"] == pytest.approx(float(arrow_length(F[k])), rel=1e-6)
-    np.testing.assert_allclose(at["axis_W"], logs["F_T_W"][k] / F[k], atol=1e-6)
+    np.testing.assert_allclose(at["axis_W"], logs.F_T_W[k] / F[k], atol=1e-6)
     head = np.asarray(at["p_W"]) + at["length"] * np.asarray(at["axis_W"])
-    np.testing.assert_allclose(head, logs["p_WT"][k], atol=1e-6)
+    np.testing.assert_allclose(head, logs.p_WT[k], atol=1e-6)
     # Framed on the contact: the tool's start is in view and its tip's 20 mm radius spans many pixels
     # (a regression guard set below the measurement at 640 px height; Meshcat's default camera
     # gives a few pixels).

@@ -25,7 +25,7 @@ def test_moving_surface_is_touched_once_and_left_near_xl_in_its_frame(moving):
     assert -PRE_CONTACT_SPEED <= m.pre_contact_velocity <= 0.0
     assert m.contact_error <= POSITION_ERROR and m.leave_error <= POSITION_ERROR
     # The surface really moved: by the touch it had risen and tilted.
-    pose = moving.logs["surface_pose"]
+    pose = moving.logs.surface_pose
     assert np.ptp(pose[:, 2]) > 0.02
     R0, R1 = pose[0, 3:].reshape(3, 3), pose[-1, 3:].reshape(3, 3)
     assert np.degrees(np.arccos((np.trace(R0.T @ R1) - 1) / 2)) > 5.0
@@ -70,8 +70,8 @@ def test_pushed_arm_recovers_and_touches_once():
     assert m.contact_error <= POSITION_ERROR
     # The push was felt: right after it the tool is off the unpushed path by > 1 cm/s.
     calm = RunScenario(load_setup("leave", overrides=["duration=0.35"]))
-    k = len(calm.logs["t"]) - 1
-    dv = np.linalg.norm(result.logs["v_WT"][k] - calm.logs["v_WT"][k])
+    k = len(calm.logs.t) - 1
+    dv = np.linalg.norm(result.logs.v_WT[k] - calm.logs.v_WT[k])
     assert dv > 0.01
     # And it holds the contact to x^l and lifts off there.
     assert m.stable and m.leave_error <= POSITION_ERROR

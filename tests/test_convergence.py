@@ -1,5 +1,5 @@
 """Numerical convergence of ``leave`` on the iiwa 14: the headline metrics with the plant step halved
-and the hydroelastic mesh twice as fine (``drake_contact.run.refined``).
+and the hydroelastic mesh twice as fine (``drake_contact.studies.convergence.refined``).
 
 With leave's defaults (the held contact; Proposition 1's rho and omega), base against refined: the
 plant step 1 ms -> 0.5 ms, the resolution hint 10 -> 5 mm.
@@ -104,12 +104,12 @@ def test_leave_point_overshoot_is_one_controller_tick_of_sliding(convergence):
         s, logs = result.scenario, result.logs
         line = np.subtract(s.leave_point, s.contact_point)
         line /= np.linalg.norm(line)
-        k = np.flatnonzero(logs["phase"] == 3)[0]  # the departure tick
-        ahead = logs["p_WT"][k] + s.modulation.departure_lead * logs["v_WT"][k]
+        k = np.flatnonzero(logs.phase == 3)[0]  # the departure tick
+        ahead = logs.p_WT[k] + s.modulation.departure_lead * logs.v_WT[k]
         overshoot = (ahead - s.leave_point) @ line
         # The log's tool point is the state at the tick, the law's one plant step later (sampled
         # output ports): the overshoot seen from the log may fall short by that step's travel.
-        speed = np.linalg.norm(logs["v_WT"][k])
+        speed = np.linalg.norm(logs.v_WT[k])
         assert -speed * s.plant.time_step <= overshoot < speed * s.controller.period
         overshoots.append((overshoot, speed * (s.controller.period + s.plant.time_step)))
     (a, tick_a), (b, tick_b) = overshoots

@@ -59,7 +59,7 @@ def test_ending_early_changes_no_metric_and_nothing_happens_after(name, baseline
     assert full.metrics.sim_time == pytest.approx(full.scenario.duration)
     reason = EndReason(early.metrics.end_reason)
     logs = full.logs
-    tp, f = logs["t_plant"], logs["f_normal_plant"]
+    tp, f = logs.t_plant, logs.f_normal_plant
     after = tp > end + 1e-9
     if reason is EndReason.DURATION:
         assert end == pytest.approx(full.scenario.duration)
@@ -69,15 +69,15 @@ def test_ending_early_changes_no_metric_and_nothing_happens_after(name, baseline
     touching = f > 1e-12
     assert touching[after].min() == touching[after].max() == touching[~after][-1]
     # No phase changes after the end.
-    t, phase = logs["t"], logs["phase"]
+    t, phase = logs.t, logs.phase
     assert np.unique(phase[t >= end - 1e-9]).size == 1
     clearance = full.scenario.ending.clearance
     if reason is EndReason.DEPARTED_CLEAR:
         assert not touching[after].any()
         # The predicted path kept its clearance; the arm's tracking may take some of it.
-        assert logs["xn_plant"][after].min() > 0.5 * clearance
+        assert logs.xn_plant[after].min() > 0.5 * clearance
     else:
-        speed = np.linalg.norm(logs["v_WT_plant"][after], axis=1)
+        speed = np.linalg.norm(logs.v_WT_plant[after], axis=1)
         assert speed.max() < full.scenario.ending.rest_speed
 
 
@@ -87,9 +87,9 @@ def test_a_run_that_bounces_is_not_ended_in_its_rebound():
     hop is counted."""
     setup = without_modulation(load_setup("leave", overrides=["nominal.target=[0.45,0.0,0.31]"]))
     result = RunScenario(setup)
-    intervals = contact_intervals(result.logs["f_normal_plant"], 1e-12)
+    intervals = contact_intervals(result.logs.f_normal_plant, 1e-12)
     assert len(intervals) >= 2 and result.metrics.hops >= 1
-    assert result.metrics.task_end_time > result.logs["t_plant"][intervals[1][0]]
+    assert result.metrics.task_end_time > result.logs.t_plant[intervals[1][0]]
 
 
 def test_the_free_path_is_the_linear_ds_solution():

@@ -206,10 +206,10 @@ def test_short_run_touches_the_panel_not_the_plane():
     )
     scenario = setup.scenario
     logs = RunScenario(setup).logs
-    intervals = contact_intervals(logs["f_normal_plant"], 1e-12)
+    intervals = contact_intervals(logs.f_normal_plant, 1e-12)
     assert intervals, "the tool never touched the fender"
     k = intervals[0][0]
-    p = logs["p_WT_plant"][k]
+    p = logs.p_WT_plant[k]
     panel = true_surface(scenario)
     plane = make_law(scenario).surface
     # The tip point is the sphere's lowest along the plane's normal; where the panel's normal is
@@ -219,7 +219,7 @@ def test_short_run_touches_the_panel_not_the_plane():
     _, Q = panel.local_frame(p)
     theta = math.acos(float(Q[0, :, 0] @ np.asarray(scenario.surface.normal)))
     bound = 0.02 * (1 - math.cos(theta)) + chord_error_bound() + 0.01 * scenario.plant.time_step
-    assert abs(logs["xn_plant"][k]) <= bound
+    assert abs(logs.xn_plant[k]) <= bound
     # Where it touches, the panel lies above the law's plane: the law still believes the tool
     # that far up, so the position latch could not see the contact; fender's force latch
     # (contact_detection = force) enters CONTACT when the tip carries 0.1 N, after the touch by
@@ -229,11 +229,11 @@ def test_short_run_touches_the_panel_not_the_plane():
     gap = float(plane.distance(below))
     assert gap > 1e-3
     assert float(plane.distance(p)) == pytest.approx(gap, abs=bound)
-    phase = logs["phase"].ravel()
+    phase = logs.phase.ravel()
     assert phase.max() == Phase.CONTACT
-    latched = logs["t"][np.argmax(phase >= Phase.CONTACT)]
-    assert 0.0 <= latched - logs["t_plant"][k] <= 0.05
-    assert float(plane.distance(logs["p_WT"][np.argmax(phase >= Phase.CONTACT)])) > 1e-3
+    latched = logs.t[np.argmax(phase >= Phase.CONTACT)]
+    assert 0.0 <= latched - logs.t_plant[k] <= 0.05
+    assert float(plane.distance(logs.p_WT[np.argmax(phase >= Phase.CONTACT)])) > 1e-3
 
 
 def test_tip_on_the_panel_makes_a_hydroelastic_contact_surface():

@@ -77,11 +77,11 @@ def pressed():
 
 def test_the_ds_reads_the_true_contact_force_through_the_sensor(pressed):
     logs = pressed.logs
-    assert logs["f_normal"].max() > 1.0  # the tool is pressed on the surface
+    assert logs.f_normal.max() > 1.0  # the tool is pressed on the surface
     # Row k of the logs is tick k: the true force the tick saw, and the sensor's reading the DS
     # used at that tick (a latched signal, realigned by collect_logs): two ticks (0.01 s) old.
     lag = 2
-    np.testing.assert_allclose(logs["F_T_W_sensed"][lag:], logs["F_T_W"][:-lag], atol=1e-9)
+    np.testing.assert_allclose(logs.F_T_W_sensed[lag:], logs.F_T_W[:-lag], atol=1e-9)
 
 
 @pytest.mark.parametrize("name", ["planar", "leave"])
@@ -132,23 +132,23 @@ def test_logged_command_is_the_law_of_the_sensed_force():
     result = RunScenario(load_setup("planar", overrides=overrides))
     logs, scenario = result.logs, result.scenario
     law, nominal = make_law(scenario), make_nominal(scenario)
-    assert (logs["phase"] == 2).sum() > 10  # in contact for a while
-    f_measured = logs["F_T_W_sensed"][:, :2] @ law.surface.normal
+    assert (logs.phase == 2).sum() > 10  # in contact for a while
+    f_measured = logs.F_T_W_sensed[:, :2] @ law.surface.normal
     # The force row's rate: each tick's reading against the last tick's (0 before the first).
     f_rate = np.diff(f_measured, prepend=0.0) / scenario.controller.period
-    F = np.array([nominal(x, v) for x, v in zip(logs["p_WT"], logs["v_WT"], strict=True)])
+    F = np.array([nominal(x, v) for x, v in zip(logs.p_WT, logs.v_WT, strict=True)])
     expected = law.evaluate(
-        logs["p_WT"], logs["v_WT"], F, logs["phase"].astype(int), f_measured=f_measured,
+        logs.p_WT, logs.v_WT, F, logs.phase.astype(int), f_measured=f_measured,
         f_rate=f_rate,
     )  # fmt: skip
-    np.testing.assert_allclose(logs["a_cmd"], expected.acceleration, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(logs.a_cmd, expected.acceleration, rtol=1e-9, atol=1e-12)
     # And not the law of the true force: the noise reaches the command.
-    f_true = logs["F_T_W"][:, :2] @ law.surface.normal
+    f_true = logs.F_T_W[:, :2] @ law.surface.normal
     other = law.evaluate(
-        logs["p_WT"], logs["v_WT"], F, logs["phase"].astype(int), f_measured=f_true,
+        logs.p_WT, logs.v_WT, F, logs.phase.astype(int), f_measured=f_true,
         f_rate=f_rate,
     )  # fmt: skip
-    assert np.abs(other.acceleration - logs["a_cmd"]).max() > 1e-4
+    assert np.abs(other.acceleration - logs.a_cmd).max() > 1e-4
 
 
 @pytest.mark.parametrize("sensing", [[], ["sensing.force_delay=0.01", "sensing.force_noise=0.3"]])
@@ -175,13 +175,13 @@ def test_the_logged_true_force_is_the_contact_force_of_each_tick(sensing):
     SetInitialState(station, context, setup)
     simulator.Initialize()
     F = []
-    for k in range(len(logs["t"])):
+    for k in range(len(logs.t)):
         simulator.AdvanceTo(k * scenario.controller.period)  # where tick k's loggers sample
         results = plant.get_contact_results_output_port().Eval(plant.GetMyContextFromRoot(context))
         live.get_input_port().FixValue(live_context, results)
         F.append(live.get_output_port().Eval(live_context).copy())
     F = np.array(F)
     assert np.abs(F).max() > 1.0  # the tool hits the surface and is pressed into it
-    np.testing.assert_array_equal(logs["F_T_W"], F)
+    np.testing.assert_array_equal(logs.F_T_W, F)
     if not sensing:
-        np.testing.assert_array_equal(logs["F_T_W_sensed"], F)
+        np.testing.assert_array_equal(logs.F_T_W_sensed, F)

@@ -62,9 +62,9 @@ def test_the_force_row_is_sized_on_the_tools_press_curve(held):
     # contact model, pressed statically): within 5 % on a flat table.
     if held.scenario.fender is None:
         press = held.setup.station.press_curve(held.scenario.contact)
-        on = held.logs["f_normal_plant"] > 0.0
-        settled = on & (held.logs["t_plant"] > held.logs["t_plant"][np.argmax(on)] + 0.5)
-        depth = -held.logs["xn_plant"][settled]
+        on = held.logs.f_normal_plant > 0.0
+        settled = on & (held.logs.t_plant > held.logs.t_plant[np.argmax(on)] + 0.5)
+        depth = -held.logs.xn_plant[settled]
         assert np.median(depth) == pytest.approx(press.depth(p.contact_force), rel=0.05)
 
 
@@ -75,8 +75,8 @@ def test_the_held_force_enters_the_feed_forward_so_the_arm_holds_its_line():
     for force in (0.5, 5.0):
         setup = load_setup("leave", overrides=[f"modulation.contact_force={force}", "duration=5.5"])
         result = RunScenario(setup)
-        on = result.logs["f_normal_plant"] > 0.0
-        p = result.logs["p_WT_plant"][on]
+        on = result.logs.f_normal_plant > 0.0
+        p = result.logs.p_WT_plant[on]
         drift[force] = np.abs(p[:, 0] - setup.scenario.contact_point[0]).max()
     assert drift[5.0] <= drift[0.5] + 0.5e-3
     assert drift[5.0] < 2e-3

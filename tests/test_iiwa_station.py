@@ -87,11 +87,11 @@ def test_logs_have_one_row_per_controller_tick(smoke):
     h = scenario.controller.period
     # t = 0, h, ..., duration - h: the tick at t = duration computes nothing that acts in the run.
     ticks = round(scenario.duration / h)
-    assert len(logs["t"]) == ticks
-    np.testing.assert_allclose(np.diff(logs["t"]), h, rtol=1e-9)
+    assert len(logs.t) == ticks
+    np.testing.assert_allclose(np.diff(logs.t), h, rtol=1e-9)
     for name in LOGGED:
-        assert logs[name].shape[0] == ticks
-    assert logs["state"].shape[1] == 14  # [q, v] of the 7 joints: everything else is welded
+        assert getattr(logs, name).shape[0] == ticks
+    assert logs.state.shape[1] == 14  # [q, v] of the 7 joints: everything else is welded
 
 
 def test_initial_state_is_the_requested_tool_pose_at_rest(smoke):
@@ -99,8 +99,8 @@ def test_initial_state_is_the_requested_tool_pose_at_rest(smoke):
     logs = result.logs
     # The initial-state IK is solved to SNOPT's tolerance; 1 um is far below anything the law
     # resolves.
-    np.testing.assert_allclose(logs["p_WT"][0], scenario.initial_position, atol=1e-6)
-    np.testing.assert_array_equal(logs["v_WT"][0], np.zeros(3))
+    np.testing.assert_allclose(logs.p_WT[0], scenario.initial_position, atol=1e-6)
+    np.testing.assert_array_equal(logs.v_WT[0], np.zeros(3))
 
 
 def test_tool_velocity_follows_the_integral_of_the_commanded_acceleration(smoke):
@@ -108,8 +108,8 @@ def test_tool_velocity_follows_the_integral_of_the_commanded_acceleration(smoke)
     ahead, not the period's mean (which would realise only half of each tick's acceleration)."""
     scenario, result = smoke[0].scenario, smoke[1]
     logs, h = result.logs, scenario.controller.period
-    assert (logs["f_normal"] == 0.0).all()  # 0.5 s of free motion
-    v, x_cmd, a = logs["v_WT"], logs["x_cmd"], logs["a_cmd"]
+    assert (logs.f_normal == 0.0).all()  # 0.5 s of free motion
+    v, x_cmd, a = logs.v_WT, logs.x_cmd, logs.a_cmd
     # Per tick: the first command (from rest) reaches the plant one 1 ms plant step late; after
     # that the servo lands on v + h a closely. 2 mm/s is about half of the largest h a here: a
     # servo realising only part of each tick's acceleration would fail it.
@@ -153,31 +153,31 @@ def test_plant_step_force_matches_the_contact_results(leave, leave_identity):
     squares over the 6 wrench components) is the contact results' force at every controller tick,
     to round-off relative to the largest force of the run."""
     for logs in (leave.logs, leave_identity.logs):
-        tp, t = logs["t_plant"], logs["t"]
+        tp, t = logs.t_plant, logs.t
         k = np.searchsorted(tp, t - 1e-9)
         np.testing.assert_array_equal(tp[k], t)
-        scale = np.abs(logs["F_T_W"]).max()
+        scale = np.abs(logs.F_T_W).max()
         np.testing.assert_allclose(
-            logs["F_T_W_plant"][k], logs["F_T_W"], rtol=0, atol=1e-12 * max(scale, 1.0)
+            logs.F_T_W_plant[k], logs.F_T_W, rtol=0, atol=1e-12 * max(scale, 1.0)
         )
         # A hydroelastic force needs overlap: the step's force comes from the state before it.
-        f, xn = logs["f_normal_plant"], logs["xn_plant"]
+        f, xn = logs.f_normal_plant, logs.xn_plant
         touching = np.flatnonzero(f[1:] > 1e-12)
         assert touching.size > 50 and (xn[touching] < 0.0).all()
-    assert leave_identity.logs["f_normal_plant"].max() > 100.0  # not vacuous
+    assert leave_identity.logs.f_normal_plant.max() > 100.0  # not vacuous
 
 
 def test_after_leaving_the_nominal_ds_lifts_the_tool_away(leave):
     logs = leave.logs
-    t, xn, phase = logs["t"], logs["xn"], logs["phase"].astype(int)
+    t, xn, phase = logs.t, logs.xn, logs.phase.astype(int)
     departed = np.flatnonzero(phase == Phase.DEPARTED)[0]
     # The coupling pulls up at x^l; the run ends once the nominal DS's free path from the tool's
     # state stays clear of the table (``run.ending``), higher than where it left.
     assert leave.metrics.end_reason == "departed_clear"
     assert xn[-1] > xn[departed]
     # No new contact after the departure: the last contact interval is the slide itself.
-    intervals = contact_intervals(logs["f_normal_plant"], 1e-12)
-    assert all(logs["t_plant"][start] < t[departed] for start, _ in intervals)
+    intervals = contact_intervals(logs.f_normal_plant, 1e-12)
+    assert all(logs.t_plant[start] < t[departed] for start, _ in intervals)
 
 
 def test_stop_touches_once_slowly_at_xc_and_stops_at_xs(stop):
@@ -192,7 +192,7 @@ def test_stop_latches_stopped_at_xs_and_holds_the_preload(stop):
     # The law latched STOPPED: within stop_tolerance (2 mm) of x^s, slower than 5 mm/s. The held
     # force enters the feed-forward, so the arm does not give way under it.
     m, p = stop.metrics, stop.scenario.modulation
-    assert stop.logs["phase"][-1] == Phase.STOPPED and m.stopped
+    assert stop.logs.phase[-1] == Phase.STOPPED and m.stopped
     assert m.stop_error <= p.stop_tolerance
     # From the latch to the end of the run the force row holds contact_force at every plant step.
     assert 0.8 * p.contact_force <= m.stop_force_min <= m.stop_force_max <= 1.2 * p.contact_force

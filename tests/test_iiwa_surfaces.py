@@ -52,11 +52,11 @@ def tool_axis_errors(setup, logs) -> np.ndarray:
     tip = plant.GetFrameByName(TIP_FRAME)
     surface = make_surface(scenario.surface)
     if isinstance(surface, CurvedSurface):
-        normals = surface.normal_at(logs["p_WT"])
+        normals = surface.normal_at(logs.p_WT)
     else:
-        normals = np.broadcast_to(surface.normal, logs["p_WT"].shape)
+        normals = np.broadcast_to(surface.normal, logs.p_WT.shape)
     angles = []
-    for q, n in zip(logs["state"][:, :7], normals, strict=True):
+    for q, n in zip(logs.state[:, :7], normals, strict=True):
         plant.SetPositions(context, q)
         z = tip.CalcPoseInWorld(context).rotation().col(2)
         angles.append(np.arccos(np.clip(-z @ n, -1.0, 1.0)))
@@ -136,7 +136,7 @@ def test_tilted_leave_touches_once_slowly_at_xc_and_leaves_at_xl(tilted, angle):
     assert m.pre_transition_velocity < -0.15  # the approach is leave's
     assert m.contact_error <= POSITION_ERROR
     assert m.leave_error <= POSITION_ERROR
-    assert tilted[angle].logs["phase"][-1] == Phase.DEPARTED
+    assert tilted[angle].logs.phase[-1] == Phase.DEPARTED
 
 
 @pytest.mark.parametrize("angle", TILTS)
@@ -252,7 +252,7 @@ def test_curved_leave_touches_once_slowly_at_xc_and_leaves_at_xl(curved, name):
     assert m.leave_error <= POSITION_ERROR  # at the physical lift-off
     # The touch is a tap and the slide holds the preload (M = I: hundreds of newtons).
     assert m.peak_normal_force < 1.0
-    assert result.logs["phase"][-1] == Phase.DEPARTED
+    assert result.logs.phase[-1] == Phase.DEPARTED
 
 
 @pytest.mark.parametrize("name", CURVED)
@@ -266,8 +266,8 @@ def test_tool_follows_the_local_normal_every_tick(curved, name):
     # a tick behind (the slide's travel in a tick over the surface's radius).
     assert errors.max() < np.radians(0.05)
     # Not vacuous: the normal under the tool turns far over the top during the slide.
-    n = logs["n_W"]
-    touching = np.flatnonzero(logs["phase"] == Phase.CONTACT)
+    n = logs.n_W
+    touching = np.flatnonzero(logs.phase == Phase.CONTACT)
     swing = np.degrees(np.arccos(np.clip(n[touching[0]] @ n[touching[-1]], -1, 1)))
     assert swing > 40.0
 

@@ -68,28 +68,28 @@ def test_modulated_keeps_contact_until_it_leaves_at_the_leave_point(modulated):
     strict=True,
 )
 def test_after_the_departure_the_tool_stays_off_the_plane(modulated):
-    f = modulated.logs["f_normal_plant"]
+    f = modulated.logs.f_normal_plant
     last_touch = np.flatnonzero(f > 1e-12)[-1]
     lift = modulated.metrics.liftoff_point
     assert lift is not None
-    np.testing.assert_allclose(modulated.logs["p_WT_plant"][last_touch + 1], lift)
+    np.testing.assert_allclose(modulated.logs.p_WT_plant[last_touch + 1], lift)
 
 
 def test_plant_step_force_matches_the_contact_results(modulated, identity, scenario):
     """The force rebuilt from the plant-step generalized contact forces is the contact results'
     force at every controller tick, to round-off."""
     for logs in (modulated.logs, identity.logs):
-        tp, t = logs["t_plant"], logs["t"]
+        tp, t = logs.t_plant, logs.t
         k = np.searchsorted(tp, t - 1e-9)
         np.testing.assert_array_equal(tp[k], t)
-        np.testing.assert_allclose(logs["F_T_W_plant"][k], logs["F_T_W"], rtol=0, atol=1e-9)
-        np.testing.assert_array_equal(logs["p_WT_plant"][k], logs["p_WT"])
+        np.testing.assert_allclose(logs.F_T_W_plant[k], logs.F_T_W, rtol=0, atol=1e-9)
+        np.testing.assert_array_equal(logs.p_WT_plant[k], logs.p_WT)
         assert len(tp) == round(scenario.duration / scenario.plant.time_step) + 1
         # A hydroelastic force needs overlap: the step's force comes from the state before it.
-        f, xn = logs["f_normal_plant"], logs["xn_plant"]
+        f, xn = logs.f_normal_plant, logs.xn_plant
         touching = np.flatnonzero(f[1:] > 1e-12)
         assert touching.size > 100 and (xn[touching] < 0.0).all()
-    assert identity.logs["f_normal_plant"].max() > 100.0  # not vacuous: a hard impact
+    assert identity.logs.f_normal_plant.max() > 100.0  # not vacuous: a hard impact
 
 
 def test_identity_bounces_with_a_large_force(modulated, identity):
@@ -107,38 +107,38 @@ def test_logged_command_obeys_the_law(scenario):
     setup = load_setup("planar", overrides=["plant.use_sampled_output_ports=false", "duration=3.0"])
     scenario = setup.scenario
     logs = RunScenario(setup).logs
-    assert (logs["phase"] > 0).any()  # the transition region is reached: the law is exercised
+    assert (logs.phase > 0).any()  # the transition region is reached: the law is exercised
     law, f = make_law(scenario), make_nominal(scenario)
-    F = np.array([f(x, v) for x, v in zip(logs["p_WT"], logs["v_WT"], strict=True)])
+    F = np.array([f(x, v) for x, v in zip(logs.p_WT, logs.v_WT, strict=True)])
     # The law's contact row tracks contact_force from the force the DS read (its sensor's).
-    f_measured = logs["F_T_W_sensed"][:, :2] @ law.surface.normal
-    phases = logs["phase"].astype(int)
-    expected = law.evaluate(logs["p_WT"], logs["v_WT"], F, phases, f_measured=f_measured)
-    np.testing.assert_allclose(logs["a_cmd"], expected.acceleration, rtol=1e-9, atol=1e-12)
-    np.testing.assert_allclose(logs["gamma"], expected.gamma, rtol=1e-12, atol=1e-15)
+    f_measured = logs.F_T_W_sensed[:, :2] @ law.surface.normal
+    phases = logs.phase.astype(int)
+    expected = law.evaluate(logs.p_WT, logs.v_WT, F, phases, f_measured=f_measured)
+    np.testing.assert_allclose(logs.a_cmd, expected.acceleration, rtol=1e-9, atol=1e-12)
+    np.testing.assert_allclose(logs.gamma, expected.gamma, rtol=1e-12, atol=1e-15)
     h = scenario.controller.period
-    p, v, a = logs["p_WT"], logs["v_WT"], logs["a_cmd"]
+    p, v, a = logs.p_WT, logs.v_WT, logs.a_cmd
     np.testing.assert_allclose(
-        logs["x_cmd"], np.hstack([p + h * v + 0.5 * h * h * a, v + h * a]), rtol=1e-12, atol=1e-15
+        logs.x_cmd, np.hstack([p + h * v + 0.5 * h * h * a, v + h * a]), rtol=1e-12, atol=1e-15
     )
 
 
 def test_servo_tracks_the_commanded_acceleration_in_free_motion(modulated, scenario):
     """The servo realises the DS: in free flight the measured velocity follows the integral of a_cmd."""
     logs, h = modulated.logs, scenario.controller.period
-    free = (logs["phase"] == 0) & (logs["f_normal"] == 0.0)
+    free = (logs.phase == 0) & (logs.f_normal == 0.0)
     k = np.flatnonzero(free)[-1]  # the last tick before the transition region
-    v_integral = h * logs["a_cmd"][:k].sum(axis=0)
+    v_integral = h * logs.a_cmd[:k].sum(axis=0)
     # The plant applies each command one plant step (1 ms of the 5 ms period) late and the 100 rad/s
     # servo lags a little more. Regression guard set above the measured lag behind the integral.
-    np.testing.assert_allclose(logs["v_WT"][k], v_integral, rtol=0.15)
+    np.testing.assert_allclose(logs.v_WT[k], v_integral, rtol=0.15)
 
 
 def test_same_scenario_same_numbers(modulated, setup):
     again = RunScenario(setup)
     for key in reproduced():
         assert getattr(again.metrics, key) == getattr(modulated.metrics, key), key
-    np.testing.assert_array_equal(again.logs["p_WT"], modulated.logs["p_WT"])
+    np.testing.assert_array_equal(again.logs.p_WT, modulated.logs.p_WT)
 
 
 @pytest.mark.parametrize("tilt", [20.0, 45.0])

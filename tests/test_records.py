@@ -5,6 +5,7 @@ and what a run writes is that schema."""
 import dataclasses
 import json
 
+import numpy as np
 import pytest
 
 from drake_contact import run
@@ -14,6 +15,7 @@ from drake_contact.metrics.records import RunMetrics, TrialDraw, TrialRecord
 from drake_contact.outputs import report
 from drake_contact.run import simulate
 from drake_contact.scenario import load_setup
+from drake_contact.studies import convergence as convergence_study
 from drake_contact.studies import maps
 
 FIELDS = [f.name for f in dataclasses.fields(RunMetrics)]
@@ -32,8 +34,8 @@ def test_derived_lists_are_the_fields():
     assert list(assessment.VECTOR_METRICS) == _where("summary", "vector")
     assert set(assessment.SCALAR_METRICS).isdisjoint(assessment.VECTOR_METRICS)
     convergence = {f.name: f.metadata["convergence"] for f in dataclasses.fields(RunMetrics)}
-    assert run.CONVERGENCE_METRICS == {k: v for k, v in convergence.items() if v is not None}
-    assert all(v > 0 for v in run.CONVERGENCE_METRICS.values())
+    assert convergence_study.CONVERGENCE_METRICS == {k: v for k, v in convergence.items() if v is not None}
+    assert all(v > 0 for v in convergence_study.CONVERGENCE_METRICS.values())
     assert list(maps.MAP_METRICS) == [
         f.name for f in dataclasses.fields(RunMetrics) if f.metadata["in_map"]
     ]
@@ -86,7 +88,10 @@ def test_a_run_writes_the_schema(tmp_path):
     assert dataclasses.asdict(result.metrics) == written
     assert result.metrics.impacts >= 1 and result.metrics.contact_point is not None
     logs = result.logs
-    assert list(logs) == [f.name for f in dataclasses.fields(signals.RunLogs)]
+    assert list(logs.arrays()) == [f.name for f in dataclasses.fields(signals.RunLogs)]
+    again = signals.RunLogs.load(tmp_path / "logs.npz").arrays()  # logs.npz read back, typed
+    assert list(again) == list(logs.arrays())
+    assert all(np.array_equal(again[k], v) for k, v in logs.arrays().items())
     impact = analysis.impact_metrics(logs, simulate.impact_spec(setup))
     assert isinstance(impact, records.ImpactMetrics) and impact.impacts == result.metrics.impacts
     arm = analysis.arm_metrics(logs, setup.scenario.modulation.delta)

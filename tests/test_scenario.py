@@ -175,7 +175,7 @@ def test_a_run_of_a_setup_builds_no_law_surface_nor_validation_of_its_own(monkey
         monkeypatch.setattr(module, name, refuse)
     result = RunScenario(setup)
     assert result.setup is setup and result.scenario == setup.scenario
-    assert result.logs["t"][-1] == pytest.approx(0.195)
+    assert result.logs.t[-1] == pytest.approx(0.195)
 
 
 def test_a_campaign_trial_keeps_the_nominal_the_campaign_derived():

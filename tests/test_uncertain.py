@@ -29,8 +29,8 @@ def test_the_entry_takes_eq16s_omega_and_reaches_delta_at_eta_bar(near_eta_bar):
     assert m.objective1_margin == pytest.approx(p.eta_bar - 0.14, abs=3e-4)
     assert m.objective1_condition and m.beyond_eta_bar is False
     # The ticks record the omega in force: the default before the entry, Eq 16's from it on.
-    omega = near_eta_bar.logs["omega"]
-    k = int(np.argmax(near_eta_bar.logs["gamma"] <= p.rho))
+    omega = near_eta_bar.logs.omega
+    k = int(np.argmax(near_eta_bar.logs.gamma <= p.rho))
     assert np.all(omega[k:] == m.entry_omega) and omega[0] == p.omega
 
 
@@ -41,16 +41,16 @@ def test_surface_near_eta_bar_is_touched_once_within_delta(near_eta_bar):
     # The band keeps vn in [delta, 0] below eta_bar; 1 mm/s of servo lag allowed, as for `leave`.
     assert -0.011 <= m.pre_contact_velocity <= 0.0
     # It touched the true surface, eta above the believed one (compliant tip: < 1 mm into it).
-    touch = np.argmax(result.logs["f_normal"] > 1e-4)
-    assert result.logs["xn"][touch] == pytest.approx(eta, abs=1e-3)
+    touch = np.argmax(result.logs.f_normal > 1e-4)
+    assert result.logs.xn[touch] == pytest.approx(eta, abs=1e-3)
     # It left the true surface at x^l's projection on it (it touched it early, before x^c:
     # Table II's contact error grows with eta).
     assert m.liftoff_error_true < 10e-3
     # The law anchored its task on the table it found: after the lift-off the nominal DS's target
     # is above that table, so nothing presses the tool back on within the run.
-    f, tp = result.logs["f_normal_plant"], result.logs["t_plant"]
+    f, tp = result.logs.f_normal_plant, result.logs.t_plant
     lift = np.flatnonzero(f > 1e-12)[-1]
-    assert lift < len(tp) - 1 and result.logs["xn_plant"][-1] > 0.0
+    assert lift < len(tp) - 1 and result.logs.xn_plant[-1] > 0.0
 
 
 def test_force_latch_enters_contact_at_the_touch_of_the_true_surface(near_eta_bar):
@@ -59,14 +59,14 @@ def test_force_latch_enters_contact_at_the_touch_of_the_true_surface(near_eta_ba
     never sees xn <= 0, so the tool presses where it touched and does not slide on to x^l (as in 28
     of the paper's 30 trials)."""
     logs = near_eta_bar.logs
-    t, phase = logs["t"], logs["phase"].ravel()
-    touch = logs["t_plant"][np.argmax(logs["f_normal_plant"] > 0.0)]
+    t, phase = logs.t, logs.phase.ravel()
+    touch = logs.t_plant[np.argmax(logs.f_normal_plant > 0.0)]
     latched = t[np.argmax(phase >= 2)]
     assert {2, 3} <= set(phase.tolist())
     # The latch follows the touch by the time the tip needs to carry 0.1 N at ~|delta| plus a
     # 5 ms tick: a regression guard set above the measured lag.
     assert 0.0 <= latched - touch <= 0.05
-    assert logs["xn"][np.argmax(phase >= 2)] == pytest.approx(0.14, abs=1e-3)
+    assert logs.xn[np.argmax(phase >= 2)] == pytest.approx(0.14, abs=1e-3)
     position = RunScenario(
         load_setup(
             "uncertain",
@@ -78,7 +78,7 @@ def test_force_latch_enters_contact_at_the_touch_of_the_true_surface(near_eta_ba
         )
     )
     assert position.metrics.impacts == 1 and position.metrics.leave_point is None
-    assert position.logs["phase"].max() < 2
+    assert position.logs.phase.max() < 2
 
 
 def test_a_table_below_the_believed_one_is_found_by_descending_within_delta():
@@ -103,7 +103,7 @@ def test_a_table_below_the_believed_one_is_found_by_descending_within_delta():
     assert m.lowest_height == pytest.approx(eta, abs=1e-3)
     # 35 mm at no more than |delta| takes at least 3.5 s; the band's speed near the floor it
     # descends to makes it slower, within 1.2 times that bound (the floor is 20 mm below -eta_bar).
-    t_touch = result.logs["t_plant"][np.argmax(result.logs["f_normal_plant"] > 0.0)]
+    t_touch = result.logs.t_plant[np.argmax(result.logs.f_normal_plant > 0.0)]
     bound = (0.005 - eta) / 0.01
     assert bound <= t_touch <= 1.2 * bound
 

@@ -43,8 +43,8 @@ def test_station_builds_with_the_iiwa_stations_ports():
 
 def test_starts_at_the_requested_tool_point_at_rest(leave):
     logs = leave.logs
-    np.testing.assert_allclose(logs["p_WT"][0], leave.scenario.initial_position, atol=1e-6)
-    np.testing.assert_array_equal(logs["v_WT"][0], np.zeros(3))
+    np.testing.assert_allclose(logs.p_WT[0], leave.scenario.initial_position, atol=1e-6)
+    np.testing.assert_array_equal(logs.v_WT[0], np.zeros(3))
 
 
 def test_law_touches_once_slowly_at_xc(leave):

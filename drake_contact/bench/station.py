@@ -185,8 +185,8 @@ def bench_station(
     c = timing(samples["c"], sim_time)
     b = timing(samples["b"], sim_time)
     logs = collect_logs(station, context_b, setup)
-    b["contact_fraction"] = float(np.mean(logs["f_normal"] > 0.0))
-    b["max_normal_force_N"] = float(np.max(logs["f_normal"]))
+    b["contact_fraction"] = float(np.mean(logs.f_normal > 0.0))
+    b["max_normal_force_N"] = float(np.max(logs.f_normal))
     # The plant's share of (b), estimated from (a) and the free plant in (b)'s contact mix; the
     # rest is what the controller systems, the loggers and their events cost.
     f = b["contact_fraction"]

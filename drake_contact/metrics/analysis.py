@@ -65,6 +65,7 @@ from drake_contact.metrics.records import (
     Objective1Metrics,
     RunMetrics,
 )
+from drake_contact.metrics.signals import RunLogs
 
 #: Keys of ``metrics.json``, in order (derived from ``metrics.records.RunMetrics``).
 METRIC_KEYS = records.keys(RunMetrics)
@@ -115,18 +116,18 @@ def _error(a, b):
     return None if a is None or b is None else float(np.linalg.norm(np.asarray(a) - b))
 
 
-def _plant_signals(logs: dict):
+def _plant_signals(logs: RunLogs):
     """``(t, f, xn, vn, p)`` at the plant's rate when logged, else at the controller's."""
-    if "t_plant" in logs:
-        keys = ("t_plant", "f_normal_plant", "xn_plant", "vn_plant", "p_task_plant")
-        if "p_task_plant" not in logs:
-            keys = (*keys[:4], "p_WT_plant")
+    if logs.t_plant is not None:
+        p = logs.p_task_plant if logs.p_task_plant is not None else logs.p_WT_plant
+        signals = (logs.t_plant, logs.f_normal_plant, logs.xn_plant, logs.vn_plant, p)
     else:
-        keys = ("t", "f_normal", "xn", "vn", "p_task" if "p_task" in logs else "p_WT")
-    return tuple(np.asarray(logs[k], float) for k in keys)
+        p = logs.p_task if logs.p_task is not None else logs.p_WT
+        signals = (logs.t, logs.f_normal, logs.xn, logs.vn, p)
+    return tuple(np.asarray(a, float) for a in signals)
 
 
-def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
+def impact_metrics(logs: RunLogs, spec: ImpactSpec) -> ImpactMetrics:
     """Metrics of one run from its logs.
 
     Controller ticks: ``t, vn, phase, gamma`` and ``p_task`` (or ``p_WT``), the tool's position in
@@ -134,11 +135,11 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
     the normal contact force, the height above and the normal velocity relative to the true
     surface, and the position in the task's frame.
     """
-    t = np.asarray(logs["t"], float)
-    p = np.asarray(logs.get("p_task", logs["p_WT"]), float)
-    vn = np.asarray(logs["vn"], float)
-    phase = np.asarray(logs["phase"]).astype(int)
-    gamma = np.asarray(logs["gamma"], float)
+    t = np.asarray(logs.t, float)
+    p = np.asarray(logs.p_task if logs.p_task is not None else logs.p_WT, float)
+    vn = np.asarray(logs.vn, float)
+    phase = np.asarray(logs.phase).astype(int)
+    gamma = np.asarray(logs.gamma, float)
     tp, f, xn, vnp, pp = _plant_signals(logs)
 
     intervals = contact_intervals(f, spec.force_floor)
@@ -146,69 +147,20 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
     entered = np.flatnonzero(gamma <= spec.rho)
     if entered.size:
         out["pre_transition_velocity"] = float(vn[entered[0]])
-
-    switch = None
     if intervals:
-        first = intervals[0][0]
-        t_first = tp[first]
-        departed = np.flatnonzero((phase == Phase.DEPARTED) & (t >= t_first))
-        if departed.size:
-            switch = departed[0]
-            out["departure_switch_point"] = _point(p[switch])
-        # The slide's intervals: those that start before the controller's switch.
-        t_switch = t[switch] if switch is not None else np.inf
-        slide = [i for i in intervals if tp[i[0]] < t_switch]
-        last_end = slide[-1][1]
-        out["impacts"] = len(slide)
-        out["hops"] = len(slide) - 1
-        if len(slide) > 1:
-            out["hop_max_rise"] = float(
-                max(xn[a[1] + 1 : b[0]].max() for a, b in zip(slide, slide[1:], strict=False))
-            )
-        out["pre_contact_velocity"] = float(vnp[max(first - 1, 0)])
-        out["contact_point"] = _point(pp[first])
-        if entered.size and t[entered[0]] <= t_first:
-            out["time_to_contact"] = float(t_first - t[entered[0]])
-        touching = f[first : last_end + 1] > spec.force_floor
-        out["slide_contact_fraction"] = float(touching.mean())
-        # Below the floor a force is zero (its round-off may be negative).
-        force = np.where(touching, f[first : last_end + 1], 0.0)
-        settled = force[tp[first : last_end + 1] >= t_first + spec.slide_settling_time]
-        if settled.size:
-            out["slide_force_mean"] = float(settled.mean())
-            out["slide_force_min"] = float(settled.min())
-            out["slide_force_max"] = float(settled.max())
-        if last_end < len(tp) - 1:
-            out["liftoff_point"] = _point(pp[last_end + 1])
-            out["contacts_after_liftoff"] = sum(1 for a, _ in intervals if a > last_end)
-        # Without a switch the contact must last to the end of the run: a rebound that does not
-        # land again within the run is lost contact too.
-        kept = last_end == len(tp) - 1 if switch is None else tp[last_end] >= t_switch
-        out["stable"] = bool(len(slide) == 1 and kept)
-        i_peak = np.searchsorted(tp, t_switch, side="right")
-        out["peak_normal_force"] = float(f[:i_peak].max())
+        _contact_metrics(out, intervals, spec, t, p, phase, entered, (tp, f, xn, vnp, pp))
     else:
         out["impacts"], out["hops"], out["stable"] = 0, 0, False
         out["peak_normal_force"] = float(f.max()) if f.size else 0.0
-    if spec.leave_point is not None:
-        out["leave_point"] = out["liftoff_point"]
-    if spec.stop_point is not None and intervals:
-        out["stop_point"] = _point(p[-1])
-    out["contact_error"] = _error(out["contact_point"], spec.contact_point)
-    out["liftoff_error"] = _error(out["liftoff_point"], spec.leave_point)
-    out["leave_error"] = out["liftoff_error"]
-    out["stop_error"] = _error(out["stop_point"], spec.stop_point)
-    out["contact_error_true"] = _error(out["contact_point"], spec.true_contact_point)
-    out["liftoff_error_true"] = _error(out["liftoff_point"], spec.true_leave_point)
-    out["stop_error_true"] = _error(out["stop_point"], spec.true_stop_point)
+    _task_errors(out, spec, p, intervals)
     # The lowest the tool went above the believed surface before it first touched (or in the whole
     # run without a touch): how far below that surface it searched.
     before = t < tp[intervals[0][0]] if intervals else np.ones_like(t, dtype=bool)
     if before.any():
-        out["lowest_height"] = float(np.asarray(logs["xn"], float)[before].min())
-    held = (
-        held_force(logs, spec.slide_settling_time, spec.force_floor) if "t_plant" in logs else None
-    )
+        out["lowest_height"] = float(np.asarray(logs.xn, float)[before].min())
+    held = None
+    if logs.t_plant is not None:
+        held = held_force(logs, spec.slide_settling_time, spec.force_floor)
     if held is not None:
         out["held_force_mean"], out["held_force_min"] = held.mean, held.min
         out["held_force_max"] = held.max
@@ -224,6 +176,67 @@ def impact_metrics(logs: dict, spec: ImpactSpec) -> ImpactMetrics:
     return ImpactMetrics(**out)
 
 
+def _contact_metrics(out: dict, intervals, spec: ImpactSpec, t, p, phase, entered, plant) -> None:
+    """The metrics of a run that touched (``intervals`` of contact at the plant's step): the
+    slide up to the controller's switch to DEPARTED, its impacts and hops, the touch and the
+    lift-off, the slide's force and the peak force."""
+    tp, f, xn, vnp, pp = plant
+    switch = None
+    first = intervals[0][0]
+    t_first = tp[first]
+    departed = np.flatnonzero((phase == Phase.DEPARTED) & (t >= t_first))
+    if departed.size:
+        switch = departed[0]
+        out["departure_switch_point"] = _point(p[switch])
+    # The slide's intervals: those that start before the controller's switch.
+    t_switch = t[switch] if switch is not None else np.inf
+    slide = [i for i in intervals if tp[i[0]] < t_switch]
+    last_end = slide[-1][1]
+    out["impacts"] = len(slide)
+    out["hops"] = len(slide) - 1
+    if len(slide) > 1:
+        out["hop_max_rise"] = float(
+            max(xn[a[1] + 1 : b[0]].max() for a, b in zip(slide, slide[1:], strict=False))
+        )
+    out["pre_contact_velocity"] = float(vnp[max(first - 1, 0)])
+    out["contact_point"] = _point(pp[first])
+    if entered.size and t[entered[0]] <= t_first:
+        out["time_to_contact"] = float(t_first - t[entered[0]])
+    touching = f[first : last_end + 1] > spec.force_floor
+    out["slide_contact_fraction"] = float(touching.mean())
+    # Below the floor a force is zero (its round-off may be negative).
+    force = np.where(touching, f[first : last_end + 1], 0.0)
+    settled = force[tp[first : last_end + 1] >= t_first + spec.slide_settling_time]
+    if settled.size:
+        out["slide_force_mean"] = float(settled.mean())
+        out["slide_force_min"] = float(settled.min())
+        out["slide_force_max"] = float(settled.max())
+    if last_end < len(tp) - 1:
+        out["liftoff_point"] = _point(pp[last_end + 1])
+        out["contacts_after_liftoff"] = sum(1 for a, _ in intervals if a > last_end)
+    # Without a switch the contact must last to the end of the run: a rebound that does not
+    # land again within the run is lost contact too.
+    kept = last_end == len(tp) - 1 if switch is None else tp[last_end] >= t_switch
+    out["stable"] = bool(len(slide) == 1 and kept)
+    i_peak = np.searchsorted(tp, t_switch, side="right")
+    out["peak_normal_force"] = float(f[:i_peak].max())
+
+
+def _task_errors(out: dict, spec: ImpactSpec, p, intervals) -> None:
+    """The task's points reached and their errors against the believed and the true points."""
+    if spec.leave_point is not None:
+        out["leave_point"] = out["liftoff_point"]
+    if spec.stop_point is not None and intervals:
+        out["stop_point"] = _point(p[-1])
+    out["contact_error"] = _error(out["contact_point"], spec.contact_point)
+    out["liftoff_error"] = _error(out["liftoff_point"], spec.leave_point)
+    out["leave_error"] = out["liftoff_error"]
+    out["stop_error"] = _error(out["stop_point"], spec.stop_point)
+    out["contact_error_true"] = _error(out["contact_point"], spec.true_contact_point)
+    out["liftoff_error_true"] = _error(out["liftoff_point"], spec.true_leave_point)
+    out["stop_error_true"] = _error(out["stop_point"], spec.true_stop_point)
+
+
 @dataclass(frozen=True)
 class HeldForce:
     """The normal force a slide held (N): ``held_force``."""
@@ -233,7 +246,9 @@ class HeldForce:
     max: float
 
 
-def held_force(logs: dict, settling: float = 0.2, force_floor: float = 1e-12) -> HeldForce | None:
+def held_force(
+    logs: RunLogs, settling: float = 0.2, force_floor: float = 1e-12
+) -> HeldForce | None:
     """The normal force the slide held, ``HeldForce`` (N), over the plant steps from
     ``settling`` s after the first touch to the controller's switch to DEPARTED (the end of the
     run without one), zero-force steps included; None without a touch or with a shorter slide.
@@ -241,12 +256,12 @@ def held_force(logs: dict, settling: float = 0.2, force_floor: float = 1e-12) ->
     ``slide_force_*`` run to the physical lift-off, so they include the unloading that the
     departure itself commands; this is the force while the law still holds the contact.
     """
-    tp = np.asarray(logs["t_plant"], float)
-    f = np.asarray(logs["f_normal_plant"], float)
+    tp = np.asarray(logs.t_plant, float)
+    f = np.asarray(logs.f_normal_plant, float)
     touching = np.flatnonzero(f > force_floor)
     if not touching.size:
         return None
-    t, phase = np.asarray(logs["t"], float), np.asarray(logs["phase"]).astype(int)
+    t, phase = np.asarray(logs.t, float), np.asarray(logs.phase).astype(int)
     t_first = tp[touching[0]]
     departed = np.flatnonzero((phase == Phase.DEPARTED) & (t >= t_first))
     t_switch = t[departed[0]] if departed.size else np.inf
@@ -263,7 +278,7 @@ POSITION_LIMIT_FRACTION = 0.01
 
 
 def arm_metrics(
-    logs: dict,
+    logs: RunLogs,
     delta: float,
     q_lower=None,
     q_upper=None,
@@ -276,14 +291,14 @@ def arm_metrics(
     plant-step ``t_plant``, ``p_WT_plant``. ``joints``: the state's position indices of the arm
     whose ``q_lower``, ``q_upper``, ``v_limit`` (rad, rad/s) are given (all positions when None);
     without limits ``ik_limited_fraction`` is None. Python after the run, never a tick."""
-    t = np.asarray(logs["t"], float)
+    t = np.asarray(logs.t, float)
     out = dict.fromkeys(records.keys(ArmMetrics))
     if len(t) < 2:
         return ArmMetrics(**out)
     h = float(t[1] - t[0])
     out["tracking_error_bound"] = abs(delta) * h / 2.0
     if v_limit is not None:
-        state = np.asarray(logs["state"], float)
+        state = np.asarray(logs.state, float)
         n = state.shape[1] // 2
         idx = np.arange(n) if joints is None else np.asarray(joints, int)
         q, v = state[:, idx], state[:, n + idx]
@@ -294,52 +309,53 @@ def arm_metrics(
             np.asarray(q_upper, float) - q <= reach
         )
         out["ik_limited_fraction"] = float((at_speed | at_stop).any(axis=1).mean())
-    if "t_plant" in logs and "x_cmd" in logs:
-        tp = np.asarray(logs["t_plant"], float)
+    if logs.t_plant is not None and logs.x_cmd is not None:
+        tp = np.asarray(logs.t_plant, float)
         dt = float(tp[1] - tp[0]) if len(tp) > 1 else 0.0
-        p_cmd = np.asarray(logs["x_cmd"], float)
+        p_cmd = np.asarray(logs.x_cmd, float)
         p_cmd = p_cmd[:, : p_cmd.shape[1] // 2]
         land = np.searchsorted(tp, t + h + dt - 0.25 * dt)
         ok = land < len(tp)
-        if "f_normal_plant" in logs:
+        if logs.f_normal_plant is not None:
             # Only ticks whose period the tool spends free: in contact the surface, not the arm,
             # stops a command into it.
-            f = np.asarray(logs["f_normal_plant"], float)
+            f = np.asarray(logs.f_normal_plant, float)
             touching = np.concatenate([[0], np.cumsum(f > force_floor)])
             start = np.searchsorted(tp, t - 0.25 * dt)
             end = np.minimum(land, len(tp) - 1) + 1
             ok &= touching[end] == touching[start]
         if ok.any():
-            err = np.linalg.norm(
-                np.asarray(logs["p_WT_plant"], float)[land[ok]] - p_cmd[ok], axis=1
-            )
+            err = np.linalg.norm(np.asarray(logs.p_WT_plant, float)[land[ok]] - p_cmd[ok], axis=1)
             out["max_tracking_error"] = float(err.max())
             out["arm_followed"] = bool(out["max_tracking_error"] <= out["tracking_error_bound"])
     return ArmMetrics(**out)
 
 
-def objective1_metrics(logs: dict, params: ModulationParams, eta: float = 0.0) -> Objective1Metrics:
+def objective1_metrics(
+    logs: RunLogs, params: ModulationParams, eta: float = 0.0
+) -> Objective1Metrics:
     """``entry_state``, ``objective1_condition``, ``objective1_margin``, ``entry_omega`` and
     ``touch_time_bound`` (module docstring): the entry at the first tick with Gamma <= rho with
-    the omega that tick latched (``logs["omega"]``; ``params.omega`` in logs without it), checked
+    the omega that tick latched (``logs.omega``; ``params.omega`` in logs without it), checked
     against the true surface at ``eta`` (m, its height above the believed plane: the scenario's
     ``surface_offset``); ``entry_omegas``: the omega latched at every entry (a tick that leaves
     FREE)."""
     out = dict.fromkeys(records.keys(Objective1Metrics))
-    gamma = np.asarray(logs["gamma"], float)
+    gamma = np.asarray(logs.gamma, float)
     entered = np.flatnonzero(gamma <= params.rho)
     if not entered.size:
         return Objective1Metrics(**out)
     k = entered[0]
-    xn0, vn0 = float(logs["xn"][k]), float(logs["vn"][k])
-    omega = np.asarray(logs.get("omega", np.full(gamma.shape, params.omega)), float)
+    xn0, vn0 = float(logs.xn[k]), float(logs.vn[k])
+    omega = np.full(gamma.shape, params.omega) if logs.omega is None else logs.omega
+    omega = np.asarray(omega, float)
     check = objective1_condition(xn0, vn0, params, eta, omega=float(omega[k]))
     out["entry_state"] = [xn0, vn0]
     out["objective1_condition"] = check.holds
     out["objective1_margin"] = check.margin
     out["entry_omega"] = float(omega[k])
-    if "phase" in logs:
-        phase = np.asarray(logs["phase"]).astype(int)
+    if logs.phase is not None:
+        phase = np.asarray(logs.phase).astype(int)
         left_free = np.flatnonzero((phase[1:] != Phase.FREE) & (phase[:-1] == Phase.FREE)) + 1
         if phase[0] != Phase.FREE:
             left_free = np.concatenate([[0], left_free])

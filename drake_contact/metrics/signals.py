@@ -6,7 +6,8 @@ and where a signal comes from: ``port``, the station's exported port a logger sa
 (``latched``: a state the tick wrote, logged one period late and put back on its tick's row);
 ``derived``, the port whose numbers are computed after the run from the logged plant state;
 ``surface``, the tool against the (believed or true) surface (``run.logs.add_surface_kinematics``).
-``trace`` names the signal in a campaign trial's trace. Everything that lists signals
+``trace`` names the signal in a campaign trial's trace. A run's logs travel as a ``RunLogs`` (a
+signal a station does not log is None). Everything that lists signals
 (``logged``, ``latched``, ``derived``, ``plant_step``, ``trace_names``) is derived from here.
 """
 
@@ -80,6 +81,22 @@ class RunLogs:
     vn_plant: object = signal(unit="m/s", rate="plant")
     f_normal_plant: object = signal(unit="N", rate="plant")
     p_task_plant: object = signal(unit="m", rate="plant")
+
+    def arrays(self) -> dict:
+        """The signals logged (those not None), by name, in order: what ``logs.npz`` holds."""
+        return {
+            f.name: getattr(self, f.name)
+            for f in dataclasses.fields(self)
+            if getattr(self, f.name) is not None
+        }
+
+    @classmethod
+    def load(cls, path) -> RunLogs:
+        """The logs of a ``logs.npz`` (``run.write_result``)."""
+        import numpy as np
+
+        with np.load(path) as data:
+            return cls(**{name: data[name] for name in data.files})
 
 
 def _fields():

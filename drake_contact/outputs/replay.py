@@ -152,9 +152,9 @@ def AddTaskMarkers(meshcat, setup) -> list[str]:
     return paths
 
 
-def AddForceArrow(meshcat, logs: dict) -> str:
-    """The contact force on the tool, ``logs["F_T_W"]``, as an arrow along it whose head is at
-    the tool point ``logs["p_WT"]`` (the surface pushing the tool), animated in the recording:
+def AddForceArrow(meshcat, logs) -> str:
+    """The contact force on the tool, ``logs.F_T_W``, as an arrow along it whose head is at
+    the tool point ``logs.p_WT`` (the surface pushing the tool), animated in the recording:
     one keyframe per recording frame, from the first controller tick at or after it."""
     path = f"{PREFIX}/force"
     shaft, head = 0.75, 0.25  # of the unit-length arrow, scaled along z by its drawn length
@@ -167,9 +167,9 @@ def AddForceArrow(meshcat, logs: dict) -> str:
         RigidTransform(RotationMatrix.MakeXRotation(np.pi), [0.0, 0.0, shaft + head]),
     )
     animation = meshcat.get_mutable_recording()
-    t = np.asarray(logs["t"], float)
-    F = np.asarray(logs["F_T_W"], float)
-    p = np.asarray(logs["p_WT"], float)
+    t = np.asarray(logs.t, float)
+    F = np.asarray(logs.F_T_W, float)
+    p = np.asarray(logs.p_WT, float)
     fps = animation.frames_per_second()
     last = animation.frame(float(t[-1]))
     for frame in range(animation.frame(float(t[0])), last + 1):

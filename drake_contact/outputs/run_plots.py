@@ -35,7 +35,7 @@ def _label(scenario, law) -> str:
 
 def plot_trajectory(ax, logs, scenario, title=None):
     """The tool path with the surface, the transition region, x^c and x^l/x^s (Fig. 2)."""
-    p = np.asarray(logs["p_WT"])
+    p = np.asarray(logs.p_WT)
     n = _normal(scenario)
     point = np.asarray(scenario.surface.point, float)
     if p.shape[1] == 2 and not registry.surface_shape(scenario.surface.shape).flat:
@@ -66,7 +66,7 @@ def plot_trajectory(ax, logs, scenario, title=None):
         ax.set_aspect("equal", adjustable="datalim")
     else:
         # 3-D: the path seen along the surface (tangent distance) and across it (height).
-        height = np.asarray(logs["xn"])
+        height = np.asarray(logs.xn)
         ax.plot(p[:, 0], height, "-", color="tab:blue", lw=1.5, label="tool height")
         ax.axhline(0.0, color="k", lw=2, label="surface")
         ax.axhspan(0.0, scenario.modulation.rho, color="tab:orange", alpha=0.15, label="Γ ≤ ρ")
@@ -82,9 +82,9 @@ def plot_trajectory(ax, logs, scenario, title=None):
 
 def plot_normal_velocity(ax, logs, scenario, title=None):
     """The normal velocity with delta marked, shaded where the law is in its transition region."""
-    t = np.asarray(logs["t"])
-    vn = np.asarray(logs["vn"])
-    phase = np.asarray(logs["phase"]).astype(int)
+    t = np.asarray(logs.t)
+    vn = np.asarray(logs.vn)
+    phase = np.asarray(logs.phase).astype(int)
     ax.plot(t, vn, color="tab:blue", lw=1.2, label="vn")
     ax.axhline(scenario.modulation.delta, color="tab:red", ls="--", lw=1, label="δ")
     ax.axhline(0.0, color="k", lw=0.5)
@@ -109,7 +109,7 @@ def plot_normal_velocity(ax, logs, scenario, title=None):
 
 def plot_normal_velocity_vs_height(ax, logs, scenario, title=None):
     """Fig. 4 view: vn against the height above the surface, through the transition region."""
-    height, vn = np.asarray(logs["xn"]), np.asarray(logs["vn"])
+    height, vn = np.asarray(logs.xn), np.asarray(logs.vn)
     ax.plot(height, vn, color="tab:blue", lw=1.2)
     ax.axhline(scenario.modulation.delta, color="tab:red", ls="--", lw=1, label="δ")
     ax.axvline(scenario.modulation.rho, color="tab:orange", ls=":", lw=1, label="ρ")
@@ -122,18 +122,18 @@ def plot_normal_velocity_vs_height(ax, logs, scenario, title=None):
 
 
 def _mark_departure(ax, logs):
-    phase = np.asarray(logs["phase"]).astype(int)
+    phase = np.asarray(logs.phase).astype(int)
     departed = np.flatnonzero(phase == Phase.DEPARTED)
     if departed.size:
-        ax.axvline(logs["t"][departed[0]], color="tab:purple", ls=":", lw=1, label="departure")
+        ax.axvline(logs.t[departed[0]], color="tab:purple", ls=":", lw=1, label="departure")
 
 
 def plot_normal_force(ax, logs, title=None):
-    if "t_plant" in logs:  # every plant step: hops shorter than a controller tick show
-        ax.plot(logs["t_plant"], logs["f_normal_plant"], color="tab:green", lw=1.2,
+    if logs.t_plant is not None:  # every plant step: hops shorter than a controller tick show
+        ax.plot(logs.t_plant, logs.f_normal_plant, color="tab:green", lw=1.2,
                 label="f_normal (plant step)")  # fmt: skip
     else:
-        ax.plot(logs["t"], logs["f_normal"], color="tab:green", lw=1.2, label="f_normal")
+        ax.plot(logs.t, logs.f_normal, color="tab:green", lw=1.2, label="f_normal")
     _mark_departure(ax, logs)
     ax.legend(loc="best", fontsize=8)
     ax.set_xlabel("t [s]")
@@ -142,13 +142,13 @@ def plot_normal_force(ax, logs, title=None):
 
 
 def surface_moves(logs) -> bool:
-    pose = logs.get("surface_pose")
+    pose = logs.surface_pose
     return pose is not None and np.ptp(pose, axis=0).max() > 1e-12
 
 
 def plot_surface_motion(ax, logs, title=None):
     """The tool's and the surface point's world positions over time (a moving surface)."""
-    t, p, pose = logs["t"], np.asarray(logs["p_WT"]), np.asarray(logs["surface_pose"])
+    t, p, pose = logs.t, np.asarray(logs.p_WT), np.asarray(logs.surface_pose)
     for i, axis in enumerate("xyz"[: p.shape[1]]):
         (line,) = ax.plot(t, p[:, i], lw=1.2, label=f"tool {axis}")
         ax.plot(t, pose[:, i], ls="--", lw=1.0, color=line.get_color(), label=f"surface {axis}")
@@ -210,13 +210,13 @@ def plot_modes(axes, results: dict, time_window=None):
         ax.axhline(0.0, color="k", lw=0.5)
     for label, result in results.items():
         logs = result.logs
-        (line,) = axes[0].plot(logs["t"], logs["vn"], lw=1.2, label=label)
+        (line,) = axes[0].plot(logs.t, logs.vn, lw=1.2, label=label)
         t_f, f = (
-            (logs["t_plant"], logs["f_normal_plant"])
-            if "t_plant" in logs
+            (logs.t_plant, logs.f_normal_plant)
+            if logs.t_plant is not None
             else (
-                logs["t"],
-                logs["f_normal"],
+                logs.t,
+                logs.f_normal,
             )
         )
         axes[1].plot(t_f, f, lw=1.0, color=line.get_color(), label=label)

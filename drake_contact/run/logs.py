@@ -20,7 +20,7 @@ def logged(logger, context, until=None) -> tuple[np.ndarray, np.ndarray]:
     return t.copy(), data.copy()
 
 
-def collect_logs(station, context, setup, until=None) -> dict:
+def collect_logs(station, context, setup, until=None) -> signals.RunLogs:
     """Every logged signal of ``station`` (a ``stations.Station``) as an array with one row per
     controller tick, the signals derived from them, and the plant-step signals (the
     ``metrics.signals.RunLogs``), after a run of ``setup`` simulated in ``context``; only the
@@ -43,7 +43,7 @@ def collect_logs(station, context, setup, until=None) -> dict:
         logs["omega"] = logs["omega"][:, 0]
     add_surface_kinematics(logs, setup.surface)
     logs.update(plant_step_logs(station, context, setup, until))
-    return logs
+    return signals.RunLogs(**logs)
 
 
 def _derived_logs(station, states, derived: dict) -> dict:

@@ -18,6 +18,7 @@ from drake_contact.metrics.analysis import (
     objective1_metrics,
 )
 from drake_contact.metrics.records import RunMetrics, values
+from drake_contact.metrics.signals import RunLogs
 from drake_contact.run.ending import EndReason, TaskEnd, TaskEndMonitor
 from drake_contact.run.logs import collect_logs
 from drake_contact.scenario import Scenario, Setup, dump_scenario, law_name
@@ -29,7 +30,7 @@ class RunResult:
     """A run of ``setup``: its logs (``metrics.signals.RunLogs``) and metrics."""
 
     setup: Setup
-    logs: dict
+    logs: RunLogs
     metrics: RunMetrics
 
     @property
@@ -184,5 +185,5 @@ def write_result(result: RunResult, output_dir: Path) -> None:
     output_dir.mkdir(parents=True, exist_ok=True)
     metrics = dataclasses.asdict(result.metrics)
     (output_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-    np.savez_compressed(output_dir / "logs.npz", **result.logs)
+    np.savez_compressed(output_dir / "logs.npz", **result.logs.arrays())
     dump_scenario(result.scenario, output_dir / "scenario.yaml")

@@ -132,7 +132,8 @@ def run_trial(spec: TrialSpec) -> dict:
             error=f"{type(error).__name__}: {error}",
             traceback=traceback.format_exc(limit=5),
         ).as_json()
-    trace = {name: result.logs[signal].tolist() for signal, name in signals.trace_names().items()}
+    logs = result.logs
+    trace = {name: getattr(logs, signal).tolist() for signal, name in signals.trace_names().items()}
     return record(status="ok", metrics=result.metrics, trace=trace).as_json()
 
 
