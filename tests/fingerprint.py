@@ -39,7 +39,7 @@ def fingerprint(name: str, baseline: bool) -> dict:
         metrics = {
             k: repr(v) for k, v in dataclasses.asdict(result.metrics).items() if k not in WALL_CLOCK
         }
-        logs = dict(result.logs.items()) if hasattr(result.logs, "items") else vars(result.logs)
+        logs = result.logs.arrays() if hasattr(result.logs, "arrays") else dict(result.logs)
         digests = {
             k: hashlib.sha256(np.ascontiguousarray(v).tobytes()).hexdigest()
             for k, v in sorted(logs.items())
