@@ -22,7 +22,7 @@ def test_compose_example_runs_and_the_tool_follows_the_nominal_ds(capsys):
     duration = 0.3
     logs = _load().main(["--duration", str(duration)])
     assert "tool at" in capsys.readouterr().out
-    p, v, x_cmd = logs.p_WT, logs.v_WT, logs.x_cmd
+    p, v, x_cmd = logs["p_WT"], logs["v_WT"], logs["x_cmd"]
     np.testing.assert_allclose(p[0], [0.45, -0.35, 0.6], atol=1e-6)  # the IK's start
     assert np.linalg.norm(p[-1] - p[0]) > 0.05  # the nominal DS moved it
     # The controller realizes each tick's command: the latched sample at t_(k+1) holds tick k's

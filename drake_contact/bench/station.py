@@ -135,82 +135,22 @@ def bench_station(
     """
 
     from drake_contact.bench import yardstick as diagrams
-    from drake_contact.run import RunScenario, collect_logs, without_modulation
     from drake_contact.scenario import load_setup, scenario_to_dict
-    from drake_contact.stations.station import MakeStation
 
     setup = load_setup(scenario_name, overrides=list(overrides))
     scenario = setup.scenario
     check_arm(setup, scenario_name)
-    plant_alone, q0, tool_body = diagrams.MakePlantAlone(setup)
-    plant_free, q_free, _ = diagrams.MakePlantAlone(setup, in_contact=False)
-    yardstick = diagrams.MakeCxxYardstick(setup)
-    station = MakeStation(setup)
-    closed_loop = diagrams.StationRig(station)
-
-    def rest(rig, q=q0):
-        return _rest(rig, q)
-
-    replay, x_final_b = _plant_replay(
-        setup, closed_loop, rest(closed_loop), sim_time, scenario.simulator
-    )
-    samples = {"a": [], "a_free": [], "c": [], "b": [], "b_plant": [], "run": []}
-    for _ in range(repeats):  # interleaved, so a change of load hits every case alike
-        wall, cpu, context_a = timed_advance(
-            plant_alone.diagram, rest(plant_alone), sim_time, scenario.simulator
-        )
-        samples["a"].append((wall, cpu))
-        wall, cpu, _ = timed_advance(
-            plant_free.diagram, rest(plant_free, q_free), sim_time, scenario.simulator
-        )
-        samples["a_free"].append((wall, cpu))
-        wall, cpu, _ = timed_advance(
-            yardstick.diagram, rest(yardstick), sim_time, scenario.simulator
-        )
-        samples["c"].append((wall, cpu))
-        wall, cpu, context_b = timed_advance(
-            closed_loop.diagram, rest(closed_loop), sim_time, scenario.simulator
-        )
-        samples["b"].append((wall, cpu))
-        wall, cpu, context_replay = timed_advance(
-            replay.diagram, rest(replay), sim_time, scenario.simulator
-        )
-        samples["b_plant"].append((wall, cpu))
-        if full_run:
-            run = RunScenario(setup)
-            samples["run"].append((run.metrics.wall_time, run.metrics.wall_time))
+    rigs = _StationRigs(setup)
+    samples, contexts, last_run = rigs.sample(sim_time, repeats, full_run)
     a = timing(samples["a"], sim_time)
-    a.update(_tool_contact(plant_alone, context_a, tool_body))
+    a.update(_tool_contact(rigs.plant_alone, contexts["a"], rigs.tool_body))
     a_free = timing(samples["a_free"], sim_time)
     c = timing(samples["c"], sim_time)
     b = timing(samples["b"], sim_time)
-    logs = collect_logs(station, context_b, setup)
-    b["contact_fraction"] = float(np.mean(logs.f_normal > 0.0))
-    b["max_normal_force_N"] = float(np.max(logs.f_normal))
-    # The plant's share of (b), estimated from (a) and the free plant in (b)'s contact mix; the
-    # rest is what the controller systems, the loggers and their events cost.
-    f = b["contact_fraction"]
-    plant_share = f * a["wall_s"] + (1.0 - f) * a_free["wall_s"]
-    ticks = round(sim_time / scenario.controller.period)
-    b["plant_estimate_s"] = plant_share
-    b["controller_s"] = b["wall_s"] - plant_share
-    b["controller_per_tick_us"] = 1e6 * (b["wall_s"] - plant_share) / ticks
-    # What (b) costs beyond the all-C++ loop: the Python systems, their crossings, the extra
-    # loggers (and the plant's extra work while the tool slides, which (c) does not do).
-    b["beyond_yardstick_per_tick_us"] = 1e6 * (b["wall_s"] - c["wall_s"]) / ticks
-    # (b)'s own plant, replayed open loop: what the controller and logging cost beyond it.
     b_plant = timing(samples["b_plant"], sim_time)
-    replay_plant = replay.plant
-    b_plant["same_motion"] = bool(
-        np.array_equal(
-            replay_plant.GetPositionsAndVelocities(
-                replay_plant.GetMyContextFromRoot(context_replay)
-            ),
-            x_final_b,
-        )
-    )
-    b["plant_replay_s"] = b_plant["wall_s"]
-    b["controller_per_tick_us_replay"] = 1e6 * (b["wall_s"] - b_plant["wall_s"]) / ticks
+    b_plant["same_motion"] = rigs.replay_is_the_same_motion(contexts["b_plant"])
+    ticks = round(sim_time / scenario.controller.period)
+    _closed_loop_shares(b, a, a_free, c, b_plant, rigs.contact_logs(contexts["b"]), ticks)
     result = {
         "benchmark": "station",
         "scenario": scenario.name,
@@ -237,29 +177,112 @@ def bench_station(
     if full_run:
         r = timing(samples["run"], scenario.duration)
         r.pop("cpu_s")
-        m = run.metrics
-        identity = RunScenario(without_modulation(setup.varied(duration=IDENTITY_CHECK_DURATION)))
-        checks = {
-            "modulated_impacts": m.impacts,
-            "pre_contact_velocity": m.pre_contact_velocity,
-            "contact_error": m.contact_error,
-            "leave_error": m.leave_error,
-            "identity_impacts": identity.metrics.impacts,
-            "identity_stable": identity.metrics.stable,
-            "hops": m.hops,
-        }
-        bounded = [(getattr(m, k), bound) for k, bound in STATION_CHECKS.items()]
-        checks["ok"] = bool(
-            m.impacts == 1
-            and not m.hops
-            and identity.metrics.impacts >= 1
-            and not identity.metrics.stable
-            and all(v is not None and abs(v) <= bound for v, bound in bounded)
-        )
-        r["physics"] = checks
+        r["physics"] = physics_check(setup, last_run)
         result["scenario_run"] = r
     write_bench(result, output_dir)
     return result
+
+
+class _StationRigs:
+    """The four diagrams ``bench_station`` times, built once from ``setup``, and their runs."""
+
+    def __init__(self, setup):
+        from drake_contact.bench import yardstick as diagrams
+        from drake_contact.stations.station import MakeStation
+
+        self.setup = setup
+        self.plant_alone, self.q0, self.tool_body = diagrams.MakePlantAlone(setup)
+        self.plant_free, self.q_free, _ = diagrams.MakePlantAlone(setup, in_contact=False)
+        self.yardstick = diagrams.MakeCxxYardstick(setup)
+        self.station = MakeStation(setup)
+        self.closed_loop = diagrams.StationRig(self.station)
+        self.replay = None
+
+    def sample(self, sim_time: float, repeats: int, full_run: bool):
+        """``repeats`` interleaved timings of each diagram (and of the scenario's own run with
+        ``full_run``): ``(samples, last contexts, last run)``."""
+        from drake_contact.run import RunScenario
+
+        simulator = self.setup.scenario.simulator
+        self.replay, self.x_final_b = _plant_replay(
+            self.setup, self.closed_loop, _rest(self.closed_loop, self.q0), sim_time, simulator
+        )
+        cases = {
+            "a": (self.plant_alone, self.q0),
+            "a_free": (self.plant_free, self.q_free),
+            "c": (self.yardstick, self.q0),
+            "b": (self.closed_loop, self.q0),
+            "b_plant": (self.replay, self.q0),
+        }
+        samples = {name: [] for name in (*cases, "run")}
+        contexts, run = {}, None
+        for _ in range(repeats):  # interleaved, so a change of load hits every case alike
+            for name, (rig, q) in cases.items():
+                wall, cpu, contexts[name] = timed_advance(
+                    rig.diagram, _rest(rig, q), sim_time, simulator
+                )
+                samples[name].append((wall, cpu))
+            if full_run:
+                run = RunScenario(self.setup)
+                samples["run"].append((run.metrics.wall_time, run.metrics.wall_time))
+        return samples, contexts, run
+
+    def replay_is_the_same_motion(self, context) -> bool:
+        """(b)'s plant replayed ended in (b)'s final state, bit for bit."""
+        plant = self.replay.plant
+        x = plant.GetPositionsAndVelocities(plant.GetMyContextFromRoot(context))
+        return bool(np.array_equal(x, self.x_final_b))
+
+    def contact_logs(self, context):
+        from drake_contact.run import collect_logs
+
+        return collect_logs(self.station, context, self.setup)
+
+
+def _closed_loop_shares(b: dict, a: dict, a_free: dict, c: dict, b_plant: dict, logs, ticks):
+    """(b)'s time split into its plant's share and the controller's and loggers', per tick."""
+    b["contact_fraction"] = float(np.mean(logs.f_normal > 0.0))
+    b["max_normal_force_N"] = float(np.max(logs.f_normal))
+    # The plant's share of (b), estimated from (a) and the free plant in (b)'s contact mix; the
+    # rest is what the controller systems, the loggers and their events cost.
+    f = b["contact_fraction"]
+    plant_share = f * a["wall_s"] + (1.0 - f) * a_free["wall_s"]
+    b["plant_estimate_s"] = plant_share
+    b["controller_s"] = b["wall_s"] - plant_share
+    b["controller_per_tick_us"] = 1e6 * (b["wall_s"] - plant_share) / ticks
+    # What (b) costs beyond the all-C++ loop: the Python systems, their crossings, the extra
+    # loggers (and the plant's extra work while the tool slides, which (c) does not do).
+    b["beyond_yardstick_per_tick_us"] = 1e6 * (b["wall_s"] - c["wall_s"]) / ticks
+    # (b)'s own plant, replayed open loop: what the controller and logging cost beyond it.
+    b["plant_replay_s"] = b_plant["wall_s"]
+    b["controller_per_tick_us_replay"] = 1e6 * (b["wall_s"] - b_plant["wall_s"]) / ticks
+
+
+def physics_check(setup, run) -> dict:
+    """The scenario's run ``run`` and an ``IDENTITY_CHECK_DURATION`` M = I run of it: the physics
+    a faster configuration must keep (``STATION_CHECKS``, one impact, no hop, M = I bounces)."""
+    from drake_contact.run import RunScenario, without_modulation
+
+    m = run.metrics
+    identity = RunScenario(without_modulation(setup.varied(duration=IDENTITY_CHECK_DURATION)))
+    checks = {
+        "modulated_impacts": m.impacts,
+        "pre_contact_velocity": m.pre_contact_velocity,
+        "contact_error": m.contact_error,
+        "leave_error": m.leave_error,
+        "identity_impacts": identity.metrics.impacts,
+        "identity_stable": identity.metrics.stable,
+        "hops": m.hops,
+    }
+    bounded = [(getattr(m, k), bound) for k, bound in STATION_CHECKS.items()]
+    checks["ok"] = bool(
+        m.impacts == 1
+        and not m.hops
+        and identity.metrics.impacts >= 1
+        and not identity.metrics.stable
+        and all(v is not None and abs(v) <= bound for v, bound in bounded)
+    )
+    return checks
 
 
 def print_station(result: dict) -> None:
