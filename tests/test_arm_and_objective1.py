@@ -206,7 +206,7 @@ def test_run_records_arm_and_objective1_metrics(push):
     assert m.entry_omega * abs(m.entry_state[1]) <= p.entry_acceleration_limit
     assert m.ik_limited_fraction is not None and m.max_tracking_error is not None
     if not push:
-        # Regression guard set at this run's measurement: no tick at a joint limit and a tracking
+        # A regression guard (what the code gives today): no tick at a joint limit and a tracking
         # error below |delta| h / 2.
         assert m.ik_limited_fraction == 0.0 and m.arm_followed is True
 

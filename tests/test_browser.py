@@ -157,8 +157,8 @@ def test_replay_in_chromium(browser, tmp_path):
     head = np.asarray(at["p_W"]) + at["length"] * np.asarray(at["axis_W"])
     np.testing.assert_allclose(head, logs.p_WT[k], atol=1e-6)
     # Framed on the contact: the tool's start is in view and its tip's 20 mm radius spans many pixels
-    # (a regression guard set below the measurement at 640 px height; Meshcat's default camera
-    # gives a few pixels).
+    # (a regression guard: a limit a little below what a 640 px high page shows today; Meshcat's
+    # default camera gives a few pixels).
     assert all(abs(c) < 0.9 for c in at["ndc"][0][:2])
     assert at["tip_px"] > 12
     page.wait_for_timeout(200)

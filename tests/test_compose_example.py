@@ -29,7 +29,7 @@ def test_compose_example_runs_and_the_tool_follows_the_nominal_ds(capsys):
     # [p + h v + h^2 a / 2, v + h a], and the tool must be there at t_(k+1). The DS measured the
     # state one plant step after the logged sample (sampled output ports), so the tool arrives
     # v dt later than the raw comparison says (dt = 1 ms, the plant step).
-    # Regression guard set above this run's measurement, far below the travel.
+    # A regression guard (a limit a little above what the code gives today), far below the travel.
     dt = 1e-3
     error = np.linalg.norm(p[1:] + dt * v[1:] - x_cmd[1:, :3], axis=1)
     assert error.max() < 5e-5

@@ -10,9 +10,11 @@ for reasons that are properties of the discretisation of the tip and of the arm'
 law; each is explained where its bound is asserted below.
 
 Except the impact, hop and slide-contact counts (facts: one touch, no hop, force at every step of
-the slide at both resolutions), every bound here is a regression guard set above the measurement.
-The measurements (base, refined and the relative change of every headline metric) are printed by
-``drake-contact run leave --check-convergence``, which writes the same report to convergence.json.
+the slide at both resolutions) and the 5 % of the held force (the issue's criterion), every bound
+here is a regression guard: a limit a little above what the code gives today, not a physical
+bound, there to catch a change. What the code gives (base, refined and the relative change of every
+headline metric) is printed by ``drake-contact run leave --check-convergence``, which writes the
+same report to convergence.json (``docs/results/convergence/``).
 """
 
 import numpy as np
@@ -21,22 +23,22 @@ import pytest
 from drake_contact.scenario import load_setup
 from drake_contact.studies.convergence import CheckConvergence
 
-#: Relative change (``convergence_report``) allowed per headline metric, and the measured change.
-#: Regression guards (see the module docstring), except ``impacts``.
+#: Relative change (``convergence_report``) allowed per headline metric: regression guards (see the
+#: module docstring), except the facts and the criterion said so.
 GUARDS = {
-    "impacts": (0.0, 0.0),  # a fact, not a guard: the same single touch at both resolutions
-    "hops": (0.0, 0.0),  # a fact: no hop at either resolution
+    "impacts": 0.0,  # a fact, not a guard: the same single touch at both resolutions
+    "hops": 0.0,  # a fact: no hop at either resolution
     # The instant of the creeping touch moves with the plant step (see contact_error).
-    "time_to_contact": (0.1, 0.036),
-    "slide_contact_fraction": (0.0, 0.0),  # a fact: force at every step of both slides
+    "time_to_contact": 0.1,
+    "slide_contact_fraction": 0.0,  # a fact: force at every step of both slides
     # The held preload converges: the issue's 5 % for the mean (not a guard: its criterion).
-    "slide_force_mean": (0.05, 0.0080),
-    "slide_force_max": (0.05, 0.0163),
+    "slide_force_mean": 0.05,
+    "slide_force_max": 0.05,
     # The minimum is the last step of the unloading after the switch (the slide runs to the
     # lift-off), a near-zero force: its change is a tiny fraction of the 0.1 N scale.
-    "slide_force_min": (0.05, 0.0001),
-    "pre_contact_velocity": (0.05, 0.0001),
-    "pre_transition_velocity": (0.05, 0.006),
+    "slide_force_min": 0.05,
+    "pre_contact_velocity": 0.05,
+    "pre_transition_velocity": 0.05,
     # The force of the touch is that of a sub-millimetre penetration of the compliant tip sphere,
     # whose piecewise-linear pressure field lives on a tetrahedral mesh of edge ~hint. At the
     # default hint (half the tip's radius) the mesh near the tip's pole is a few coarse tets, much
@@ -44,18 +46,18 @@ GUARDS = {
     # converges only for hints finer than the refined run's; the plant step alone changes it
     # little. Either way it is a tap, orders of magnitude below the unmodulated impact; the held
     # contact's touch near |delta| overshoots the preload.
-    "peak_normal_force": (1.0, 0.33),
+    "peak_normal_force": 1.0,
     # The instant of the first touch (and, with it, where the tangential attractor has brought y
     # by then: y - y^c decays as e^-omega t) is set by sub-mm differences in the approach: the arm
     # realises each tick's velocity command up to a small residual that depends on the plant step
     # (the joint velocity servo is the plant's own PD, integrated at the plant step), so the
     # refined tool approaches the table slightly differently; the mesh hardly moves the touch.
     # The change is a fraction of a millimetre (of the 1 mm scale) against the 5 mm objective.
-    "contact_error": (0.5, 0.046),
+    "contact_error": 0.5,
     # The physical lift-off: after the switch the nominal DS lifts the preloaded tip gently, so
     # the instant the tip unloads, and with it the point, depends on the step's resolution of
     # that unloading (of the 1 mm scale).
-    "leave_error": (0.8, 0.69),
+    "leave_error": 0.8,
 }
 
 
@@ -69,20 +71,20 @@ def test_every_headline_metric_of_leave_is_within_its_bound(convergence):
     present = {k for k, row in report.items() if row["relative_change"] is not None}
     assert present == set(GUARDS)  # stop_error is absent: leave has no stop point
     assert report["impacts"]["base"] == report["impacts"]["refined"] == 1
-    for key, (guard, measured) in GUARDS.items():
-        assert report[key]["relative_change"] <= guard, (key, report[key], measured)
+    for key, guard in GUARDS.items():
+        assert report[key]["relative_change"] <= guard, (key, report[key])
 
 
 def test_the_unconverged_metrics_change_by_fractions_of_a_millimetre_and_newton(convergence):
     base, fine, report = convergence
-    # Both touches are taps (the law's), both runs land near x^c: regression guards set above the
-    # measurements ``--check-convergence`` prints.
+    # Both touches are taps (the law's), both runs land near x^c: regression guards (a little above
+    # what ``--check-convergence`` prints today).
     for result in (base, fine):
         m = result.metrics
         assert m.impacts == 1 and m.hops == 0
         assert m.peak_normal_force < 1.0
         assert m.contact_error < 2.5e-3
-    # Regression guard set above the measured change.
+    # Regression guard: a little above today's change.
     assert abs(report["contact_error"]["refined"] - report["contact_error"]["base"]) < 1e-3
 
 

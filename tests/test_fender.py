@@ -223,8 +223,8 @@ def test_short_run_touches_the_panel_not_the_plane():
     # Where it touches, the panel lies above the law's plane: the law still believes the tool
     # that far up, so the position latch could not see the contact; fender's force latch
     # (contact_detection = force) enters CONTACT when the tip carries 0.1 N, after the touch by
-    # the time that takes at ~|delta| plus a 5 ms tick (a regression guard set above the
-    # measured lag).
+    # the time that takes near |delta| plus a 5 ms tick (a regression guard: a limit a little
+    # above today's lag).
     below = np.array([p[0], p[1], float(panel.height(p))])
     gap = float(plane.distance(below))
     assert gap > 1e-3

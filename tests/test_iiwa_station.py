@@ -1,7 +1,6 @@
 """Section IV on the iiwa 14: the law touches the table once and leaves or stops; M = I bounces.
 
-The full runs simulate 9.5 s (leave), 13 s (stop) and 3 s (leave with M = I); at the station's
-real-time factor of ~2.7 on a 2-core machine the whole file takes about 12 s.
+The full runs simulate leave, stop and leave with M = I to their task's end (marked ``slow``).
 """
 
 import numpy as np

@@ -1,9 +1,8 @@
 """The iiwa 14 on tilted tables, a rigid sphere and a rigid cylinder: the tool is held along the
 (local) normal, the law touches once and leaves at x^l; M = I bounces.
 
-Runs (simulated / wall on a shared 2-core machine): tilted leave at 20 and 45 deg, 8.8 s each
-(~3 s); leave at 45 deg with M = I, 2 s (~1 s); sphere 10.5 s and cylinder 11 s (~4 s each); both
-with M = I, 2.5 s (~1 s each). The whole file takes about 25 s.
+Runs: tilted leave at 20 and 45 deg, leave at 45 deg with M = I, the sphere and the cylinder with
+the law and with M = I (their full runs are marked ``slow``).
 
 The 3-D tilt is about the world x axis (``_tilt_about_x``): leave's task runs along +y, and the
 tilt about the world y axis through the table's centre takes the task out of the arm's reach
@@ -31,8 +30,8 @@ PRE_CONTACT_SPEED = 0.011
 #: m: Objectives 2 and 3 (the departure latches on the first 5 ms tick past x^l, so the leave
 #: error includes up to a tick of sliding).
 POSITION_ERROR = 0.005
-#: m: the curved-surface contact error, a regression guard set above the measurements of
-#: `drake-contact run sphere` and `cylinder` (the brief's objective is 10 mm): Eq 16 at the entry
+#: m: the curved-surface contact error, a regression guard (a limit a little above what
+#: `drake-contact run sphere` and `cylinder` give today; the brief's objective is 10 mm): Eq 16 at the entry
 #: touches sooner than a fixed omega did, with less time for Eq 6 to bring the tool over x^c.
 CURVED_CONTACT_ERROR = 3e-3
 
@@ -142,8 +141,8 @@ def test_tilted_leave_touches_once_slowly_at_xc_and_leaves_at_xl(tilted, angle):
 @pytest.mark.parametrize("angle", TILTS)
 def test_tool_stays_normal_to_the_tilted_table(tilted, angle):
     result = tilted[angle]
-    # The start's IK meets the orientation to 1e-3 rad; DiffIK then holds it (a regression guard
-    # set above the measured error, which even an unmodulated impact stays under).
+    # The start's IK meets the orientation to 1e-3 rad; DiffIK then holds it (a regression guard:
+    # a limit a little above today's error, which even an unmodulated impact stays under).
     errors = tool_axis_errors(result.setup, result.logs)
     assert errors.max() < np.radians(0.05)
 
@@ -262,7 +261,7 @@ def test_tool_follows_the_local_normal_every_tick(curved, name):
     errors = tool_axis_errors(result.setup, logs)
     # DiffIK is aimed at the normal of the commanded point: the tool axis stays close to the local
     # normal, so the tool_tip frame is the tip sphere's point nearest the surface (a regression
-    # guard set above the measured error). Aimed at the measured point's normal instead, it lags
+    # guard: a limit a little above today's error). Aimed at the measured point's normal, it lags
     # a tick behind (the slide's travel in a tick over the surface's radius).
     assert errors.max() < np.radians(0.05)
     # Not vacuous: the normal under the tool turns far over the top during the slide.

@@ -49,8 +49,8 @@ def test_modulated_touches_once_slowly_at_the_contact_point(modulated, scenario)
     # Theorem 2: delta <= vn <= 0 at impact, at the plant step before the touch. The servo lags the
     # DS by about one period, which here costs nothing measurable: no margin is allowed.
     assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
-    # Objective 2 as a regression guard set above the measurement at the plant step
-    # (`drake-contact run planar`, metrics.json).
+    # Objective 2 as a regression guard: a limit a little above what `drake-contact run planar`
+    # gives today at the plant step (its metrics.json).
     assert m.contact_error <= 1e-3
 
 
@@ -130,7 +130,8 @@ def test_servo_tracks_the_commanded_acceleration_in_free_motion(modulated, scena
     k = np.flatnonzero(free)[-1]  # the last tick before the transition region
     v_integral = h * logs.a_cmd[:k].sum(axis=0)
     # The plant applies each command one plant step (1 ms of the 5 ms period) late and the 100 rad/s
-    # servo lags a little more. Regression guard set above the measured lag behind the integral.
+    # servo lags a little more. A regression guard: a limit a little above today's lag behind the
+    # integral.
     np.testing.assert_allclose(logs.v_WT[k], v_integral, rtol=0.15)
 
 
@@ -151,8 +152,8 @@ def test_tilted_surface_reaches_its_objectives(tilt):
     assert m.impacts == 1 and m.hops == 0
     # The tool point is the sphere's point nearest the plane, so the law sees the tilted contact.
     assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
-    # Regression guard, measured contact 0.40 / 0.08 mm at 20 / 45 deg at the plant step
-    # (`drake-contact run planar --set tilt_deg=20`).
+    # A regression guard: a limit a little above what `drake-contact run planar --set
+    # tilt_deg=20` (and 45) gives today at the plant step.
     assert m.contact_error <= 1e-3
     # Objective 3.a at the physical lift-off, as on the flat plane (after it, the flat plane's
     # known limit: Fig. 2's nominal DS drives the tool back into the plane, ERRATA item 5).

@@ -18,8 +18,8 @@ def test_restitution_is_a_fraction_and_the_elastic_preset_bounces_most():
     damped = MeasureRestitution(ContactConfig(preset="damped"), default_plant_config(), 0.5)
     assert elastic.separated and 0.0 < elastic.cor <= 1.0
     assert 0.0 <= damped.cor < elastic.cor
-    # Regression guards set below the elastic preset's measurement and above the damped one's
-    # (at 0.5 m/s and a 1 ms step).
+    # Regression guards (at 0.5 m/s and a 1 ms step): limits a little below what the elastic
+    # preset gives today and a little above what the damped one gives.
     assert elastic.cor > 0.4 and damped.cor < 0.1
     assert elastic.impact_speed == pytest.approx(0.5, rel=0.01)
 

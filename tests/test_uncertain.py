@@ -63,8 +63,8 @@ def test_force_latch_enters_contact_at_the_touch_of_the_true_surface(near_eta_ba
     touch = logs.t_plant[np.argmax(logs.f_normal_plant > 0.0)]
     latched = t[np.argmax(phase >= 2)]
     assert {2, 3} <= set(phase.tolist())
-    # The latch follows the touch by the time the tip needs to carry 0.1 N at ~|delta| plus a
-    # 5 ms tick: a regression guard set above the measured lag.
+    # The latch follows the touch by the time the tip needs to carry 0.1 N near |delta| plus a
+    # 5 ms tick: a regression guard (a limit a little above today's lag).
     assert 0.0 <= latched - touch <= 0.05
     assert logs.xn[np.argmax(phase >= 2)] == pytest.approx(0.14, abs=1e-3)
     position = RunScenario(

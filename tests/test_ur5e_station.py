@@ -1,7 +1,7 @@
 """Scenario 1 (ur5e_leave) on the UR5e, through the same generic controller as the iiwa: the law
 touches the table once, slowly, at x^c; with M = I the tool hits it and bounces.
 
-The runs simulate 12 s (the law) and 3 s (M = I): about 11 s on a 2-core machine.
+The runs simulate the law's task to its end and a short M = I run (marked ``slow``).
 """
 
 import numpy as np

@@ -28,11 +28,20 @@ def save_campaign_plots(records: list[TrialRecord], scenario, output_dir: Path) 
     """Histogram of pre-contact vn (delta marked), all vn traces (Fig. 4), impacts per trial, and,
     when the surface offset varies, contact error and impact velocity against eta."""
     cases = [c for c in registry.case_names() if _ok(records, c)]
-    delta = scenario.modulation.delta
-    paths = []
     if not cases:  # every trial failed: the records say why, there is nothing to plot
-        return paths
+        return []
+    plots = [
+        (_pre_contact_velocity, "pre_contact_velocity.png"),
+        (_normal_velocity_traces, "normal_velocity_traces.png"),
+        (_impacts_per_trial, "impacts_per_trial.png"),
+    ]
+    if scenario.surface_offset_range is not None:
+        plots.append((_versus_surface_offset, "versus_surface_offset.png"))
+    return [save_figure(plot(records, cases, scenario), output_dir / name) for plot, name in plots]
 
+
+def _pre_contact_velocity(records, cases, scenario):
+    delta = scenario.modulation.delta
     fig, ax = plt.subplots(figsize=(7, 4))
     values = [np.array([r.metrics.pre_contact_velocity for r in _ok(records, c)
                         if r.metrics.pre_contact_velocity is not None]) for c in cases]  # fmt: skip
@@ -45,8 +54,10 @@ def save_campaign_plots(records: list[TrialRecord], scenario, output_dir: Path) 
     ax.set_xlabel("pre-contact normal velocity [m/s]")
     ax.set_ylabel("trials")
     ax.legend(fontsize=8)
-    paths.append(save_figure(fig, output_dir / "pre_contact_velocity.png"))
+    return fig
 
+
+def _normal_velocity_traces(records, cases, scenario):
     fig, axes = plt.subplots(1, len(cases), figsize=(6.5 * len(cases), 4.5), squeeze=False)
     for ax, case in zip(axes[0], cases, strict=True):
         color, label = _style(case)
@@ -54,15 +65,17 @@ def save_campaign_plots(records: list[TrialRecord], scenario, output_dir: Path) 
             trace = r.trace
             if trace:
                 ax.plot(trace["height"], trace["vn"], color=color, alpha=0.35, lw=0.8)
-        ax.axhline(delta, color="k", ls="--", lw=1, label="δ")
+        ax.axhline(scenario.modulation.delta, color="k", ls="--", lw=1, label="δ")
         ax.axvline(scenario.modulation.rho, color="tab:orange", ls=":", lw=1, label="ρ")
         ax.set_xlim(-0.005, scenario.modulation.rho * 1.5)
         ax.set_xlabel("height above the believed surface [m]")
         ax.set_ylabel("normal velocity [m/s]")
         ax.set_title(f"{label}: every trial")
         ax.legend(fontsize=8)
-    paths.append(save_figure(fig, output_dir / "normal_velocity_traces.png"))
+    return fig
 
+
+def _impacts_per_trial(records, cases, scenario):
     fig, ax = plt.subplots(figsize=(7, 3.5))
     width = 0.8 / max(len(cases), 1)
     for k, case in enumerate(cases):
@@ -73,67 +86,66 @@ def save_campaign_plots(records: list[TrialRecord], scenario, output_dir: Path) 
     ax.set_xlabel("trial")
     ax.set_ylabel("impacts")
     ax.legend(fontsize=8)
-    paths.append(save_figure(fig, output_dir / "impacts_per_trial.png"))
+    return fig
 
-    if scenario.surface_offset_range is not None:
-        # Both signs of eta (issue 12 item 7): the touch (contact error, touch speed, time to
-        # contact) against eta, the trials that never touched marked at the run's end.
-        fig, axes = plt.subplots(1, 3, figsize=(17, 4))
-        for case in cases:
-            color, label = _style(case)
-            rs = [r for r in _ok(records, case) if r.metrics.contact_error is not None]
-            eta = [r.draw.surface_offset for r in rs]
-            # Along the true surface: x^c projected onto it (where a touch can be).
-            errors = [
-                r.metrics.contact_error if r.metrics.contact_error_true is None
-                else r.metrics.contact_error_true
-                for r in rs
-            ]  # fmt: skip
-            axes[0].plot(eta, errors, "o", color=color, label=label)
-            axes[1].plot(
-                eta, [r.metrics.pre_contact_velocity for r in rs], "o", color=color, label=label
-            )
-            timed = [r for r in rs if r.metrics.time_to_contact is not None]
-            bound = [
-                r for r in timed if r.metrics.touch_time_bound is not None and r.metrics.modulated
-            ]
-            if bound:
-                axes[2].plot(
-                    [r.draw.surface_offset for r in bound],
-                    [r.metrics.touch_time_bound for r in bound],
-                    "_", color="k", ms=12, label="the law's least time (touch_time_bound)",
-                )  # fmt: skip
-            axes[2].plot(
-                [r.draw.surface_offset for r in timed],
-                [r.metrics.time_to_contact for r in timed],
-                "o",
-                color=color,
-                label=label,
-            )
-            missed = [
-                r.draw.surface_offset for r in _ok(records, case) if r.metrics.contact_error is None
-            ]
-            if missed:
-                axes[2].plot(
-                    missed,
-                    [scenario.duration] * len(missed),
-                    "x",
-                    color=color,
-                    ms=9,
-                    label=f"{label}: not touched in {scenario.duration:g} s",
-                )
-        axes[0].set_ylabel("contact error, along the true surface [m]")
-        axes[1].axhline(delta, color="k", ls="--", label="δ")
-        axes[1].set_ylabel("pre-contact normal velocity [m/s]")
-        axes[2].set_ylabel("time to contact [s]")
-        depth = scenario.modulation.approach_depth
-        for ax in axes:
-            ax.set_xlabel("η: true surface above the believed one [m]")
-            if depth > 0.0:
-                ax.axvline(-depth, color="tab:gray", ls=":", lw=1, label="η = -approach_depth")
-            ax.legend(fontsize=8)
-        paths.append(save_figure(fig, output_dir / "versus_surface_offset.png"))
-    return paths
+
+def _versus_surface_offset(records, cases, scenario):
+    """Both signs of eta (issue 12 item 7): the touch (contact error, touch speed, time to
+    contact) against eta, the trials that never touched marked at the run's end."""
+    fig, axes = plt.subplots(1, 3, figsize=(17, 4))
+    for case in cases:
+        _plot_against_eta(axes, _ok(records, case), case, scenario)
+    axes[0].set_ylabel("contact error, along the true surface [m]")
+    axes[1].axhline(scenario.modulation.delta, color="k", ls="--", label="δ")
+    axes[1].set_ylabel("pre-contact normal velocity [m/s]")
+    axes[2].set_ylabel("time to contact [s]")
+    depth = scenario.modulation.approach_depth
+    for ax in axes:
+        ax.set_xlabel("η: true surface above the believed one [m]")
+        if depth > 0.0:
+            ax.axvline(-depth, color="tab:gray", ls=":", lw=1, label="η = -approach_depth")
+        ax.legend(fontsize=8)
+    return fig
+
+
+def _plot_against_eta(axes, records, case, scenario) -> None:
+    """One case's trials on the three axes of ``_versus_surface_offset``."""
+    color, label = _style(case)
+    rs = [r for r in records if r.metrics.contact_error is not None]
+    eta = [r.draw.surface_offset for r in rs]
+    # Along the true surface: x^c projected onto it (where a touch can be).
+    errors = [
+        r.metrics.contact_error if r.metrics.contact_error_true is None
+        else r.metrics.contact_error_true
+        for r in rs
+    ]  # fmt: skip
+    axes[0].plot(eta, errors, "o", color=color, label=label)
+    axes[1].plot(eta, [r.metrics.pre_contact_velocity for r in rs], "o", color=color, label=label)
+    timed = [r for r in rs if r.metrics.time_to_contact is not None]
+    bound = [r for r in timed if r.metrics.touch_time_bound is not None and r.metrics.modulated]
+    if bound:
+        axes[2].plot(
+            [r.draw.surface_offset for r in bound],
+            [r.metrics.touch_time_bound for r in bound],
+            "_", color="k", ms=12, label="the law's least time (touch_time_bound)",
+        )  # fmt: skip
+    axes[2].plot(
+        [r.draw.surface_offset for r in timed],
+        [r.metrics.time_to_contact for r in timed],
+        "o",
+        color=color,
+        label=label,
+    )
+    missed = [r.draw.surface_offset for r in records if r.metrics.contact_error is None]
+    if missed:
+        axes[2].plot(
+            missed,
+            [scenario.duration] * len(missed),
+            "x",
+            color=color,
+            ms=9,
+            label=f"{label}: not touched in {scenario.duration:g} s",
+        )
 
 
 # -- stability maps -----------------------------------------------------------------------------

@@ -11,9 +11,9 @@ from pydrake.systems.controllers import InverseDynamics
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.primitives import Adder, MatrixGain, ZeroOrderHold
 
+from drake_contact import registry
 from drake_contact.registry import StationEntry, register_station
 from drake_contact.resources import AddPackageModel, MakeParser
-from drake_contact.scenario import surface_is_flat
 from drake_contact.stations.moving_surface import AddDrivenSurface
 from drake_contact.stations.plant import AddStationPlant, ApplyContactProperties, ToolPressCurve
 from drake_contact.stations.station import FinishStation, Station
@@ -50,44 +50,9 @@ def MakePlanarStation(setup, meshcat=None) -> Station:
     scenario = setup.scenario
     h = scenario.controller.period
     builder = DiagramBuilder()
-    plant, scene_graph = AddStationPlant(
-        builder, plant_config=scenario.plant, gravity=scenario.gravity
-    )
-    parser = MakeParser(plant)
-    (tool_instance,) = AddPackageModel(parser, "planar_tool.sdf")
-    motion = scenario.surface_motion
-    flat = surface_is_flat(scenario.surface)
-    if flat:
-        (surface_instance,) = AddPackageModel(parser, "planar_surface.sdf")
-        surface_body = plant.GetBodyByName(SURFACE, surface_instance)
-        X_WS0 = X_WSurface_planar(scenario.surface.normal, setup.true_surface.point)
-        if motion is None:
-            plant.WeldFrames(plant.world_frame(), surface_body.body_frame(), X_WS0)
-        else:
-            AddDrivenSurface(plant, surface_body, X_WS0, motion, dim=2)
-    else:
-        surface_body = AddCurvedSurfaceBody(
-            plant, surface=scenario.surface, radius=setup.true_surface.radius,
-            instance_name="planar_curved_surface", color=(0.6, 0.6, 0.6, 1.0),
-        )  # fmt: skip
+    plant, scene_graph, tool_instance, surface_body = AddPlanarPlant(builder, setup)
+    flat = registry.surface_shape(scenario.surface.shape).flat
     tool_body = plant.GetBodyByName("tool", tool_instance)
-    ApplyContactProperties(
-        plant, scene_graph, tool_body, surface_body, contact=scenario.contact,
-        collision_geometry=scenario.surface.collision_geometry, surface_normal_B=(0.0, 1.0, 0.0),
-    )  # fmt: skip
-    carriage = plant.GetBodyByName("carriage_x", tool_instance)
-    moved_mass = {
-        "tool_x": carriage.default_mass() + tool_body.default_mass(),
-        "tool_y": tool_body.default_mass(),
-    }
-    k = scenario.controller
-    for name, mass in moved_mass.items():
-        plant.GetJointActuatorByName(name, tool_instance).set_controller_gains(
-            PdControllerGains(p=0.0, d=2.0 * mass * k.servo_bandwidth)
-        )
-    plant.Finalize()
-    plant.set_name("plant")
-
     # The tool point is the sphere's point nearest the surface, centre - r n: on a tilted or curved
     # surface that is not the model's tool_tip (its lowest point along -y).
     center = tool_body.body_frame()
@@ -112,11 +77,63 @@ def MakePlanarStation(setup, meshcat=None) -> Station:
     builder.Connect(tool_state.GetOutputPort("p_WF"), servo_command.GetInputPort("x"))
     builder.Connect(servo_command.get_output_port(), hold_state.get_input_port())
     builder.Connect(hold_state.get_output_port(), plant.get_desired_state_input_port(tool_instance))
+    AddPlanarFeedForward(builder, setup, plant, tool_instance, ds)
+    return FinishStation(
+        builder, plant=plant, scene_graph=scene_graph, wiring=wiring, tool_body=tool_body,
+        tool_kinematics=kinematics, period=h, setup=setup, meshcat=meshcat, ds=ds,
+    )  # fmt: skip
 
-    # The feed-forward sees the tool alone (a control plant), as the iiwa's does: a driven
-    # surface's joints are not the tool's.
+
+def AddPlanarPlant(builder, setup):
+    """The planar tool and the surface (a plane welded or driven along ``surface_motion``, or a
+    curved body) in a finalized plant, their contact, and the joints' velocity servo (its
+    ``Kd = 2 m omega_s``). Returns ``(plant, scene_graph, tool instance, surface body)``."""
+    scenario = setup.scenario
+    plant, scene_graph = AddStationPlant(
+        builder, plant_config=scenario.plant, gravity=scenario.gravity
+    )
+    parser = MakeParser(plant)
+    (tool_instance,) = AddPackageModel(parser, "planar_tool.sdf")
+    motion = scenario.surface_motion
+    if registry.surface_shape(scenario.surface.shape).flat:
+        (surface_instance,) = AddPackageModel(parser, "planar_surface.sdf")
+        surface_body = plant.GetBodyByName(SURFACE, surface_instance)
+        X_WS0 = X_WSurface_planar(scenario.surface.normal, setup.true_surface.point)
+        if motion is None:
+            plant.WeldFrames(plant.world_frame(), surface_body.body_frame(), X_WS0)
+        else:
+            AddDrivenSurface(plant, surface_body, X_WS0, motion, dim=2)
+    else:
+        surface_body = AddCurvedSurfaceBody(
+            plant, surface=scenario.surface, radius=setup.true_surface.radius,
+            instance_name="planar_curved_surface", color=(0.6, 0.6, 0.6, 1.0),
+        )  # fmt: skip
+    tool_body = plant.GetBodyByName("tool", tool_instance)
+    ApplyContactProperties(
+        plant, scene_graph, tool_body, surface_body, contact=scenario.contact,
+        collision_geometry=scenario.surface.collision_geometry, surface_normal_B=(0.0, 1.0, 0.0),
+    )  # fmt: skip
+    carriage = plant.GetBodyByName("carriage_x", tool_instance)
+    moved_mass = {
+        "tool_x": carriage.default_mass() + tool_body.default_mass(),
+        "tool_y": tool_body.default_mass(),
+    }
+    for name, mass in moved_mass.items():
+        plant.GetJointActuatorByName(name, tool_instance).set_controller_gains(
+            PdControllerGains(p=0.0, d=2.0 * mass * scenario.controller.servo_bandwidth)
+        )
+    plant.Finalize()
+    plant.set_name("plant")
+    return plant, scene_graph, tool_instance, surface_body
+
+
+def AddPlanarFeedForward(builder, setup, plant, tool_instance, ds) -> None:
+    """Inverse-dynamics feed-forward of the DS's commanded acceleration (gravity included), on the
+    tool alone (a control plant, as the iiwa's: a driven surface's joints are not the tool's),
+    plus the contact force the law holds, sampled at the ticks, into the tool's actuation."""
+    h = setup.scenario.controller.period
     hold_accel = builder.AddNamedSystem("feedforward_hold", ZeroOrderHold(h, 2))
-    tool_plant = setup.station.make_control_plant(gravity=scenario.gravity)
+    tool_plant = setup.station.make_control_plant(gravity=setup.scenario.gravity)
     feedforward = builder.AddNamedSystem("feedforward", InverseDynamics(tool_plant))
     feedforward.control_plant = tool_plant  # the binding keeps no reference to its plant
     builder.Connect(ds.GetOutputPort("a_cmd"), hold_accel.get_input_port())
@@ -124,8 +141,8 @@ def MakePlanarStation(setup, meshcat=None) -> Station:
     builder.Connect(
         plant.get_state_output_port(tool_instance), feedforward.get_input_port_estimated_state()
     )
-    # The contact force the law holds enters the feed-forward, sampled at the ticks (the tool's
-    # joints are its x and y): the servo then needs no velocity error to carry it.
+    # The held force (the tool's joints are its x and y): the servo then needs no velocity error
+    # to carry it.
     held = builder.AddNamedSystem("contact_force_hold", ZeroOrderHold(h, 3))
     builder.Connect(ds.GetOutputPort("F_ff_W"), held.get_input_port())
     cancel = builder.AddNamedSystem("contact_feedforward", MatrixGain(-np.eye(2, 3)))
@@ -134,11 +151,6 @@ def MakePlanarStation(setup, meshcat=None) -> Station:
     builder.Connect(feedforward.get_output_port(), actuation.get_input_port(0))
     builder.Connect(cancel.get_output_port(), actuation.get_input_port(1))
     builder.Connect(actuation.get_output_port(), plant.get_actuation_input_port(tool_instance))
-
-    return FinishStation(
-        builder, plant=plant, scene_graph=scene_graph, wiring=wiring, tool_body=tool_body,
-        tool_kinematics=kinematics, period=h, setup=setup, meshcat=meshcat, ds=ds,
-    )  # fmt: skip
 
 
 def MakeToolPlant(*, gravity):

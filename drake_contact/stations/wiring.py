@@ -98,26 +98,10 @@ def ConnectModulatedDS(
     Returns the ``DsWiring``: the exported ports every station has and the surface's handle.
     """
     from drake_contact.stations.moving_surface import ConnectPush, ConnectSurfaceDrive
-    from drake_contact.systems import BodyState
 
-    # The surface body's state, for a driven surface only: a welded surface's logged pose and
-    # velocity are constants, and every Python system in the Diagram costs a pybind11 call per
-    # plant step even when nothing evaluates it (the Simulator's witness-function query).
-    surface_state, surface_pose = None, None
-    if surface_motion is not None:
-        surface_state = builder.AddNamedSystem("surface_state", BodyState(plant, surface_body))
-        builder.Connect(plant.get_state_output_port(), surface_state.get_input_port())
-    if surface_motion is None:
-        X_WS = surface_body.EvalPoseInWorld(plant.CreateDefaultContext())
-        surface_pose = np.concatenate([X_WS.translation(), X_WS.rotation().matrix().ravel()])
-        pose = builder.AddNamedSystem("surface_pose", ConstantVectorSource(surface_pose))
-        velocity = builder.AddNamedSystem("surface_velocity", ConstantVectorSource(np.zeros(6)))
-        surface_ports = (pose.get_output_port(), velocity.get_output_port())
-    else:
-        surface_ports = (
-            surface_state.GetOutputPort("X_WB_flat"),
-            surface_state.GetOutputPort("V_WB"),
-        )
+    surface_state, surface_pose, surface_ports = _AddSurfaceState(
+        builder, plant=plant, surface_body=surface_body, driven=surface_motion is not None
+    )
     if surface_motion is not None:
         ConnectSurfaceDrive(
             builder, plant=plant, drive=surface_body.model_instance(),
@@ -153,6 +137,27 @@ def ConnectModulatedDS(
         "surface.V_WS": surface_ports[1],
     }
     return DsWiring(ports, surface_state, surface_pose)
+
+
+def _AddSurfaceState(builder, *, plant, surface_body, driven: bool):
+    """The surface body's pose and velocity ports for the DS and the loggers: a driven surface's
+    ``BodyState``, or a welded surface's constants. Returns ``(surface_state, surface_pose,
+    (pose port, velocity port))``."""
+    from drake_contact.systems import BodyState
+
+    # A BodyState for a driven surface only: a welded surface's logged pose and velocity are
+    # constants, and every Python system in the Diagram costs a pybind11 call per plant step even
+    # when nothing evaluates it (the Simulator's witness-function query).
+    if driven:
+        surface_state = builder.AddNamedSystem("surface_state", BodyState(plant, surface_body))
+        builder.Connect(plant.get_state_output_port(), surface_state.get_input_port())
+        ports = (surface_state.GetOutputPort("X_WB_flat"), surface_state.GetOutputPort("V_WB"))
+        return surface_state, None, ports
+    X_WS = surface_body.EvalPoseInWorld(plant.CreateDefaultContext())
+    surface_pose = np.concatenate([X_WS.translation(), X_WS.rotation().matrix().ravel()])
+    pose = builder.AddNamedSystem("surface_pose", ConstantVectorSource(surface_pose))
+    velocity = builder.AddNamedSystem("surface_velocity", ConstantVectorSource(np.zeros(6)))
+    return None, surface_pose, (pose.get_output_port(), velocity.get_output_port())
 
 
 def _AddForceSensor(builder, *, plant, ds, tool_body, period, sensing, seed) -> tuple:
