@@ -34,7 +34,9 @@ def test_derived_lists_are_the_fields():
     assert list(assessment.VECTOR_METRICS) == _where("summary", "vector")
     assert set(assessment.SCALAR_METRICS).isdisjoint(assessment.VECTOR_METRICS)
     convergence = {f.name: f.metadata["convergence"] for f in dataclasses.fields(RunMetrics)}
-    assert convergence_study.CONVERGENCE_METRICS == {k: v for k, v in convergence.items() if v is not None}
+    assert convergence_study.CONVERGENCE_METRICS == {
+        k: v for k, v in convergence.items() if v is not None
+    }
     assert all(v > 0 for v in convergence_study.CONVERGENCE_METRICS.values())
     assert list(maps.MAP_METRICS) == [
         f.name for f in dataclasses.fields(RunMetrics) if f.metadata["in_map"]
