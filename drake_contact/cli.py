@@ -151,18 +151,20 @@ def _run(args) -> int:
         results.append(result)
         print(_summary_line(result.metrics))
     if args.check_convergence:
-        from drake_contact.studies.convergence import convergence_report, refined
+        from drake_contact.studies.convergence import convergence_report, refined, report_json
 
         for result in results:
             where = out / law_name(result.scenario) if args.compare else out
             fine = RunScenario(refined(result.setup))
             report = convergence_report(result.metrics, fine.metrics)
-            (where / "convergence.json").write_text(json.dumps(report, indent=2) + "\n")
+            (where / "convergence.json").write_text(
+                json.dumps(report_json(report), indent=2) + "\n"
+            )
             print(f"convergence ({law_name(result.scenario)}): time step / 2, resolution / 2")
             for key, row in report.items():
-                change = row["relative_change"]
+                change = row.relative_change
                 text = "n/a" if change is None else f"{100 * change:.2f} %"
-                print(f"  {key:>24}: {row['base']} -> {row['refined']}  ({text})")
+                print(f"  {key:>24}: {row.base} -> {row.refined}  ({text})")
     if args.compare:
         save_comparison_plots(results[0], results[1], out)
         both = {law_name(r.scenario): dataclasses.asdict(r.metrics) for r in results}
@@ -287,19 +289,18 @@ def _reach(args) -> int:
     grid = [int(g) for g in _floats("grid", args.grid)]
     checker = TaskChecker(setup, joint_margin=args.joint_margin)
     result = ReachabilityMap(setup, grid, checker=checker, keep_postures=True)
-    postures = result.pop("postures")
-    if postures:
-        result["limits"] = DeriveLimits(checker, postures)
+    if result.postures:
+        result.limits = DeriveLimits(checker, result.postures)
     out = Path(args.output_dir or Path("out") / f"reach_{scenario.name}")
     out.mkdir(parents=True, exist_ok=True)
-    (out / "reach.json").write_text(json.dumps(result, indent=2) + "\n")
+    (out / "reach.json").write_text(json.dumps(result.as_json(), indent=2) + "\n")
     save_reach_plot(result, out / "reach.png")
     print(
-        f"{scenario.name}: the whole task from {result['share']:.3f} of the start box "
-        f"{result['centre']} +- {result['half_widths']} ({len(result['points'])} starts); "
-        f"failures {result['failures'] or 'none'}"
+        f"{scenario.name}: the whole task from {result.share:.3f} of the start box "
+        f"{result.centre} +- {result.half_widths} ({len(result.points)} starts); "
+        f"failures {result.failures or 'none'}"
     )
-    for key, lim in result.get("limits", {}).items():
+    for key, lim in (result.limits or {}).items():
         print(
             f"  {key:>12}: vn_max={lim['vn_max']:.4g} m/s an_max={lim['an_max']:.4g} m/s^2 "
             f"-> rho={lim['rho']:.4g} m omega={lim['omega']:.4g} 1/s"

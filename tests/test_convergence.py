@@ -68,11 +68,11 @@ def convergence():
 
 def test_every_headline_metric_of_leave_is_within_its_bound(convergence):
     _, _, report = convergence
-    present = {k for k, row in report.items() if row["relative_change"] is not None}
+    present = {k for k, row in report.items() if row.relative_change is not None}
     assert present == set(GUARDS)  # stop_error is absent: leave has no stop point
-    assert report["impacts"]["base"] == report["impacts"]["refined"] == 1
+    assert report["impacts"].base == report["impacts"].refined == 1
     for key, guard in GUARDS.items():
-        assert report[key]["relative_change"] <= guard, (key, report[key])
+        assert report[key].relative_change <= guard, (key, report[key])
 
 
 def test_the_unconverged_metrics_change_by_fractions_of_a_millimetre_and_newton(convergence):
@@ -85,7 +85,7 @@ def test_the_unconverged_metrics_change_by_fractions_of_a_millimetre_and_newton(
         assert m.peak_normal_force < 1.0
         assert m.contact_error < 2.5e-3
     # Regression guard: a little above today's change.
-    assert abs(report["contact_error"]["refined"] - report["contact_error"]["base"]) < 1e-3
+    assert abs(report["contact_error"].refined - report["contact_error"].base) < 1e-3
 
 
 def test_both_runs_keep_contact_until_xl(convergence):

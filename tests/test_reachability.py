@@ -103,11 +103,11 @@ def strip(leave):
 
 def test_map_share_is_the_feasible_fraction(strip, checker):
     result = ReachabilityMap(strip, (3, 1, 1), checker=checker)
-    xs = [p[0] for p in result["points"]]
+    xs = [p[0] for p in result.points]
     np.testing.assert_allclose(xs, [0.45, 0.75, 1.05])
-    assert result["share"] == pytest.approx(np.mean(result["feasible"]))
-    assert result["feasible"][0] and not result["feasible"][-1]
-    assert sum(result["failures"].values()) == result["feasible"].count(False)
+    assert result.share == pytest.approx(np.mean(result.feasible))
+    assert result.feasible[0] and not result.feasible[-1]
+    assert sum(result.failures.values()) == result.feasible.count(False)
 
 
 def test_draw_start_is_deterministic_feasible_and_in_the_box(strip, checker):

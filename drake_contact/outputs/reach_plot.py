@@ -3,18 +3,18 @@
 import numpy as np
 
 
-def save_reach_plot(result: dict, path) -> None:
-    """One panel per height of the grid: the starts (x, y) feasible (filled) or not (crossed,
+def save_reach_plot(result, path) -> None:
+    """``result`` is a ``studies.reach.ReachMap``. One panel per height of the grid: the starts (x, y) feasible (filled) or not (crossed,
     coloured by the phase that failed), with x^c, the slide's end and the arm's base axis."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    points = np.asarray(result["points"])
-    feasible = np.asarray(result["feasible"])
-    reasons = np.asarray(result["reasons"])
-    heights = result["axes"][2]
+    points = np.asarray(result.points)
+    feasible = np.asarray(result.feasible)
+    reasons = np.asarray(result.reasons)
+    heights = result.axes[2]
     fig, axes = plt.subplots(1, len(heights), figsize=(3.6 * len(heights), 4.2), squeeze=False)
     colours = {"no IK": "tab:red", "too fast": "tab:orange", "joint limit": "tab:purple"}
     for ax, z in zip(axes[0], heights, strict=True):
@@ -32,7 +32,7 @@ def save_reach_plot(result: dict, path) -> None:
         )
         if other.any():
             ax.plot(points[other, 0], points[other, 1], "x", color="k", ms=6, label="other")
-        x_c, x_e = result["contact_point"], result["end_point"]
+        x_c, x_e = result.contact_point, result.end_point
         ax.plot([x_c[0], x_e[0]], [x_c[1], x_e[1]], "-", color="tab:blue", lw=2, label="slide")
         ax.plot(*x_c[:2], "s", color="tab:blue", ms=6)
         ax.plot(0.0, 0.0, "k+", ms=10, label="base axis")

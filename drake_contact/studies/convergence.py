@@ -3,6 +3,9 @@ as fine), headline metric by headline metric."""
 
 from __future__ import annotations
 
+import dataclasses
+from dataclasses import dataclass
+
 from drake_contact.metrics import records
 from drake_contact.run.simulate import RunResult, RunScenario
 from drake_contact.scenario import Setup
@@ -23,19 +26,36 @@ def refined(setup: Setup) -> Setup:
     )
 
 
-def convergence_report(base: records.RunMetrics, fine: records.RunMetrics) -> dict:
-    """Per headline metric: both values and the relative change (None where a value is missing)."""
+@dataclass(frozen=True)
+class ConvergenceRow:
+    """One headline metric of a run and of its refinement, and the relative change: ``|refined -
+    base| / max(|base|, floor)`` (None where a value is missing)."""
+
+    base: float | int | None
+    refined: float | int | None
+    relative_change: float | None
+
+
+def convergence_report(
+    base: records.RunMetrics, fine: records.RunMetrics
+) -> dict[str, ConvergenceRow]:
+    """Per headline metric (``CONVERGENCE_METRICS``), its ``ConvergenceRow``."""
     report = {}
     for key, scale in CONVERGENCE_METRICS.items():
         a, b = getattr(base, key), getattr(fine, key)
         change = None
         if a is not None and b is not None:
             change = abs(b - a) / max(abs(a), scale)
-        report[key] = {"base": a, "refined": b, "relative_change": change}
+        report[key] = ConvergenceRow(a, b, change)
     return report
 
 
-def CheckConvergence(setup: Setup) -> tuple[RunResult, RunResult, dict]:
+def report_json(report: dict[str, ConvergenceRow]) -> dict:
+    """``convergence.json``'s content: each row as ``{base, refined, relative_change}``."""
+    return {key: dataclasses.asdict(row) for key, row in report.items()}
+
+
+def CheckConvergence(setup: Setup) -> tuple[RunResult, RunResult, dict[str, ConvergenceRow]]:
     """Runs ``setup`` and its refinement; returns both results and the report."""
     base = RunScenario(setup)
     fine = RunScenario(refined(setup))

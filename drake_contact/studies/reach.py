@@ -187,20 +187,53 @@ def grid_points(centre, half, shape) -> tuple[list[np.ndarray], np.ndarray]:
     return axes, np.column_stack([X.ravel(), Y.ravel(), Z.ravel()])
 
 
+@dataclass
+class ReachMap:
+    """``ReachabilityMap``'s result: the box, its grid, per start ``feasible`` and ``reason`` (and
+    the joint speed ratio met, the ideal path's touch and end), the failures by reason, and
+    ``share``, the feasible fraction of the grid (the midpoint estimate of the feasible share of
+    the box's volume). ``postures`` (the feasible starts' ``(points, postures)``, not JSON) and
+    ``limits`` (``DeriveLimits`` of them) when asked for; ``as_json`` is ``reach.json``."""
+
+    scenario: str
+    centre: list
+    half_widths: list
+    surface_point: list
+    normal: list
+    contact_point: list
+    end_point: list
+    step: float
+    joint_margin: float
+    grid: list
+    axes: list
+    points: list
+    feasible: list
+    reasons: list
+    joint_speed_ratio: list
+    time_to_contact: list
+    task_time: list
+    failures: dict
+    share: float
+    postures: list | None = None
+    limits: dict | None = None
+
+    def as_json(self) -> dict:
+        out = {k: v for k, v in dataclasses.asdict(self).items() if k != "postures"}
+        if self.limits is None:
+            out.pop("limits")
+        return out
+
+
 def ReachabilityMap(
     setup: Setup,
     grid=(5, 9, 3),
     *,
     checker: TaskChecker | None = None,
     keep_postures: bool = False,
-) -> dict:
-    """Checks the whole task from every start of a cell-centred grid over the start box.
-
-    Returns a JSON-able dict: the box, the grid axes, per point ``feasible`` and ``reason``, and
-    ``share`` (the feasible fraction of the grid: the midpoint estimate of the feasible share of
-    the box's volume). With ``keep_postures`` also ``postures`` (``(points, postures)`` arrays per
-    feasible start, not JSON-able), the workspace samples ``DeriveLimits`` needs.
-    """
+) -> ReachMap:
+    """Checks the whole task from every start of a cell-centred grid over the start box
+    (``ReachMap``). With ``keep_postures`` also ``postures``, the workspace samples
+    ``DeriveLimits`` needs."""
     scenario = setup.scenario
     centre, half = box_of(setup)
     checker = checker or TaskChecker(setup)
@@ -219,30 +252,28 @@ def ReachabilityMap(
     for r in reasons:
         if r:
             counts[r] = counts.get(r, 0) + 1
-    out = {
-        "scenario": scenario.name,
-        "centre": centre.tolist(),
-        "half_widths": half.tolist(),
-        "surface_point": list(scenario.surface.point),
-        "normal": checker.normal.tolist(),
-        "contact_point": list(scenario.contact_point),
-        "end_point": list(scenario.leave_point or scenario.stop_point or []),
-        "step": checker.step,
-        "joint_margin": checker.joint_margin,
-        "grid": [len(a) for a in axes],
-        "axes": [a.tolist() for a in axes],
-        "points": points.tolist(),
-        "feasible": feasible,
-        "reasons": reasons,
-        "joint_speed_ratio": ratios,
-        "time_to_contact": touch,
-        "task_time": end,
-        "failures": counts,
-        "share": float(np.mean(feasible)),
-    }
-    if keep_postures:
-        out["postures"] = postures
-    return out
+    return ReachMap(
+        scenario=scenario.name,
+        centre=centre.tolist(),
+        half_widths=half.tolist(),
+        surface_point=list(scenario.surface.point),
+        normal=checker.normal.tolist(),
+        contact_point=list(scenario.contact_point),
+        end_point=list(scenario.leave_point or scenario.stop_point or []),
+        step=checker.step,
+        joint_margin=checker.joint_margin,
+        grid=[len(a) for a in axes],
+        axes=[a.tolist() for a in axes],
+        points=points.tolist(),
+        feasible=feasible,
+        reasons=reasons,
+        joint_speed_ratio=ratios,
+        time_to_contact=touch,
+        task_time=end,
+        failures=counts,
+        share=float(np.mean(feasible)),
+        postures=postures if keep_postures else None,
+    )
 
 
 def draw_start(
