@@ -23,13 +23,13 @@ from pathlib import Path
 WALL_CLOCK = {"wall_time", "realtime_factor"}
 
 
-def fingerprint(name: str, baseline: bool) -> dict:
+def fingerprint(name: str, baseline: bool, overrides=()) -> dict:
     import numpy as np
 
     from drake_contact.run import RunScenario, without_modulation
     from drake_contact.scenario import load_setup
 
-    setup = load_setup(name)
+    setup = load_setup(name, overrides=list(overrides))
     cases = {"law": setup}
     if baseline:
         cases["identity"] = without_modulation(setup)
@@ -54,6 +54,8 @@ def main(argv=None) -> int:
     parser.add_argument("file")
     parser.add_argument("--only", nargs="*", help="these scenarios only")
     parser.add_argument("--baseline", action="store_true", help="the M = I case too")
+    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                        help="override a field of every scenario (e.g. duration=0.5)")
     args = parser.parse_args(argv)
     from drake_contact.scenario import scenario_names
 
@@ -62,7 +64,7 @@ def main(argv=None) -> int:
         result = {}
         for name in names:
             print(f"{name} ...", flush=True)
-            result[name] = fingerprint(name, args.baseline)
+            result[name] = fingerprint(name, args.baseline, args.set)
         Path(args.file).write_text(json.dumps(result, indent=1, sort_keys=True) + "\n")
         return 0
     before = json.loads(Path(args.file).read_text())
@@ -72,7 +74,7 @@ def main(argv=None) -> int:
             print(f"{name}: not in {args.file}")
             moved += 1
             continue
-        now = fingerprint(name, "identity" in before[name])
+        now = fingerprint(name, "identity" in before[name], args.set)
         for case, parts in before[name].items():
             for part, values in parts.items():
                 for key, value in values.items():
