@@ -261,14 +261,14 @@ def _map(args) -> int:
         seed=args.seed, workers=args.workers, resume=args.resume, dask_address=args.dask,
     )  # fmt: skip
     save_map_plots(result, out)
-    for cell in result["cells"]:
-        m, b = cell[registry.LAW], cell[result["baseline"]]
+    for cell in result.cells:
+        m, b = cell.cases[registry.LAW], cell.cases[result.baseline]
         print(
-            f"d={cell['dissipation']:<6g} delta={cell['delta']:<7g} c={cell['time_scale']:<5g} "
-            f"COR={cell['cor'] if cell['cor'] is None else round(cell['cor'], 3)} "
-            f"(at |delta|: {cell['cor_at_delta']:.3f})  "
+            f"d={cell.dissipation:<6g} delta={cell.delta:<7g} c={cell.time_scale:<5g} "
+            f"COR={cell.cor if cell.cor is None else round(cell.cor, 3)} "
+            f"(at |delta|: {cell.cor_at_delta:.3f})  "
             f"stable: law {m['stable_fraction']} (touched {m['touched_fraction']}) / "
-            f"{result['baseline']} {b['stable_fraction']}"
+            f"{result.baseline} {b['stable_fraction']}"
         )
     from drake_contact.metrics.records import read_records
 

@@ -54,8 +54,13 @@ def main(argv=None) -> int:
     parser.add_argument("file")
     parser.add_argument("--only", nargs="*", help="these scenarios only")
     parser.add_argument("--baseline", action="store_true", help="the M = I case too")
-    parser.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                        help="override a field of every scenario (e.g. duration=0.5)")
+    parser.add_argument(
+        "--set",
+        action="append",
+        default=[],
+        metavar="KEY=VALUE",
+        help="override a field of every scenario (e.g. duration=0.5)",
+    )
     args = parser.parse_args(argv)
     from drake_contact.scenario import scenario_names
 

@@ -5,7 +5,7 @@ import json
 import pytest
 
 from drake_contact.scenario import load_setup
-from drake_contact.studies.maps import MapGrid, RunStabilityMap
+from drake_contact.studies.maps import MapGrid, RunStabilityMap, StabilityMap
 
 
 @pytest.fixture(scope="module")
@@ -18,16 +18,17 @@ def small_map(tmp_path_factory):
 
 def test_map_json_has_every_cell_and_both_laws(small_map):
     result, out = small_map
-    assert json.loads((out / "map.json").read_text()) == result
-    assert len(result["cells"]) == 2
-    for cell in result["cells"]:
+    written = json.loads((out / "map.json").read_text())
+    assert written == result.as_json() and StabilityMap.from_json(written) == result
+    assert len(result.cells) == 2
+    for cell in result.cells:
         for law in ("modulated", "identity"):
-            assert cell[law]["trials"] == 1 and cell[law]["failures"] == 0
+            assert cell.cases[law]["trials"] == 1 and cell.cases[law]["failures"] == 0
 
 
 def test_elastic_cell_separates_the_laws(small_map):
     result, _ = small_map
-    elastic = next(c for c in result["cells"] if c["dissipation"] == 0.0)
+    elastic = result.cell(0.0, -0.02, 1.0).cases
     assert elastic["modulated"]["stable_fraction"] == 1.0
     assert elastic["modulated"]["touched_fraction"] == 1.0
     assert elastic["identity"]["stable_fraction"] == 0.0
@@ -36,11 +37,11 @@ def test_elastic_cell_separates_the_laws(small_map):
 
 def test_restitution_labels_fall_with_dissipation_and_rise_at_low_speed(small_map):
     result, _ = small_map
-    elastic, damped = sorted(result["cells"], key=lambda c: c["dissipation"])
-    assert 0.0 < damped["cor"] < elastic["cor"] <= 1.0
+    elastic, damped = sorted(result.cells, key=lambda c: c.dissipation)
+    assert 0.0 < damped.cor < elastic.cor <= 1.0
     # Hunt-Crossley dissipation scales with speed: at |delta| the damped contact is far more
     # elastic than at the unmodulated impact speed.
-    assert damped["cor_at_delta"] > 3 * damped["cor"]
+    assert damped.cor_at_delta > 3 * damped.cor
 
 
 def test_bad_grid_is_named():

@@ -151,13 +151,13 @@ def _plot_against_eta(axes, records, case, scenario) -> None:
 # -- stability maps -----------------------------------------------------------------------------
 
 
-def save_map_plots(result: dict, output_dir: Path) -> list[Path]:
+def save_map_plots(result, output_dir: Path) -> list[Path]:
     """Heat maps of stable fraction, peak force and impacts: one row per law, one panel per delta;
     x the dissipation (labelled with its COR), y the nominal time scale (labelled with the
-    unmodulated entry speed)."""
-    grid = result["grid"]
-    laws = [registry.LAW, result["baseline"]]
-    cells = {(c["dissipation"], c["delta"], c["time_scale"]): c for c in result["cells"]}
+    unmodulated entry speed). ``result``: a ``studies.maps.StabilityMap``."""
+    grid = result.grid
+    laws = [registry.LAW, result.baseline]
+    cells = {(c.dissipation, c.delta, c.time_scale): c for c in result.cells}
     paths = []
     for metric, cmap, label in (
         ("stable_fraction", "RdYlGn", "stable fraction"),
@@ -170,7 +170,7 @@ def save_map_plots(result: dict, output_dir: Path) -> list[Path]:
             squeeze=False,
         )  # fmt: skip
         values = [
-            cells[(d, delta, c)][law][metric]
+            cells[(d, delta, c)].cases[law][metric]
             for law in laws for d in grid["dissipation"] for delta in grid["delta"]
             for c in grid["time_scale"]
         ]  # fmt: skip
@@ -181,7 +181,7 @@ def save_map_plots(result: dict, output_dir: Path) -> list[Path]:
             for col, delta in enumerate(grid["delta"]):
                 ax = axes[row, col]
                 image = np.array(
-                    [[_nan(cells[(d, delta, c)][law][metric]) for d in grid["dissipation"]]
+                    [[_nan(cells[(d, delta, c)].cases[law][metric]) for d in grid["dissipation"]]
                      for c in grid["time_scale"]]
                 )  # fmt: skip
                 mesh = ax.imshow(
@@ -190,16 +190,14 @@ def save_map_plots(result: dict, output_dir: Path) -> list[Path]:
                 for (i, j), value in np.ndenumerate(image):
                     if np.isfinite(value):
                         ax.text(j, i, f"{value:.2g}", ha="center", va="center", fontsize=8)
-                cors = [
-                    cells[(d, delta, grid["time_scale"][0])]["cor"] for d in grid["dissipation"]
-                ]
+                cors = [cells[(d, delta, grid["time_scale"][0])].cor for d in grid["dissipation"]]
                 ax.set_xticks(range(len(grid["dissipation"])))
                 ax.set_xticklabels(
                     [f"d={d:g}\nCOR={'?' if e is None else f'{e:.2f}'}"
                      for d, e in zip(grid["dissipation"], cors, strict=True)], fontsize=7
                 )  # fmt: skip
                 speeds = [
-                    cells[(grid["dissipation"][0], delta, c)]["impact_speed"]
+                    cells[(grid["dissipation"][0], delta, c)].impact_speed
                     for c in grid["time_scale"]
                 ]
                 ax.set_yticks(range(len(grid["time_scale"])))

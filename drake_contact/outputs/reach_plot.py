@@ -44,8 +44,8 @@ def save_reach_plot(result, path) -> None:
     axes[0][0].set_ylabel("y (m)")
     axes[0][-1].legend(fontsize=7, loc="best")
     fig.suptitle(
-        f"{result['scenario']}: the whole task from {100 * result['share']:.1f} % of the start box "
-        f"{result['centre']} +- {result['half_widths']} m"
+        f"{result.scenario}: the whole task from {100 * result.share:.1f} % of the start box "
+        f"{result.centre} +- {result.half_widths} m"
     )
     fig.tight_layout()
     fig.savefig(path, dpi=110)

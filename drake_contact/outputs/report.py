@@ -171,8 +171,9 @@ def trials_table(records: list[TrialRecord], links: dict | None = None) -> str:
     return "\n".join(lines)
 
 
-def map_table(result: dict) -> str:
-    baseline = result["baseline"]
+def map_table(result) -> str:
+    """The cells of a ``studies.maps.StabilityMap`` as an HTML table."""
+    baseline = result.baseline
     head = ["dissipation", "delta [m/s]", "c", "COR", "COR at |delta|", "law stable",
             "law touched", f"{baseline} stable", "law peak force [N]",
             f"{baseline} peak force [N]"]  # fmt: skip
@@ -181,10 +182,10 @@ def map_table(result: dict) -> str:
     def g(x, fmt="{:.3g}"):
         return "-" if x is None else fmt.format(x)
 
-    for c in result["cells"]:
-        m, b = c[registry.LAW], c[baseline]
-        row = [g(c["dissipation"], "{:g}"), g(c["delta"], "{:g}"), g(c["time_scale"], "{:g}"),
-               g(c["cor"]), g(c["cor_at_delta"]), g(m["stable_fraction"]),
+    for c in result.cells:
+        m, b = c.cases[registry.LAW], c.cases[baseline]
+        row = [g(c.dissipation, "{:g}"), g(c.delta, "{:g}"), g(c.time_scale, "{:g}"),
+               g(c.cor), g(c.cor_at_delta), g(m["stable_fraction"]),
                g(m["touched_fraction"]), g(b["stable_fraction"]), g(m["peak_normal_force"]),
                g(b["peak_normal_force"])]  # fmt: skip
         lines.append("<tr>" + "".join(f"<td>{_esc(x)}</td>" for x in row) + "</tr>")
@@ -220,7 +221,10 @@ def report_html(folder: Path) -> str:
     if (folder / "table.md").exists():
         parts.append(markdown_table_html((folder / "table.md").read_text()))
     if (folder / "map.json").exists():
-        parts.append(map_table(json.loads((folder / "map.json").read_text())))
+        from drake_contact.studies.maps import StabilityMap
+
+        data = json.loads((folder / "map.json").read_text())
+        parts.append(map_table(StabilityMap.from_json(data)))
     failed = [r for r in records if not r.ok]
     flagged = [r for r in records if r.ok and r.case == registry.LAW and not r.metrics.stable]
     parts.append(f"<h2>Failed trials ({len(failed)})</h2>")

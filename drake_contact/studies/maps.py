@@ -10,6 +10,7 @@ speed the unmodulated tool hits with, so the axis reads in COR, not only in solv
 
 from __future__ import annotations
 
+import dataclasses
 import itertools
 import json
 from dataclasses import dataclass, field
@@ -100,7 +101,7 @@ def RunStabilityMap(
     dask_address: str | None = None,
     progress: bool = True,
 ) -> dict:
-    """Runs the map's trials and writes ``map.json``; returns its content."""
+    """Runs the map's trials and writes ``map.json``; returns its ``StabilityMap``."""
     _v.choice("baseline", baseline, registry.baseline_names())
     if not isinstance(trials_per_cell, int) or trials_per_cell < 1:
         _v.fail("trials_per_cell", trials_per_cell, "a whole number >= 1")
@@ -108,24 +109,79 @@ def RunStabilityMap(
     about = {"map": vars(grid), "baseline": baseline, "trials_per_cell": trials_per_cell}
     records = RunTrials(setup, specs, output_dir, about, workers, resume, dask_address, progress)
     result = summarize_map(setup, grid, records, baseline, trials_per_cell)
-    (output_dir / "map.json").write_text(json.dumps(result, indent=2) + "\n")
+    (output_dir / "map.json").write_text(json.dumps(result.as_json(), indent=2) + "\n")
     return result
 
 
-def summarize_map(setup: Setup, grid, records, baseline, trials_per_cell) -> dict:
-    from drake_contact.studies.restitution import MeasureRestitution
+@dataclass(frozen=True)
+class MapCell:
+    """One cell of a stability map: its grid values; per case (the law's and the baseline's)
+    ``trials``, ``failures``, ``stable_fraction``, ``touched_fraction`` and the mean of each of
+    ``MAP_METRICS``; the unmodulated impact speed and the contact's COR at it and at |delta|."""
 
+    dissipation: float
+    delta: float
+    time_scale: float
+    cases: dict
+    impact_speed: float | None
+    cor: float | None
+    cor_at_delta: float | None
+
+    def as_json(self) -> dict:
+        grid = {"dissipation": self.dissipation, "delta": self.delta, "time_scale": self.time_scale}
+        tail = {
+            "impact_speed": self.impact_speed,
+            "cor": self.cor,
+            "cor_at_delta": self.cor_at_delta,
+        }
+        return grid | self.cases | tail
+
+    @classmethod
+    def from_json(cls, data: dict) -> MapCell:
+        named = {"dissipation", "delta", "time_scale", "impact_speed", "cor", "cor_at_delta"}
+        cases = {k: v for k, v in data.items() if k not in named}
+        return cls(cases=cases, **{k: data[k] for k in named})
+
+
+@dataclass(frozen=True)
+class StabilityMap:
+    """A stability map (``RunStabilityMap``): the scenario, the baseline, the contact's
+    dissipation field the grid varies, the grid, the trials per cell and the cells in grid order.
+    ``as_json`` is ``map.json``; ``from_json`` reads one back."""
+
+    scenario: str
+    baseline: str
+    dissipation_key: str
+    grid: dict
+    trials_per_cell: int
+    cells: list[MapCell]
+
+    def cell(self, dissipation: float, delta: float, time_scale: float) -> MapCell:
+        for c in self.cells:
+            if (c.dissipation, c.delta, c.time_scale) == (dissipation, delta, time_scale):
+                return c
+        raise KeyError((dissipation, delta, time_scale))
+
+    def as_json(self) -> dict:
+        return dataclasses.asdict(self) | {"cells": [c.as_json() for c in self.cells]}
+
+    @classmethod
+    def from_json(cls, data: dict) -> StabilityMap:
+        return cls(**(data | {"cells": [MapCell.from_json(c) for c in data["cells"]]}))
+
+
+def summarize_map(setup: Setup, grid, records, baseline, trials_per_cell) -> StabilityMap:
+    """The ``StabilityMap`` of a map's records, each cell's COR measured by a free drop."""
     scenario = setup.scenario
     by_key = {(r.trial, r.case): r for r in records}
-    tool = setup.station.tool_body
     cells = []
     for cell, (d, delta, c) in enumerate(grid.cells()):
-        entry = {"dissipation": d, "delta": delta, "time_scale": c}
         indices = range(cell * trials_per_cell, (cell + 1) * trials_per_cell)
+        cases = {}
         for case in (registry.LAW, baseline):
             rs = [by_key.get((i, case)) for i in indices]
             ok = [r for r in rs if r is not None and r.ok]
-            entry[case] = {
+            cases[case] = {
                 "trials": len(ok),
                 "failures": sum(r is not None and not r.ok for r in rs),
                 "stable_fraction": float(np.mean([r.metrics.stable for r in ok])) if ok else None,
@@ -134,35 +190,44 @@ def summarize_map(setup: Setup, grid, records, baseline, trials_per_cell) -> dic
                     float(np.mean([r.metrics.impacts > 0 for r in ok])) if ok else None
                 ),
             }
-            entry[case].update({key: _mean(r.value(key) for r in ok) for key in MAP_METRICS})
+            cases[case].update({key: _mean(r.value(key) for r in ok) for key in MAP_METRICS})
         speed = (
-            entry[baseline]["pre_contact_velocity"]
-            or entry[registry.LAW]["pre_transition_velocity"]
+            cases[baseline]["pre_contact_velocity"]
+            or cases[registry.LAW]["pre_transition_velocity"]
         )
-        entry["impact_speed"] = abs(speed) if speed else None
-        contact = ContactConfig(**(vars(scenario.contact) | {"preset": "custom"}))
-        setattr(contact, dissipation_key(scenario), d)
-        entry["cor"] = None
-        if entry["impact_speed"]:
-            drop = MeasureRestitution(
-                contact, scenario.plant, entry["impact_speed"], tool=tool,
-                simulator_config=scenario.simulator,
-            )  # fmt: skip
-            entry["cor"] = drop.cor
-        # Hunt-Crossley restitution depends on speed (about 1 - 2 d v / 3): at the law's |delta|
-        # a dissipative contact is nearly elastic again.
-        entry["cor_at_delta"] = MeasureRestitution(
-            contact, scenario.plant, -delta, tool=tool, simulator_config=scenario.simulator
+        impact_speed = abs(speed) if speed else None
+        cor, cor_at_delta = _restitutions(setup, d, delta, impact_speed)
+        cells.append(MapCell(d, delta, c, cases, impact_speed, cor, cor_at_delta))
+    return StabilityMap(
+        scenario=scenario.name,
+        baseline=baseline,
+        dissipation_key=dissipation_key(scenario),
+        grid=vars(grid),
+        trials_per_cell=trials_per_cell,
+        cells=cells,
+    )
+
+
+def _restitutions(setup: Setup, dissipation: float, delta: float, impact_speed):
+    """The COR of the cell's contact (a free drop of the tool) at the unmodulated impact speed
+    (None without one) and at |delta|."""
+    from drake_contact.studies.restitution import MeasureRestitution
+
+    scenario = setup.scenario
+    tool = setup.station.tool_body
+    contact = ContactConfig(**(vars(scenario.contact) | {"preset": "custom"}))
+    setattr(contact, dissipation_key(scenario), dissipation)
+    cor = None
+    if impact_speed:
+        cor = MeasureRestitution(
+            contact, scenario.plant, impact_speed, tool=tool, simulator_config=scenario.simulator
         ).cor
-        cells.append(entry)
-    return {
-        "scenario": scenario.name,
-        "baseline": baseline,
-        "dissipation_key": dissipation_key(scenario),
-        "grid": vars(grid),
-        "trials_per_cell": trials_per_cell,
-        "cells": cells,
-    }
+    # Hunt-Crossley restitution depends on speed (about 1 - 2 d v / 3): at the law's |delta|
+    # a dissipative contact is nearly elastic again.
+    at_delta = MeasureRestitution(
+        contact, scenario.plant, -delta, tool=tool, simulator_config=scenario.simulator
+    ).cor
+    return cor, at_delta
 
 
 def _mean(values):
