@@ -146,7 +146,7 @@ class TaskChecker:
             return TaskCheck(
                 False, "start: below the true surface", np.zeros((0, 3)), np.zeros((0, n)), 0.0
             )
-        if SolveToolIK(self.plant, self.arm, start, self.normal) is None:
+        if SolveToolNormalIK(self.plant, self.arm, start, self.normal) is None:
             n = self.plant.num_positions()
             return TaskCheck(False, "start: no IK", np.zeros((0, 3)), np.zeros((0, n)), 0.0)
         path = ideal_path(self.setup, start - shift, self.step)
