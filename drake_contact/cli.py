@@ -527,8 +527,8 @@ def main(argv: list[str] | None = None) -> int:
     except RuntimeError as error:
         # A campaign's workers that cannot run (not the user's input). Its module is looked up,
         # not imported: the CLI starts without Drake.
-        campaign = sys.modules.get("drake_contact.studies.campaign")
-        if campaign is None or not isinstance(error, campaign.WorkerError):
+        pool = sys.modules.get("drake_contact.studies.pool")
+        if pool is None or not isinstance(error, pool.WorkerError):
             raise
         print(f"drake-contact: error: {error}", file=sys.stderr)
         return 1

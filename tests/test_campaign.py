@@ -239,9 +239,9 @@ def test_workers_that_die_before_any_trial_stop_the_campaign_in_one_line(
     tmp_path, monkeypatch, capfd
 ):
     from drake_contact.cli import main
-    from drake_contact.studies import campaign
+    from drake_contact.studies import pool
 
-    monkeypatch.setattr(campaign, "_report_starts_to", die_at_start)
+    monkeypatch.setattr(pool, "_report_starts_to", die_at_start)
     out = tmp_path / "out"
     sets = [a for s in SHORT for a in ("--set", s)]
     code = main(

@@ -194,7 +194,7 @@ def test_the_table_holds_at_least_30_bad_inputs():
 def test_an_unreachable_dask_scheduler_is_refused_within_its_timeout(tmp_path, capfd):
     import time
 
-    from drake_contact.studies.campaign import DASK_CONNECT_TIMEOUT
+    from drake_contact.studies.dask_runs import DASK_CONNECT_TIMEOUT
 
     start = time.monotonic()
     code = main(["assess", "planar", "--dask", "tcp://127.0.0.1:1", "--output-dir", str(tmp_path)])
