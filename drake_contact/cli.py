@@ -123,7 +123,7 @@ def _run(args) -> int:
 
     from drake_contact.outputs.run_plots import save_comparison_plots, save_run_plots
     from drake_contact.run import RunScenario, without_modulation, write_result
-    from drake_contact.scenario import law_name, load_setup
+    from drake_contact.scenario import load_setup
 
     # Resolved once: the law's case runs this Setup; the baseline is the same scenario, law off.
     setup = load_setup(args.scenario, args.scenario_file, args.set or [])
@@ -141,7 +141,7 @@ def _run(args) -> int:
     results = []
     for case in cases:
         result = RunScenario(case, meshcat=meshcat, recording=meshcat is not None)
-        where = out / law_name(result.scenario) if args.compare else out
+        where = out / result.setup.case if args.compare else out
         write_result(result, where)
         save_run_plots(result, where)
         if meshcat is not None:
@@ -154,20 +154,20 @@ def _run(args) -> int:
         from drake_contact.studies.convergence import convergence_report, refined, report_json
 
         for result in results:
-            where = out / law_name(result.scenario) if args.compare else out
+            where = out / result.setup.case if args.compare else out
             fine = RunScenario(refined(result.setup))
             report = convergence_report(result.metrics, fine.metrics)
             (where / "convergence.json").write_text(
                 json.dumps(report_json(report), indent=2) + "\n"
             )
-            print(f"convergence ({law_name(result.scenario)}): time step / 2, resolution / 2")
+            print(f"convergence ({result.setup.case}): time step / 2, resolution / 2")
             for key, row in report.items():
                 change = row.relative_change
                 text = "n/a" if change is None else f"{100 * change:.2f} %"
                 print(f"  {key:>24}: {row.base} -> {row.refined}  ({text})")
     if args.compare:
         save_comparison_plots(results[0], results[1], out)
-        both = {law_name(r.scenario): dataclasses.asdict(r.metrics) for r in results}
+        both = {r.setup.case: dataclasses.asdict(r.metrics) for r in results}
         (out / "comparison.json").write_text(json.dumps(both, indent=2) + "\n")
     print(f"wrote {out}/")
     return 0

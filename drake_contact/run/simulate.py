@@ -21,7 +21,7 @@ from drake_contact.metrics.records import RunMetrics, values
 from drake_contact.metrics.signals import RunLogs
 from drake_contact.run.ending import EndReason, TaskEnd, TaskEndMonitor
 from drake_contact.run.logs import collect_logs
-from drake_contact.scenario import Scenario, Setup, dump_scenario, law_name
+from drake_contact.scenario import Scenario, Setup, dump_scenario
 from drake_contact.stations.station import MakeStation, SetInitialState
 
 
@@ -109,7 +109,7 @@ def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResul
     metrics = RunMetrics(
         scenario=scenario.name,
         modulated=scenario.modulation.enabled,
-        law=law_name(scenario),
+        law=setup.case,
         **values(impact),
         **values(arm_metrics(task_logs, scenario.modulation.delta, **arm_limits(station))),
         **values(objective1),

@@ -19,7 +19,6 @@ points, the plant (Drake's ``MultibodyPlantConfig``), gravity and contact model,
 """
 
 from drake_contact.scenario.build import (
-    law_name,
     make_law,
     make_nominal,
     make_surface,
@@ -86,7 +85,6 @@ __all__ = [
     "default_plant_config",
     "derive_parameters",
     "dump_scenario",
-    "law_name",
     "load_setup",
     "make_law",
     "make_nominal",

@@ -10,12 +10,6 @@ from drake_contact.law.nominal import LinearSecondOrderDS
 from drake_contact.scenario.schema import Scenario, SurfaceConfig
 
 
-def law_name(scenario: Scenario) -> str:
-    """``registry.LAW`` ("modulated"), or the registered baseline that runs instead."""
-    m = scenario.modulation
-    return registry.LAW if m.enabled else m.baseline
-
-
 def surface_is_flat(config: SurfaceConfig) -> bool:
     """Whether ``config.shape`` is a plane (``registry.SurfaceShapeEntry.flat``)."""
     return registry.surface_shape(config.shape).flat

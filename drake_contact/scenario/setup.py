@@ -45,6 +45,12 @@ class Setup:
         """The surface the law believes in (``law.surface``)."""
         return self.law.surface
 
+    @property
+    def case(self) -> str:
+        """What runs: ``registry.LAW`` ("modulated"), or the registered baseline instead of it."""
+        m = self._scenario.modulation
+        return registry.LAW if m.enabled else m.baseline
+
     def varied(self, **changes) -> Setup:
         """This setup's scenario with ``changes`` (``Scenario`` fields; a block given as a dict
         changes those of its fields only), resolved: a variant is a Setup of its own, derived and

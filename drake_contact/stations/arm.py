@@ -17,6 +17,7 @@ from pydrake.multibody.tree import JacobianWrtVariable
 from pydrake.systems.framework import DiagramBuilder
 
 from drake_contact import checks as _v
+from drake_contact import registry
 from drake_contact.controllers import (
     JOINT_CENTERING_GAIN,
     AddContactControlLoop,
@@ -32,7 +33,6 @@ from drake_contact.scenario import (
     FenderConfig,
     SurfaceConfig,
     SurfaceMotionConfig,
-    surface_is_flat,
 )
 from drake_contact.stations.plant import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.station import FinishStation, Station
@@ -274,7 +274,7 @@ def ContactControllerBlocks(arm: ArmModel, setup, X_WS0=None) -> dict:
     robot (``hardware.control``) both close the same controller with these. ``X_WS0``: the
     surface body's pose (a moving surface's motion is measured from it)."""
     scenario = setup.scenario
-    plane = surface_is_flat(scenario.surface)
+    plane = registry.surface_shape(scenario.surface.shape).flat
     return dict(
         law=setup.law,
         nominal=setup.nominal,
@@ -324,7 +324,7 @@ def start_normal(setup) -> np.ndarray:
     """The surface's outward normal at ``initial_position``: the plane's normal, or the local
     normal of a curved surface there (the one the tool starts along)."""
     scenario = setup.scenario
-    if surface_is_flat(scenario.surface):
+    if registry.surface_shape(scenario.surface.shape).flat:
         n = np.asarray(scenario.surface.normal, float)
         return n / np.linalg.norm(n)
     return setup.surface.normal_at(np.asarray(scenario.initial_position, float))
@@ -377,7 +377,7 @@ def _normal_turn_rate(setup, normal, velocity) -> np.ndarray:
     """``w = n x dn/dt``: the angular velocity (rad/s, world) of a tool kept along ``-n`` while
     its tip moves at ``velocity`` from ``initial_position`` (zero on a plane)."""
     scenario = setup.scenario
-    if surface_is_flat(scenario.surface):
+    if registry.surface_shape(scenario.surface.shape).flat:
         return np.zeros(3)
     surface = setup.surface
     x, eps = np.asarray(scenario.initial_position, float), 1e-6

@@ -13,7 +13,6 @@ from drake_contact.scenario import (
     FenderConfig,
     SurfaceConfig,
     SurfaceMotionConfig,
-    surface_is_flat,
 )
 from drake_contact.stations.moving_surface import AddDrivenSurface
 
@@ -45,7 +44,7 @@ def AddSurfaceModel(
     (``AddCurvedSurfaceBody``) of its radius. Returns its model instance."""
     if fender is not None:
         return AddFenderModel(parser, plant, fender=fender)
-    if surface_is_flat(surface):
+    if registry.surface_shape(surface.shape).flat:
         (instance,) = AddPackageModel(parser, "surface.sdf")
         surface_body = plant.GetBodyByName(SURFACE, instance)
         X_WS0 = X_WSurface(surface.normal, true_surface.point)

@@ -13,7 +13,7 @@ import numpy as np
 from drake_contact import checks as _v
 from drake_contact import registry
 from drake_contact.law import Phase
-from drake_contact.scenario import Setup, surface_is_flat
+from drake_contact.scenario import Setup
 
 #: m: path length between the checked points.
 PATH_STEP = 0.02
@@ -36,7 +36,7 @@ class IdealPath:
 
 def unit_normal(setup: Setup) -> np.ndarray:
     scenario = setup.scenario
-    if not setup.station.supports_reach or not surface_is_flat(scenario.surface):
+    if not setup.station.supports_reach or not registry.surface_shape(scenario.surface.shape).flat:
         reach = [n for n in registry.station_names() if registry.station(n).supports_reach]
         _v.fail(
             "scenario",
