@@ -387,7 +387,18 @@ def build_parser() -> argparse.ArgumentParser:
     )
     parser.add_argument("--version", action="version", version=f"drake-contact {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
+    _add_run_parser(sub)
+    _add_forces_parser(sub)
+    _add_assess_parser(sub)
+    _add_map_parser(sub)
+    _add_reach_parser(sub)
+    _add_restitution_parser(sub)
+    _add_hardware_parser(sub)
+    _add_bench_parser(sub)
+    return parser
 
+
+def _add_run_parser(sub) -> None:
     run = sub.add_parser("run", help="simulate one scenario and analyse its impacts")
     run.add_argument("scenario", help="a named scenario (planar, leave, stop, ...)")
     run.add_argument("--no-modulation", action="store_true", help="run the baseline (M = I) only")
@@ -416,6 +427,8 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     run.set_defaults(handler=_run)
 
+
+def _add_forces_parser(sub) -> None:
     forces = sub.add_parser("forces", help="the held contact at several preloads")
     forces.add_argument("scenario", nargs="+", help="named scenarios (leave, stop, fender, ...)")
     forces.add_argument(
@@ -425,6 +438,8 @@ def build_parser() -> argparse.ArgumentParser:
     forces.add_argument("--output-dir", default=None, help="default out/forces")
     forces.set_defaults(handler=_forces)
 
+
+def _add_assess_parser(sub) -> None:
     assess = sub.add_parser("assess", help="a randomised campaign (Tables I and II)")
     assess.add_argument("scenario")
     assess.add_argument("--trials", type=int, default=30, help="number of trials (default 30)")
@@ -444,6 +459,8 @@ def build_parser() -> argparse.ArgumentParser:
     assess.add_argument("--set", action="append", metavar="KEY=VALUE")
     assess.set_defaults(handler=_assess)
 
+
+def _add_map_parser(sub) -> None:
     smap = sub.add_parser("map", help="a stability map over restitution, delta and entry speed")
     smap.add_argument("scenario")
     smap.add_argument("--dissipation", default="0,5,20", help="contact dissipation values")
@@ -465,6 +482,8 @@ def build_parser() -> argparse.ArgumentParser:
     smap.add_argument("--set", action="append", metavar="KEY=VALUE")
     smap.set_defaults(handler=_map)
 
+
+def _add_reach_parser(sub) -> None:
     reach = sub.add_parser(
         "reach", help="which starts of the box can do the whole task; rho, omega from the arm"
     )
@@ -476,6 +495,8 @@ def build_parser() -> argparse.ArgumentParser:
     reach.add_argument("--set", action="append", metavar="KEY=VALUE")
     reach.set_defaults(handler=_reach)
 
+
+def _add_restitution_parser(sub) -> None:
     cor = sub.add_parser("restitution", help="free-drop COR of the contact presets")
     cor.add_argument("--preset", default=None, help="one preset (default: all)")
     cor.add_argument("--speed", type=float, default=0.5, help="impact speed, m/s (default 0.5)")
@@ -483,8 +504,8 @@ def build_parser() -> argparse.ArgumentParser:
     cor.add_argument("--approximation", default="lagged", help="sap, lagged or similar")
     cor.set_defaults(handler=_restitution)
 
-    _add_hardware_parser(sub)
 
+def _add_bench_parser(sub) -> None:
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, not in tests)")
     bench.add_argument("what", choices=["law", "campaign", "station", "hardware"])
     bench.add_argument(
@@ -511,7 +532,6 @@ def build_parser() -> argparse.ArgumentParser:
     )  # fmt: skip
     bench.add_argument("--output-dir", default=None, help="write bench.json here")
     bench.set_defaults(handler=_bench)
-    return parser
 
 
 def main(argv: list[str] | None = None) -> int:
