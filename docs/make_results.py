@@ -69,6 +69,14 @@ class Result:
     produced_by: tuple[str, ...] = PRODUCER  # git pathspecs of what produces it (``--check``)
 
 
+def benchmark(name, argv, cost):
+    """A ``drake-contact bench`` result: its ``bench.json`` and printed output."""
+    return Result(
+        name, "benchmarks", ("bench", *argv), ("bench.json",), stdout=True, cost=cost,
+        produced_by=BENCH_PRODUCER,
+    )  # fmt: skip
+
+
 def campaign(name, page, scenario, trials=30, workers=2, extra=()):
     argv = ("assess", scenario, "--trials", str(trials), "--workers", str(workers),
             "--baseline", "identity")  # fmt: skip
@@ -133,33 +141,9 @@ RESULTS: list[Result] = [
         cost="minutes",
     ),
     # Benchmarks (speed on this machine; the load average is in bench.json).
-    Result(
-        "bench_law",
-        "benchmarks",
-        ("bench", "law"),
-        ("bench.json",),
-        stdout=True,
-        cost="minutes",
-        produced_by=BENCH_PRODUCER,
-    ),
-    Result(
-        "bench_station",
-        "benchmarks",
-        ("bench", "station", "--repeats", "3"),
-        ("bench.json",),
-        stdout=True,
-        cost="minutes",
-        produced_by=BENCH_PRODUCER,
-    ),
-    Result(
-        "bench_campaign",
-        "benchmarks",
-        ("bench", "campaign"),
-        ("bench.json",),
-        stdout=True,
-        cost="hours",
-        produced_by=BENCH_PRODUCER,
-    ),
+    benchmark("bench_law", ("law",), "minutes"),
+    benchmark("bench_station", ("station", "--repeats", "3"), "minutes"),
+    benchmark("bench_campaign", ("campaign",), "hours"),
 ]
 
 

@@ -7,7 +7,6 @@ block diagrams; the equations render as MathML. Needs the ``docs`` extra (part o
 the system's Chromium (see tests/test_browser.py).
 """
 
-import importlib.util
 import os
 import subprocess
 import sys
@@ -18,14 +17,6 @@ from test_browser import _open, browser  # noqa: F401  (the fixture, shared)
 
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
-
-
-def _make_results():
-    spec = importlib.util.spec_from_file_location("make_results", DOCS / "make_results.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # its dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
 
 
 @pytest.fixture(scope="session")
@@ -68,7 +59,7 @@ def _check(browser, path: Path):  # noqa: F811
     return page, images
 
 
-def test_docs_site_in_chromium(browser, site):  # noqa: F811
+def test_docs_site_in_chromium(browser, site, make_results):  # noqa: F811
     # The front page, a tutorial, a notebook, the theory (MathML) and the API (a system's ports).
     page, _ = _check(browser, site / "index.html")
     assert "drake_contact" in page.title()
@@ -101,7 +92,6 @@ def test_docs_site_in_chromium(browser, site):  # noqa: F811
         assert (generated / f"drake_contact.{module}.html").is_file(), module
 
     # A results page: its images (the plots a command wrote) load, its table is there.
-    make_results = _make_results()
     built = [p for p in make_results.pages() if p not in make_results.missing_pages()]
     assert built, "no results page is generated (python docs/make_results.py --only fig2)"
     page, images = _check(browser, site / "results" / f"{built[0]}.html")

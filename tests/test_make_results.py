@@ -2,23 +2,10 @@
 generated, and is named; one that nothing has changed since, or whose producing files are the same
 after a rebase, is not. On a repository made for the test (git)."""
 
-import importlib.util
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
-
-DOCS = Path(__file__).resolve().parent.parent / "docs"
-
-
-@pytest.fixture(scope="module")
-def make_results():
-    spec = importlib.util.spec_from_file_location("make_results_check", DOCS / "make_results.py")
-    module = importlib.util.module_from_spec(spec)
-    sys.modules[spec.name] = module  # its dataclasses look their module up
-    spec.loader.exec_module(module)
-    return module
 
 
 def git(repo: Path, *args) -> str:
