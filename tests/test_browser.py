@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 from drake_contact.cli import main
+from drake_contact.metrics.signals import RunLogs
 from drake_contact.outputs.replay import arrow_length
 
 CHROMIUM = os.environ.get("DRAKE_CONTACT_CHROMIUM", "/usr/bin/chromium")
@@ -131,7 +132,7 @@ def test_replay_in_chromium(browser, tmp_path):
     argv += ["--set", "duration=0.6", "--set", "initial_position=[0.45,-0.3,0.33]"]
     argv += ["--set", "initial_velocity=[0.0,0.0,-0.2]"]
     assert main(argv) == 0
-    logs = np.load(out / "logs.npz")
+    logs = RunLogs.load(out / "logs.npz")
     page, problems = _open(browser, out / "replay.html")
     page.wait_for_function("() => viewer.animator.duration > 0", timeout=30_000)
     scene = page.evaluate(SCENE_JS)
