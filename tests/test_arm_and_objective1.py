@@ -182,6 +182,7 @@ def test_leave_paper_scenario_derives_and_records_its_gains():
         apply_overrides(s, ["nominal.peak_speed=-1"])
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("push", [None, [0.0, 30.0, -30.0]])
 def test_run_records_arm_and_objective1_metrics(push):
     # Short spans that still hold the entry, on leave and under a push. A 42 N push enters faster

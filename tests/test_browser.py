@@ -17,6 +17,9 @@ from drake_contact.cli import main
 from drake_contact.metrics.signals import RunLogs
 from drake_contact.outputs.replay import arrow_length
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 CHROMIUM = os.environ.get("DRAKE_CONTACT_CHROMIUM", "/usr/bin/chromium")
 #: Without the background-networking flags Chromium's own connections are refused by the sandbox
 #: of these machines many at a time; a fresh profile keeps runs independent.

@@ -17,6 +17,9 @@ from drake_contact.scenario import load_setup, parse_override
 from drake_contact.studies.campaign import RunCampaign
 from drake_contact.studies.trials import draw_trial, trial_setup, trial_specs
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 # A short planar span still holds the whole approach and the touch.
 SETS = ["duration=4.3", "initial_position_range=[0.05, 0.04]"]
 

@@ -6,6 +6,9 @@ import pytest
 from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_setup
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 #: m: Objectives 2 and 3 in the moving surface's frame, as for the static `leave` (near x^l the
 #: surface also slides under the tool within each tick).
 POSITION_ERROR = 0.005

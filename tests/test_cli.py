@@ -77,6 +77,7 @@ def test_scenario_file_and_set_override_in_order(tmp_path):
     assert "omega: 8.0" in text and "duration: 0.2" in text and "rho: 0.1" in text
 
 
+@pytest.mark.slow
 def test_compare_writes_both_cases(tmp_path):
     out = tmp_path / "cmp"
     assert (
@@ -226,6 +227,7 @@ def test_a_layer_naming_a_preset_resets_its_fields(tmp_path):
     assert back.contact == load_setup("planar").scenario.contact
 
 
+@pytest.mark.slow
 def test_an_explicit_dissipation_is_simulated_and_the_dumped_scenario_reruns_the_same(tmp_path):
     """``preset: custom`` with d = 50 s/m: the unmodulated touch differs from the elastic default's,
     and running the dumped scenario.yaml gives the same metrics (what is dumped is what ran)."""
@@ -248,6 +250,7 @@ def test_an_explicit_dissipation_is_simulated_and_the_dumped_scenario_reruns_the
     assert metrics("d")["peak_normal_force"] != metrics("e")["peak_normal_force"]
 
 
+@pytest.mark.slow
 def test_compare_writes_the_baseline_into_a_folder_named_after_it(tmp_path):
     out = tmp_path / "cmp"
     args = ["run", "planar", "--compare", "--baseline", "slowdown", "--set", "duration=0.3"]

@@ -23,6 +23,9 @@ import pytest
 from drake_contact.scenario import load_setup
 from drake_contact.studies.convergence import CheckConvergence
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 #: Relative change (``convergence_report``) allowed per headline metric: regression guards (see the
 #: module docstring), except the facts and the criterion said so.
 GUARDS = {

@@ -96,6 +96,7 @@ def test_bad_curved_surfaces_are_named():
         CurvedSurface(point=[0.0, 0.0, 0.0], radius=1.0, axis=[0.0, 0.0, 0.0])
 
 
+@pytest.mark.slow
 def test_distance_to_a_sphere_follows_eq18_in_the_local_frame():
     """Integrated in 3-D while sliding around the sphere, the distance obeys the elastic closed form."""
     surface = SURFACES["sphere"]

@@ -15,6 +15,9 @@ from pathlib import Path
 import pytest
 from test_browser import _open, browser  # noqa: F401  (the fixture, shared)
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 ROOT = Path(__file__).resolve().parent.parent
 DOCS = ROOT / "docs"
 

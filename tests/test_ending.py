@@ -18,6 +18,9 @@ from drake_contact.run.ending import EndReason
 from drake_contact.run.simulate import RunScenario, without_modulation
 from drake_contact.scenario import load_setup
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 #: Metrics that tell how long the run simulated or took, not what happened in its task.
 RUN_LENGTH = {"sim_time", "wall_time", "realtime_factor"}
 

@@ -62,6 +62,7 @@ def run_on_moving_spring(law, k, surface_z, t_end, dt=1e-4):
     return np.array(ts), np.array(zs), np.array(fs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("c", [0.0, 3.0])
 def test_a_surface_that_falls_away_is_followed_with_the_force_error_c_u_over_g(c):
     """Force row h = g ((F - F_d) + tau dF/dt) - c vn on F = k (z_s - xn), z_s = -u t: the error
@@ -86,6 +87,7 @@ def test_force_row_gains_give_the_loop_its_bandwidth_and_damping():
         force_row_gains(0.0, zeta, k)
 
 
+@pytest.mark.slow
 def test_a_step_of_the_force_target_follows_the_second_order_loop():
     """A critically damped loop (zeta = 1) from F0 toward F_d on a linear contact:
     F(t) = F_d + (F0 - F_d) (1 + w t) e^(-w t)."""

@@ -11,6 +11,9 @@ from drake_contact.metrics.analysis import held_force
 from drake_contact.run import RunScenario
 from drake_contact.scenario import load_setup
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 #: m: lift-off and stop within 5 mm of x^l and x^s (the task's target).
 POSITION_ERROR = 5e-3
 #: The held force within 20 % of contact_force at every plant step of the slide (the target).

@@ -14,6 +14,9 @@ from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_setup
 from drake_contact.stations.iiwa import MakeIiwaStation
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 LOGGED = signals.logged()
 
 #: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s, the 10 % the servo's lag

@@ -23,6 +23,9 @@ from drake_contact.stations.arm import TIP_FRAME, SetArmInitialState, tool_orien
 from drake_contact.stations.iiwa import IIWA, NOMINAL_POSTURE, MakeIiwaStation
 from drake_contact.systems.tool_pose_command import ToolPoseCommand
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 TILTS = (20.0, 45.0)
 CURVED = ("sphere", "cylinder")
 #: m/s: |vn| at the first touch may exceed |delta| = 0.01 m/s by 1 mm/s (the servo's lag).

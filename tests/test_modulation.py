@@ -188,6 +188,7 @@ def test_elastic_normal_dynamics_follow_eq18():
     assert np.all(X[:, 2] > 0.0)  # Theorem 1: the surface is approached, never crossed
 
 
+@pytest.mark.slow
 def test_inelastic_region1_follows_eq25b_and_crosses_delta_at_t_star():
     w, v, delta = 5.0, 0.01, -0.02
     law = ContactTransitionLaw(
@@ -233,6 +234,7 @@ def test_fade_is_identity_far_away_and_continuous_at_rho():
     assert fade_factor(0.1, law.params) == 1.0
 
 
+@pytest.mark.slow
 def test_proposition4_reaches_delta_by_eta_bar():
     delta, eta_bar = -0.01, 0.15
     xn0, vn0 = 0.2, -0.4
@@ -348,6 +350,7 @@ def test_phase_machine_latches_contact_on_the_measured_force():
         ModulationParams(contact_detection_force=0.0)
 
 
+@pytest.mark.slow
 def test_force_latch_holds_the_preload_on_a_surface_above_the_believed_plane():
     """A short closed loop: a tool of mass m driven by the law (m xddot = m a + F_m, an arm that
     yields to the contact force, docs/theory/force-row.md "The arm: the held force fed forward") on
@@ -469,6 +472,7 @@ def test_approach_depth_keeps_objective1_and_continuity():
         assert an(0.0, Phase.CONTACT) == pytest.approx(-(w**2) * xn, abs=1e-12)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "omega, v, delta, rho, D, dt",
     [(1.4, 0.01, -0.01, 0.2, 0.02, 1e-2), (10.0, 0.01, -0.02, 0.1, 0.004, 2e-3)],
@@ -544,6 +548,7 @@ def spring_contact_run(law, k, xn0, vn0, t_end, dt=1e-3):
     return np.array(ts), np.array(xs), np.array(vs)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "c, g, k",
     [(30.0, 9e-3, 2.5e4), (30.0, 9e-3, 1e5), (30.0, 9e-3, 5e3), (4.0, 1e-3, 2e4)],

@@ -10,6 +10,9 @@ from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_setup, make_law, make_nominal
 from drake_contact.stations.planar import MakePlanarStation
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def setup():

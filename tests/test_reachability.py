@@ -110,6 +110,7 @@ def test_map_share_is_the_feasible_fraction(strip, checker):
     assert sum(result.failures.values()) == result.feasible.count(False)
 
 
+@pytest.mark.slow
 def test_draw_start_is_deterministic_feasible_and_in_the_box(strip, checker):
     s = strip.scenario
     centre, half = np.array(s.initial_position), np.array(s.initial_position_range)
@@ -153,6 +154,7 @@ def test_cli_writes_the_map_and_the_derived_limits(tmp_path, capsys):
     assert "initial_position_range" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_a_feasible_draw_campaign_uses_draw_start(strip, checker):
     # initial_position_draw: feasible makes campaign.draw_trial return draw_start's start (the
     # same generator, redrawn until the whole task is feasible), other draws unchanged.
@@ -184,6 +186,7 @@ def test_proposition1_limits_give_rho_and_omega_and_are_recorded():
         load_setup("leave", overrides=["modulation.normal_limits=[-0.2, 1.0]"])
 
 
+@pytest.mark.slow
 def test_on_an_uncertain_table_each_start_is_drawn_for_the_trials_true_table():
     """table2: a trial draws eta first, then a start whose whole task is feasible on its true
     table: above it, and the law's path moved onto it reachable. A start below the true table is

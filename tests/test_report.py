@@ -15,6 +15,9 @@ from drake_contact.outputs.tables import write_assessment
 from drake_contact.scenario import load_setup
 from drake_contact.studies.campaign import RunCampaign
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def campaign(tmp_path_factory):

@@ -7,6 +7,9 @@ import pytest
 from drake_contact.scenario import load_setup
 from drake_contact.studies.maps import MapGrid, RunStabilityMap, StabilityMap
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def small_map(tmp_path_factory):

@@ -10,6 +10,9 @@ from drake_contact.law import ModulationParams, entry_omega, ideal_touch, touch_
 from drake_contact.run import RunScenario
 from drake_contact.scenario import load_setup
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 
 @pytest.fixture(scope="module")
 def near_eta_bar():

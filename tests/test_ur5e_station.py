@@ -12,6 +12,9 @@ from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_setup
 from drake_contact.stations.ur5e import UR5E, MakeUR5eStation
 
+#: Every test here is slow (full runs, builds, browsers): the fast subset is ``-m "not slow"``.
+pytestmark = pytest.mark.slow
+
 LOGGED = signals.logged()
 JOINTS = UR5E.joint_actuators
 
