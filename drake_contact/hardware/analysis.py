@@ -17,8 +17,8 @@ from drake_contact.metrics.records import (
     RunMetrics,
     values,
 )
+from drake_contact.metrics.signals import RunLogs
 from drake_contact.run.logs import add_surface_kinematics
-from drake_contact.scenario import law_name
 from drake_contact.systems.frame_state import FrameKinematics
 from drake_contact.systems.state_context import StateContext
 
@@ -113,7 +113,7 @@ def hardware_record(setup, log, side) -> tuple[HardwareRunRecord, dict]:
     logs = hardware_logs(setup, log, side) if log.rows else {}
     floor = force_floor(scenario)
     metrics = RunMetrics(
-        scenario=scenario.name, modulated=scenario.modulation.enabled, law=law_name(scenario)
+        scenario=scenario.name, modulated=scenario.modulation.enabled, law=setup.case
     )
     if logs:
         spec = ImpactSpec(
@@ -122,15 +122,16 @@ def hardware_record(setup, log, side) -> tuple[HardwareRunRecord, dict]:
             stop_point=_arr(scenario.stop_point),
         )  # fmt: skip
         control = side.controller.control_plant
+        signals = RunLogs.of(logs)
         arm = arm_metrics(
-            logs, scenario.modulation.delta, q_lower=control.GetPositionLowerLimits(),
+            signals, scenario.modulation.delta, q_lower=control.GetPositionLowerLimits(),
             q_upper=control.GetPositionUpperLimits(), v_limit=control.GetVelocityUpperLimits(),
             force_floor=floor,
         )  # fmt: skip
         metrics = RunMetrics(
-            scenario=scenario.name, modulated=scenario.modulation.enabled, law=law_name(scenario),
-            **values(impact_metrics(logs, spec)), **values(arm),
-            **values(objective1_metrics(logs, setup.law.params, 0.0)),
+            scenario=scenario.name, modulated=scenario.modulation.enabled, law=setup.case,
+            **values(impact_metrics(signals, spec)), **values(arm),
+            **values(objective1_metrics(signals, setup.law.params, 0.0)),
             task_end_time=float(logs["t"][-1]), end_reason=log.end_reason,
             sim_time=float(logs["t"][-1]),
         )  # fmt: skip

@@ -107,6 +107,7 @@ def lockstep_truth(run: LockstepRun, setup):
 
     from drake_contact.hardware.analysis import hardware_logs
     from drake_contact.metrics.analysis import impact_metrics
+    from drake_contact.metrics.signals import RunLogs
     from drake_contact.run.logs import plant_step_logs
     from drake_contact.run.simulate import impact_spec
 
@@ -115,4 +116,4 @@ def lockstep_truth(run: LockstepRun, setup):
     for name in [k for k in logs if k.endswith("_plant")]:
         del logs[name]
     logs.update(plant_step_logs(run.robot, run.context, setup))
-    return impact_metrics(logs, impact_spec(setup))
+    return impact_metrics(RunLogs.of(logs), impact_spec(setup))

@@ -91,6 +91,13 @@ class RunLogs:
         }
 
     @classmethod
+    def of(cls, arrays) -> RunLogs:
+        """The signals among ``arrays`` (a mapping of names to arrays; names of no signal, such as
+        a hardware log's own, are left out)."""
+        names = {f.name for f in dataclasses.fields(cls)}
+        return cls(**{name: value for name, value in arrays.items() if name in names})
+
+    @classmethod
     def load(cls, path) -> RunLogs:
         """The logs of a ``logs.npz`` (``run.write_result``)."""
         import numpy as np
