@@ -83,6 +83,26 @@ def campaign(name, page, scenario, trials=30, workers=2, extra=()):
     return Result(name, page, argv, CAMPAIGN + tuple(extra), cost="hours")
 
 
+ROBUSTNESS = (
+    "robustness.json", "table.md", "robustness_held.png", "robustness_hops.png",
+    "robustness_slide_force_error.png", "robustness_position_error.png",
+)  # fmt: skip
+
+
+def robustness(scenario, sap=False):
+    """Issue 26's grid on ``scenario``: moduli 1e7-1e9 x elastic and damped x three sensors at
+    three preloads; or its SAP case (1e8 Pa, damped, 0.05 N, 5 ms)."""
+    if sap:
+        axes = ("--modulus", "1e8", "--dissipation", "50", "--solver", "sap",
+                "--sensor", "0.05:0.005")  # fmt: skip
+        name = f"robustness_{scenario}_sap"
+    else:
+        axes = ("--sensor", "0:0,0.1:0.005,0.1:0.01")
+        name = f"robustness_{scenario}"
+    argv = ("robustness", scenario, *axes, "--forces", "0.5,2,5", "--workers", "2")
+    return Result(name, "robustness", argv, ROBUSTNESS, stdout=True, cost="hours")
+
+
 RESULTS: list[Result] = [
     # Table I: set-up 1 at leave's placement and at the paper's scale, set-up 2 (the fender).
     campaign("leave", "table1", "leave"),
@@ -121,6 +141,25 @@ RESULTS: list[Result] = [
         cost="minutes",
     ),
     # A changing world.
+    # The held contact over tool tips, dissipation, solvers and F/T sensors (issue 26's grid).
+    *(robustness(s) for s in ("leave", "stop", "fender", "ur5e_leave")),
+    *(robustness(s, sap=True) for s in ("leave", "stop", "fender", "ur5e_leave")),
+    Result(
+        "design_leave",
+        "robustness",
+        ("design", "leave", "--border"),
+        (),
+        stdout=True,
+        cost="minutes",
+    ),  # fmt: skip
+    Result(
+        "design_fender",
+        "robustness",
+        ("design", "fender", "--border"),
+        (),
+        stdout=True,
+        cost="minutes",
+    ),  # fmt: skip
     Result("moving", "changing-world", ("run", "moving", "--compare"), RUN_COMPARE),
     Result("push", "changing-world", ("run", "push", "--compare"), RUN_COMPARE),
     # Curved surfaces.

@@ -242,6 +242,80 @@ def _floats(name, text):
         raise CliError(f"--{name} = {text!r} is invalid: allowed comma-separated numbers") from None
 
 
+def _design(args) -> int:
+    from drake_contact.law.force_design import design_force_row
+    from drake_contact.scenario import load_setup
+    from drake_contact.scenario.derive import force_design_request, underived_force_row
+
+    setup = load_setup(args.scenario, args.scenario_file, args.set or [])
+    scenario = setup.scenario
+    if scenario.modulation.contact_force <= 0.0:
+        raise CliError(f"scenario {scenario.name!r} holds no force (modulation.contact_force = 0)")
+    if scenario.force_design is None:
+        raise CliError(
+            f"scenario {scenario.name!r} has no force_design block: its gains are as written"
+        )
+    from drake_contact import registry
+
+    press_curve = registry.station(scenario.station).press_curve
+    req = force_design_request(underived_force_row(scenario), press_curve)
+    for line in design_force_row(req).lines(req):
+        print(line)
+    if args.border:
+        from drake_contact.law.force_design import border_markdown, design_border
+
+        delays = _floats("border-delays", args.border_delays)
+        noises = _floats("border-noises", args.border_noises)
+        print()
+        print(border_markdown(design_border(req, delays, noises), req), end="")
+    return 0
+
+
+def _robustness(args) -> int:
+    import json
+
+    from drake_contact.outputs.robustness_plots import save_robustness_plots
+    from drake_contact.scenario import load_setup
+    from drake_contact.studies.robustness import (
+        RobustnessGrid,
+        RunRobustness,
+        robustness_markdown,
+    )
+
+    setup = load_setup(args.scenario, args.scenario_file, args.set or [])
+    sensors = None
+    if args.sensor:
+        sensors = []
+        for text in args.sensor.split(","):
+            pair = _floats("sensor", text.replace(":", ","))
+            if len(pair) != 2:
+                raise CliError(f"--sensor = {args.sensor!r} is invalid: allowed NOISE:DELAY pairs")
+            sensors.append(pair)
+    grid = RobustnessGrid(
+        modulus=_floats("modulus", args.modulus),
+        dissipation=_floats("dissipation", args.dissipation),
+        solver=[s for s in args.solver.split(",") if s],
+        force_noise=_floats("noise", args.noise),
+        force_delay=_floats("delay", args.delay),
+        sensors=sensors,
+        forces=_floats("forces", args.forces),
+    )
+    out = Path(args.output_dir or Path("out") / f"robustness_{setup.scenario.name}")
+    result = RunRobustness(
+        setup, grid, out, seed=args.seed, workers=args.workers, resume=args.resume,
+        dask_address=args.dask,
+    )  # fmt: skip
+    (out / "robustness.json").write_text(json.dumps(result, indent=2) + "\n")
+    (out / "table.md").write_text(robustness_markdown(result))
+    save_robustness_plots(result, out)
+    print(
+        f"{result['scenario']}: {result['held']} of {result['total']} cells held, "
+        f"{result['refused']} refused before simulating"
+    )
+    print(f"wrote {out}/")
+    return 0
+
+
 def _map(args) -> int:
     from drake_contact.outputs.campaign_plots import save_map_plots
     from drake_contact.scenario import load_setup
@@ -390,6 +464,8 @@ def build_parser() -> argparse.ArgumentParser:
     _add_run_parser(sub)
     _add_forces_parser(sub)
     _add_assess_parser(sub)
+    _add_design_parser(sub)
+    _add_robustness_parser(sub)
     _add_map_parser(sub)
     _add_reach_parser(sub)
     _add_restitution_parser(sub)
@@ -458,6 +534,43 @@ def _add_assess_parser(sub) -> None:
     assess.add_argument("--scenario-file", default=None)
     assess.add_argument("--set", action="append", metavar="KEY=VALUE")
     assess.set_defaults(handler=_assess)
+
+
+def _add_design_parser(sub) -> None:
+    design = sub.add_parser(
+        "design", help="the force row a scenario's force_design derives, and its margins"
+    )
+    design.add_argument("scenario")
+    design.add_argument(
+        "--border", action="store_true", help="where the design stops: a table over delay and noise"
+    )
+    design.add_argument("--border-delays", default="0,0.005,0.01,0.015,0.02,0.03,0.04")
+    design.add_argument("--border-noises", default="0,0.05,0.1,0.2,0.5")
+    design.add_argument("--scenario-file", default=None)
+    design.add_argument("--set", action="append", metavar="KEY=VALUE")
+    design.set_defaults(handler=_design)
+
+
+def _add_robustness_parser(sub) -> None:
+    rob = sub.add_parser(
+        "robustness", help="the held contact over tool tips, dissipation, solvers and sensors"
+    )
+    rob.add_argument("scenario")
+    rob.add_argument("--modulus", default="1e7,1e8,1e9", help="hydroelastic moduli, Pa")
+    rob.add_argument("--dissipation", default="0,50", help="Hunt-Crossley dissipations, s/m")
+    rob.add_argument("--solver", default="lagged", help="discrete contact approximations")
+    rob.add_argument("--noise", default="0", help="F/T noise values, N (with --delay: a product)")
+    rob.add_argument("--delay", default="0", help="F/T delays, s")
+    rob.add_argument("--sensor", default=None, help="NOISE:DELAY pairs instead of the product")
+    rob.add_argument("--forces", default="0.5,2,5", help="modulation.contact_force values, N")
+    rob.add_argument("--seed", type=int, default=0)
+    rob.add_argument("--workers", type=int, default=1)
+    rob.add_argument("--output-dir", default=None, help="default out/robustness_<scenario>")
+    rob.add_argument("--resume", action="store_true")
+    rob.add_argument("--dask", default=None, metavar="ADDRESS")
+    rob.add_argument("--scenario-file", default=None)
+    rob.add_argument("--set", action="append", metavar="KEY=VALUE")
+    rob.set_defaults(handler=_robustness)
 
 
 def _add_map_parser(sub) -> None:

@@ -3,10 +3,11 @@ scenario file or a station builder.
 
 A UR5e (``models/ur5e.sdf``) holds the contact tool above a table top; the law of
 ``drake_contact.law`` (its numpy parameters, task and surface) and a nominal DS are closed
-around it by ``controllers.AddContactControlLoop``: measured joint state -> tool point ->
-ModulatedDS -> tool pose -> differential IK -> joint velocity servo + inverse-dynamics
-feed-forward. Swap the arm's model, its tool frame and its posture to run the same law on another
-robot.
+around it by ``controllers.AddContactControlLoop``: measured joint state and wrist force -> tool
+point -> ModulatedDS -> tool pose -> differential IK -> joint velocity servo + inverse-dynamics
+feed-forward. Its force row is designed for the tool's tip, its contacts and the sensor in one
+call (``controllers.DesignForceRow``). Swap the arm's model, its tool frame and its posture to run
+the same law on another robot.
 
     PYTHONPATH=. python examples/compose.py --duration 10
 """
@@ -64,9 +65,18 @@ def build(servo_bandwidth=100.0, period=0.005):
     )  # fmt: skip
     plant.Finalize()
 
-    # Scenario 1 (touch x^c, slide, leave at x^l) with the paper's inelastic law.
+    # Scenario 1 (touch x^c, slide, leave at x^l): the inelastic law, holding 2 N in contact.
     surface = PlaneSurface([0.0, 0.0, 1.0], [0.8, 0.0, TABLE_HEIGHT])
-    params = ModulationParams(rho=0.2, omega=1.4, v=0.01, delta=-0.01)
+    params = ModulationParams(
+        rho=0.2, omega=1.4, v=0.01, delta=-0.01, approach_depth=0.02, contact_force=2.0,
+        contact_detection="either", slide_speed=0.1,
+    )  # fmt: skip
+    # The force row for this tool's tip (a 20 mm sphere, 1e7 to 1e9 Pa), a contact up to 50 s/m
+    # of dissipation and a wrist sensor 10 ms late with 0.1 N of noise: one call.
+    params, design = controllers.DesignForceRow(
+        params, period=period, tip_radius=0.02, modulus=[1e7, 1e9], dissipation=[0.0, 50.0],
+        force_noise=0.1, force_delay=0.01,
+    )  # fmt: skip
     task = Task(contact_point=[0.45, 0.0, TABLE_HEIGHT], leave_point=[0.45, 0.25, TABLE_HEIGHT])
     law = ContactTransitionLaw(surface, params, task)
     nominal = LinearSecondOrderDS(
@@ -76,6 +86,7 @@ def build(servo_bandwidth=100.0, period=0.005):
         builder, plant=plant, arm=arm, tool_frame=plant.GetFrameByName("tool_tip", tool),
         control_plant=control, law=law, nominal=nominal, period=period,
         servo_bandwidth=servo_bandwidth, nominal_posture=POSTURE, normal=surface.normal,
+        tool_body=plant.GetBodyByName("tool", tool), force_delay=0.01, force_noise=0.1,
     )  # fmt: skip
     controller = loop.controller
     # Once a tick: the tool point's position and velocity, and the DS's command in force.
@@ -83,6 +94,8 @@ def build(servo_bandwidth=100.0, period=0.005):
         "p_WT": LogVectorOutput(controller.tool_state.GetOutputPort("p_WF"), builder, period),
         "v_WT": LogVectorOutput(controller.tool_state.GetOutputPort("v_WF"), builder, period),
         "x_cmd": LogVectorOutput(controller.ds.GetOutputPort("last_x_cmd"), builder, period),
+        # The wrist sensor's true sample of the contact force (world frame, N).
+        "F_W": LogVectorOutput(loop.force_sensor.GetOutputPort("F_W_sampled"), builder, period),
     }
     return builder.Build(), loop, plant, loggers
 
@@ -105,10 +118,11 @@ def main(argv=None):
     logs = {name: logger.FindLog(context).data().T for name, logger in loggers.items()}
     ds_context = controller.ds.GetMyContextFromRoot(context)
     phase = int(controller.ds.GetOutputPort("phase").Eval(ds_context)[0])
-    p = logs["p_WT"]
+    p, F = logs["p_WT"], logs["F_W"][:, 2]
     print(
         f"t = {args.duration:g} s: tool at {np.round(p[-1], 4)} m, lowest "
-        f"{p[:, 2].min() - TABLE_HEIGHT:.4f} m above the table, phase {phase}"
+        f"{p[:, 2].min() - TABLE_HEIGHT:.4f} m above the table, phase {phase}, largest normal "
+        f"force {F.max():.3g} N (held {loop.controller.ds.law.params.contact_force:g} N)"
     )
     return logs
 

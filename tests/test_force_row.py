@@ -1,6 +1,6 @@
-"""The contact phase beyond the paper, in plain numpy: the force row with its rate term, sized on a
-press curve, the unloading departure, the capped slide, Proposition 4 at every entry and the
-anchor at the touch. Each test is a closed form or an identity of the law."""
+"""The contact phase beyond the paper, in plain numpy: the force row (with and without its rate
+term), the lift at the departure, the capped slide, Proposition 4 at every entry and the anchor at
+the touch. Each test is a closed form or an identity of the law."""
 
 import math
 
@@ -16,10 +16,9 @@ from drake_contact.law import (
     Task,
     entry_omega,
     eq26_height,
-    force_row_gains,
     slide_attractor,
-    unload_time,
 )
+from drake_contact.law.force_design import unload_time
 from drake_contact.law.integration import rk4_step
 
 PLANE = PlaneSurface([0.0, 0.0, 1.0], [0.0, 0.0, 0.0])
@@ -33,6 +32,11 @@ def nominal(x, v):
 def contact_law(**params):
     base = {"rho": 0.2, "omega": 1.4, "contact_force": 2.0}
     return ContactTransitionLaw(PLANE, ModulationParams(**{**base, **params}), Task(XC, XL))
+
+
+def second_order(w, zeta, k):
+    """``(g, tau)`` of the row with c = 0 whose loop on a spring k is s^2 + 2 zeta w s + w^2."""
+    return w * w / k, 2.0 * zeta / w
 
 
 def run_on_moving_spring(law, k, surface_z, t_end, dt=1e-4):
@@ -70,7 +74,7 @@ def test_a_surface_that_falls_away_is_followed_with_the_force_error_c_u_over_g(c
     F_d - c u / g: with no damping of the absolute velocity (c = 0) the falling surface is followed
     at F_d exactly (a rate term damps the motion relative to the surface only)."""
     w, zeta, k, u = 60.0, 0.9, 4000.0, 0.03
-    g, tau = force_row_gains(w, zeta, k)
+    g, tau = second_order(w, zeta, k)
     law = contact_law(force_gain=g, force_rate_time=tau, force_damping=c)
     t, _, F = run_on_moving_spring(law, k, lambda t: (-u * t, -u), 1.0)
     steady = F[t > 0.7]
@@ -78,21 +82,12 @@ def test_a_surface_that_falls_away_is_followed_with_the_force_error_c_u_over_g(c
     assert steady.mean() == pytest.approx(2.0 - c * u / g, abs=1e-6)
 
 
-def test_force_row_gains_give_the_loop_its_bandwidth_and_damping():
-    w, zeta, k = 70.0, 0.9, 3790.0
-    g, tau = force_row_gains(w, zeta, k)
-    # s^2 + (g tau k) s + g k = s^2 + 2 zeta w s + w^2.
-    assert g * k == pytest.approx(w * w) and g * tau * k == pytest.approx(2 * zeta * w)
-    with pytest.raises(ValueError, match="modulation.force_bandwidth"):
-        force_row_gains(0.0, zeta, k)
-
-
 @pytest.mark.slow
 def test_a_step_of_the_force_target_follows_the_second_order_loop():
     """A critically damped loop (zeta = 1) from F0 toward F_d on a linear contact:
     F(t) = F_d + (F0 - F_d) (1 + w t) e^(-w t)."""
     w, k, Fd, F0 = 40.0, 4000.0, 2.0, 3.0
-    g, tau = force_row_gains(w, 1.0, k)
+    g, tau = second_order(w, 1.0, k)
     law = contact_law(contact_force=Fd, force_gain=g, force_rate_time=tau, force_damping=0.0)
     x, v, dt = np.array([0.0, 0.0, -F0 / k]), np.zeros(3), 1e-5
     for i in range(int(0.15 / dt)):
@@ -120,36 +115,59 @@ def test_press_curve_inverts_and_gives_its_slope():
         press.depth(2.0)
 
 
-def test_unload_time_is_the_loops_zero_crossing():
-    """With the command applied at once and continuously (a tiny period, no delay), the unloading
-    toward -F_d of a critically damped loop on a linear contact is F = F_d (1 - 2 y(t)),
-    y = 1 - (1 + w t) e^(-w t): zero at w t = 1.6783."""
-    w, k, Fd = 50.0, 4000.0, 2.0
-    g, tau = force_row_gains(w, 1.0, k)
-    params = ModulationParams(
-        contact_force=Fd, force_gain=g, force_rate_time=tau, force_damping=0.0
-    )
-    t = unload_time(linear_press(k), params, period=1e-5, delay=0.0, dt=1e-6)
-    assert t * w == pytest.approx(1.67835, rel=2e-3)
-    # The same loop scaled to any preload unloads in the same time (it is linear).
-    params5 = ModulationParams(
-        contact_force=5.0, force_gain=g, force_rate_time=tau, force_damping=0.0
-    )
-    assert unload_time(linear_press(k), params5, 1e-5, 0.0, dt=1e-6) == pytest.approx(t, rel=1e-3)
+def test_the_row_acts_in_contact_unloaded_and_approaches_at_k_f_f_d():
+    """In CONTACT with no force read the row is h = -g F_d - c vn: the tool settles at the
+    approach speed v_u = g F_d / c (K_f F_d), toward the surface."""
+    g, c = 0.4, 200.0
+    law = contact_law(force_gain=g, force_damping=c)
+    x, v = np.array([-0.3, 0.0, 1e-3]), np.array([0.0, 0.0, -0.008])
+    tick = law.tick(Phase.CONTACT, x, v, nominal(x, v), f_measured=0.0)
+    assert tick.acceleration[2] == pytest.approx(-g * 2.0 - c * v[2])
+    # Integrated, vn tends to -g F_d / c.
+    vn, dt = -0.008, 1e-4
+    for _ in range(5000):
+        vn += dt * (-g * 2.0 - c * vn)
+    assert vn == pytest.approx(-g * 2.0 / c, rel=1e-9)
 
 
-def test_a_departed_tool_still_loaded_unloads_then_lambda_is_the_identity():
-    g, tau = force_row_gains(60.0, 0.9, 4000.0)
-    law = contact_law(force_gain=g, force_rate_time=tau, force_damping=2.0)
-    x, v = np.array([0.31, 0.0, -5e-4]), np.array([0.2, 0.0, 0.0])
+def test_the_lift_unloads_in_the_penetration_over_the_lift_speed_and_its_rise():
+    """The lift's command a_k = c (v_l - v_k), held over each tick h, from rest at the depth e
+    that carries F_d: v_k = v_l (1 - (1 - c h)^k) and the tool rises v_k h + a_k h^2 / 2 a tick,
+    so it lifts off where that sum reaches e; the simulation lands on the closed form."""
+    k, Fd, c, lift, h = 4000.0, 2.0, 200.0, 0.02, 1e-3
+    params = ModulationParams(contact_force=Fd, force_damping=c, lift_speed=lift)
+    t = unload_time(params, h, linear_press(k), 0)
+    e, z, v, tick = Fd / k, 0.0, 0.0, 0
+    while True:
+        a = c * (lift - v)
+        if z + v * h + 0.5 * a * h * h >= e:  # within this tick: z + v s + a s^2 / 2 = e
+            s = (-v + math.sqrt(v * v + 2.0 * a * (e - z))) / a
+            break
+        z, v, tick = z + v * h + 0.5 * a * h * h, v + a * h, tick + 1
+    assert t == pytest.approx(tick * h + s, rel=1e-3)
+    # The time does not depend on the row's gain, only on the depth: stiffer, sooner.
+    assert unload_time(params, h, linear_press(2 * k), 0) < t
+
+
+def test_a_departed_tool_still_loaded_is_lifted_then_lambda_is_the_identity():
+    c, lift, release = 200.0, 0.02, 0.3
+    law = contact_law(force_gain=0.4, force_damping=c, lift_speed=lift, release_force=release)
+    x, v = np.array([0.31, 0.0, -5e-4]), np.array([0.2, 0.0, 0.003])
     f = nominal(x, v)
-    loaded = law.tick(Phase.DEPARTED, x, v, f, f_measured=2.0, f_rate=0.0)
-    # The force row toward -F_d: h = g (F + F_d), pulling the tool off the surface.
+    loaded = law.tick(Phase.DEPARTED, x, v, f, f_measured=0.31, f_rate=0.0)
+    # The lift: h = c (v_l - vn), the contact's modulation kept.
     assert loaded.holds_force and loaded.fade == 1.0
-    assert loaded.acceleration[2] == pytest.approx(g * 4.0 - 2.0 * v[2])
-    unloaded = law.tick(Phase.DEPARTED, x, v, f, f_measured=0.0, f_rate=0.0)
-    assert not unloaded.holds_force and unloaded.fade == 0.0
-    np.testing.assert_array_equal(unloaded.acceleration, f)
+    assert loaded.acceleration[2] == pytest.approx(c * (lift - v[2]))
+    released = law.tick(Phase.DEPARTED, x, v, f, f_measured=release, f_rate=0.0)
+    assert not released.holds_force and released.fade == 0.0
+    np.testing.assert_array_equal(released.acceleration, f)
+    # The batch path takes the same decisions.
+    ev = law.evaluate(x, v, f, Phase.DEPARTED, f_measured=0.31)
+    assert ev.acceleration[2] == pytest.approx(loaded.acceleration[2])
+    # Without a lift speed the row unloads toward -F_d: h = g (F + F_d) - c vn.
+    row = contact_law(force_gain=0.4, force_damping=c)
+    unloading = row.tick(Phase.DEPARTED, x, v, f, f_measured=2.0, f_rate=0.0)
+    assert unloading.acceleration[2] == pytest.approx(0.4 * 4.0 - c * v[2])
     # The paper's law (no force row) departs with Lambda = I at once.
     paper = contact_law(contact_force=0.0)
     np.testing.assert_array_equal(

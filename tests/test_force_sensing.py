@@ -90,11 +90,14 @@ def test_the_ds_law_sees_the_sensed_normal_force(name):
     from drake_contact.stations.station import MakeStation, SetInitialState
 
     # 2 N of noise to see it in free flight: too much for a force latch (validated), so the
-    # position latch.
+    # position latch, and more than a 0.5 N row can be designed for: gains by hand.
     overrides = [
         "duration=0.05",
         "sensing.force_noise=2.0",
         "modulation.contact_detection=position",
+        "force_design=null",
+        "modulation.force_gain=0.4",
+        "modulation.force_damping=200",
     ]
     setup = load_setup(name, overrides=overrides)
     station = MakeStation(setup)
@@ -119,6 +122,7 @@ def test_logged_command_is_the_law_of_the_sensed_force():
     logged reading, noisy and delayed), tick by tick: the force reaches the law. (Without sampled
     output ports the state a tick measures is the one logged at its instant; see
     test_planar_station.test_logged_command_obeys_the_law.)"""
+    from drake_contact.law.force_filter import ForceReading
     from drake_contact.scenario import make_law, make_nominal
 
     overrides = [
@@ -132,26 +136,39 @@ def test_logged_command_is_the_law_of_the_sensed_force():
     result = RunScenario(load_setup("planar", overrides=overrides))
     logs, scenario = result.logs, result.scenario
     law, nominal = make_law(scenario), make_nominal(scenario)
+    p = law.params
     assert (logs.phase == 2).sum() > 10  # in contact for a while
-    f_measured = logs.F_T_W_sensed[:, :2] @ law.surface.normal
-    # The force row's rate: each tick's reading against the last tick's (0 before the first).
-    f_rate = np.diff(f_measured, prepend=0.0) / scenario.controller.period
+    readings = logs.F_T_W_sensed[:, :2] @ law.surface.normal
+    # What the law read: ForceReading's filtered force, its rate and the row's own terms, from
+    # the readings tick by tick, in the phases the ticks chose (the very numpy the DS runs).
+    reading = ForceReading(p, scenario.controller.period)
+    state, f_measured, f_rate, bias = (0.0,) * 5, [], [], []
+    for r, phase, vn in zip(readings, logs.phase.astype(int), logs.vn, strict=True):
+        f, df = reading.step(state, r)
+        f_measured.append(f), f_rate.append(df), bias.append(reading.bias(state, f))
+        state = (f, df, *reading.advance((f, df, *state[2:]), phase, vn))
     F = np.array([nominal(x, v) for x, v in zip(logs.p_WT, logs.v_WT, strict=True)])
     expected = law.evaluate(
-        logs.p_WT, logs.v_WT, F, logs.phase.astype(int), f_measured=f_measured,
-        f_rate=f_rate,
+        logs.p_WT, logs.v_WT, F, logs.phase.astype(int), f_measured=np.array(f_measured),
+        f_rate=np.array(f_rate), force_bias=np.array(bias),
     )  # fmt: skip
     np.testing.assert_allclose(logs.a_cmd, expected.acceleration, rtol=1e-9, atol=1e-12)
     # And not the law of the true force: the noise reaches the command.
     f_true = logs.F_T_W[:, :2] @ law.surface.normal
     other = law.evaluate(
         logs.p_WT, logs.v_WT, F, logs.phase.astype(int), f_measured=f_true,
-        f_rate=f_rate,
+        f_rate=np.array(f_rate), force_bias=np.array(bias),
     )  # fmt: skip
     assert np.abs(other.acceleration - logs.a_cmd).max() > 1e-4
 
 
-@pytest.mark.parametrize("sensing", [[], ["sensing.force_delay=0.01", "sensing.force_noise=0.3"]])
+@pytest.mark.parametrize(
+    "sensing",
+    [
+        ["sensing.force_delay=0"],
+        ["sensing.force_delay=0.01", "sensing.force_noise=0.1", "modulation.contact_force=2"],
+    ],
+)
 def test_the_logged_true_force_is_the_contact_force_of_each_tick(sensing):
     """``F_T_W`` is the force sensor's latched true sample (no Python runs to log it; the sensor
     sums the tool's contact force itself): realigned by collect_logs, row k is the net contact
@@ -183,5 +200,5 @@ def test_the_logged_true_force_is_the_contact_force_of_each_tick(sensing):
     F = np.array(F)
     assert np.abs(F).max() > 1.0  # the tool hits the surface and is pressed into it
     np.testing.assert_array_equal(logs.F_T_W, F)
-    if not sensing:
+    if sensing == ["sensing.force_delay=0"]:
         np.testing.assert_array_equal(logs.F_T_W_sensed, F)

@@ -1,4 +1,4 @@
-"""A contact that is held on every set-up: the force row sized on the tool holds a preload of
+"""A contact that is held on every set-up: the force row designed for the tool holds a preload of
 newtons on the table and on the fender that falls away under the tool, the held force enters the
 arm's feed-forward (so the arm holds its line whatever the preload), STOPPED latches, and a
 preloaded tool lifts off at x^l. The issue's targets, on short runs (full campaigns: docs results).
@@ -56,11 +56,8 @@ def test_a_preloaded_tool_lifts_off_or_stops_where_the_task_says(held):
         assert (1 - FORCE_BAND) * F <= m.stop_force_min <= m.stop_force_max <= (1 + FORCE_BAND) * F
 
 
-def test_the_force_row_is_sized_on_the_tools_press_curve(held):
+def test_the_force_row_holds_the_press_curves_depth(held):
     p = held.scenario.modulation
-    # force_row_gains: the loop s^2 + 2 zeta w s + w^2 on the tool's stiffness at contact_force.
-    assert p.force_gain * p.contact_stiffness == pytest.approx(p.force_bandwidth**2)
-    assert p.force_rate_time == pytest.approx(2 * p.force_damping_ratio / p.force_bandwidth)
     # The held tool sits at the penetration the press curve gives for contact_force (the same
     # contact model, pressed statically): within 5 % on a flat table.
     if held.scenario.fender is None:
@@ -107,7 +104,7 @@ def test_the_forces_command_writes_one_record_a_preload(tmp_path):
     for r in runs:
         F = r["contact_force"]
         assert 0.8 * F <= r["held_force_min"] <= r["held_force_max"] <= 1.2 * F
-    # The tool stiffens under a larger preload (a sphere's hydroelastic press curve).
-    assert runs[1]["contact_stiffness"] > runs[0]["contact_stiffness"]
+    # The row is designed at each preload: a stiffer contact at 2 N, so a smaller gain.
+    assert runs[1]["force_gain"] < runs[0]["force_gain"]
     table = (out / "table.md").read_text().splitlines()
     assert len(table) == 2 + len(runs) and "| leave | 2 |" in table[-1]

@@ -125,28 +125,23 @@ def test_a_setup_cannot_drift_from_its_scenario_and_a_variant_is_resolved_again(
         setup.varied(no_such_field=1)
 
 
-def test_the_derivation_sizes_the_force_row_on_the_press_curve_it_is_handed():
-    """``derive_parameters`` looks no station up: the force row's gains come from the press curve
-    handed to it (here a linear one of stiffness k: g = w^2 / k, tau = 2 zeta / w)."""
-    from drake_contact.law import PressCurve
-    from drake_contact.scenario import ModulationConfig, derive_parameters
+def test_the_derivation_designs_the_force_row_on_the_press_curve_it_is_handed():
+    """``derive_parameters`` looks no station up: the force row is designed on the press curve
+    handed to it (here a linear one of stiffness k: the loop's rate K_f k on it is the design's,
+    K_f = g / c)."""
+    from drake_contact.law import PressCurve, design_force_row
+    from drake_contact.scenario import derive_parameters
+    from drake_contact.scenario.derive import force_design_request, underived_force_row
 
-    resolved = load_scenario("planar")
-    # The derived fields back at their defaults: the scenario as written, before the derivation.
-    derived_fields = ("force_gain", "force_rate_time", "contact_stiffness", "departure_lead")
-    written = {name: getattr(ModulationConfig(), name) for name in derived_fields}
-    raw = dataclasses.replace(
-        resolved, modulation=dataclasses.replace(resolved.modulation, **written)
-    )
-    m = raw.modulation
-    k = 2.0e4
+    raw = underived_force_row(load_scenario("planar"))
+    k = 5.0e3
     curve = PressCurve(depths=(0.0, 1e-3, 2e-3), forces=(0.0, k * 1e-3, k * 2e-3))
     derived = derive_parameters(raw, lambda contact: curve).modulation
-    w = m.force_bandwidth
-    assert derived.force_gain == pytest.approx(w * w / k, rel=1e-12)
-    assert derived.force_rate_time == pytest.approx(2 * m.force_damping_ratio / w, rel=1e-12)
-    assert derived.contact_stiffness == pytest.approx(k, rel=1e-12)
-    with pytest.raises(ValueError, match="modulation.force_bandwidth"):
+    design = design_force_row(force_design_request(raw, lambda contact: curve))
+    assert design.stiffness == (k, k)
+    assert derived.force_gain / derived.force_damping * k == pytest.approx(design.loop_rate[0])
+    assert derived.departure_lead == design.departure_lead
+    with pytest.raises(ValueError, match="force_design = 'set' is invalid"):
         derive_parameters(raw, None)  # a station without a press curve
 
 

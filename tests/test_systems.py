@@ -116,9 +116,9 @@ def test_latched_outputs_are_the_tick_evaluation_the_consumers_used():
 
 def test_joint_servo_command_is_its_closed_form():
     rng = np.random.default_rng(3)
-    n, w, delay = 7, 100.0, 0.001
-    servo = JointServoCommand(n, H, w, delay)
-    beta = servo_target_fraction(w, H, delay)
+    n, w, step = 7, 200.0, 0.001
+    servo = JointServoCommand(n, H, w, step)
+    beta = servo_target_fraction(w, H, step)
     context = servo.CreateDefaultContext()
     q_k, v_k, q_cmd = rng.normal(size=n), rng.normal(size=n), rng.normal(size=n)
     SetJointServoSample(servo, context, np.concatenate([q_k, v_k]))
@@ -142,7 +142,7 @@ def test_joint_servo_command_is_its_closed_form():
 def test_joint_servo_command_samples_the_state_at_the_tick():
     n = 3
     builder = DiagramBuilder()
-    servo = builder.AddSystem(JointServoCommand(n, H, 100.0, 0.001))
+    servo = builder.AddSystem(JointServoCommand(n, H, 200.0, 0.001))
     state = builder.AddSystem(ConstantVectorSource(np.arange(2.0 * n)))
     q_cmd = builder.AddSystem(ConstantVectorSource(np.ones(n)))
     builder.Connect(state.get_output_port(), servo.GetInputPort("state"))

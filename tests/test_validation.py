@@ -125,8 +125,9 @@ def test_parameter_helpers_reject_their_premises():
         ("modulation.force_gain=0.0", "modulation.force_gain", "> 0"),
         ("modulation.force_damping=-1.0", "modulation.force_damping", ">= 0"),
         ("modulation.force_rate_time=-1.0", "modulation.force_rate_time", ">= 0"),
-        ("modulation.force_bandwidth=0.0", "modulation.force_bandwidth", "> 0"),
-        ("modulation.force_damping_ratio=0.0", "modulation.force_damping_ratio", "> 0"),
+        ("modulation.force_filter_bandwidth=0.0", "modulation.force_filter_bandwidth", "> 0"),
+        ("modulation.lift_speed=0.0", "modulation.lift_speed", "> 0"),
+        ("modulation.release_force=-0.1", "modulation.release_force", ">= 0"),
         ("modulation.slide_speed=-0.1", "modulation.slide_speed", "> 0"),
         ("modulation.departure_lead=-0.01", "modulation.departure_lead", ">= 0"),
         ("modulation.contact_detection=touch", "modulation.contact_detection", "one of"),
@@ -136,18 +137,18 @@ def test_parameter_helpers_reject_their_premises():
 def test_scenario_rejects_bad_extension_fields(override, name, allowed):
     from drake_contact.scenario import load_setup
 
-    # The gains written by hand: the force row is not sized from the tool's press curve.
-    by_hand = "modulation.force_bandwidth=null"
+    # The gains written by hand: the force row is not designed (force_design).
+    by_hand = "force_design=null"
     with pytest.raises(ValueError, match=rf"^{name} = .*allowed {allowed}"):
         load_setup("planar", overrides=[by_hand, override])
 
 
-@pytest.mark.parametrize("field", ["force_gain", "force_rate_time", "contact_stiffness"])
-def test_a_gain_written_beside_force_bandwidth_is_refused(field):
+@pytest.mark.parametrize("field", ["force_gain", "force_damping", "lift_speed", "departure_lead"])
+def test_a_gain_written_beside_force_design_is_refused(field):
     from drake_contact.scenario import load_setup
 
     derived = getattr(load_setup("planar").scenario.modulation, field)
-    with pytest.raises(ValueError, match=rf"^modulation.{field} = 0.123 .*force_bandwidth=null"):
+    with pytest.raises(ValueError, match=rf"^modulation.{field} = 0.123 .*force_design=null"):
         load_setup("planar", overrides=[f"modulation.{field}=0.123"])
     # The derived value itself (a dumped scenario) is accepted.
     again = load_setup("planar", overrides=[f"modulation.{field}={derived!r}"])
@@ -158,7 +159,7 @@ def test_make_law_passes_the_extension_fields():
     from drake_contact.scenario import load_setup, make_law
 
     overrides = [
-        "modulation.force_bandwidth=null",
+        "force_design=null",
         "modulation.approach_depth=0.004",
         "modulation.contact_force=3.5",
         "modulation.force_gain=0.02",
@@ -167,7 +168,13 @@ def test_make_law_passes_the_extension_fields():
     p = make_law(load_setup("planar", overrides=overrides).scenario).params
     fields = (p.approach_depth, p.contact_force, p.force_gain, p.force_damping)
     assert fields == (0.004, 3.5, 0.02, 12.0)
-    overrides = ["modulation.contact_detection=either", "modulation.contact_detection_force=0.3"]
+    overrides = [
+        "force_design=null",
+        "modulation.force_gain=0.4",
+        "modulation.force_damping=200",
+        "modulation.contact_detection=either",
+        "modulation.contact_detection_force=0.3",
+    ]
     p = make_law(load_setup("planar", overrides=overrides).scenario).params
     assert (p.contact_detection, p.contact_detection_force) == ("either", 0.3)
 
@@ -176,12 +183,18 @@ def test_force_latch_level_must_clear_the_sensor_noise():
     """Below 5 sigma of the force sensor's noise the force latch would fire in the air."""
     from drake_contact.scenario import load_setup
 
-    ok = ["modulation.contact_detection=force", "sensing.force_noise=0.02"]
+    # Gains by hand (a design sets the level itself, 5 sigma of the filtered noise or above).
+    by_hand = ["force_design=null", "modulation.force_gain=0.4", "modulation.force_damping=200"]
+    ok = [*by_hand, "modulation.contact_detection=force", "modulation.delta=-0.005",
+          "modulation.v=0.005", "sensing.force_noise=0.02"]  # fmt: skip
     assert load_setup("planar", overrides=ok).scenario.modulation.contact_detection_force == 0.1
-    with pytest.raises(ValueError, match=r"^modulation.contact_detection_force = 0.1 .*>= 5 sens"):
-        load_setup("planar", overrides=[ok[0], "sensing.force_noise=0.03"])
+    with pytest.raises(ValueError, match=r"^modulation.contact_detection_force = 0.1 .*>= 5 sig"):
+        load_setup("planar", overrides=[*ok[:-1], "sensing.force_noise=0.03"])
     # The paper's position latch does not read the sensor: any noise is allowed.
-    load_setup("planar", overrides=["sensing.force_noise=0.03"])
+    load_setup("planar", overrides=[*by_hand, "sensing.force_noise=0.03"])
+    # A design's level clears the noise by construction.
+    designed = load_setup("planar", overrides=["sensing.force_noise=0.03"]).scenario.modulation
+    assert designed.contact_detection_force >= 5 * 0.03 * 0.35
 
 
 def test_rho_or_omega_written_beside_normal_limits_is_refused():

@@ -21,6 +21,7 @@ from pydrake.systems.primitives import (
 )
 from pydrake.trajectories import PiecewisePolynomial
 
+from drake_contact.controllers.control_loop import SERVO_DAMPING
 from drake_contact.stations.arm import (
     TIP_FRAME,
     AddArmPlant,
@@ -138,7 +139,8 @@ def MakeCxxYardstick(setup) -> BenchRig:
     builder.Connect(use_state.get_output_port(), diff_ik.GetInputPort("use_robot_state"))
     builder.Connect(arm_state, diff_ik.GetInputPort("robot_state"))
     servo = builder.AddNamedSystem(
-        "servo_command", JointServoCommand(len(arm.joint_actuators), h, w, scenario.plant.time_step)
+        "servo_command",
+        JointServoCommand(len(arm.joint_actuators), h, SERVO_DAMPING * w, scenario.plant.time_step),
     )
     builder.Connect(diff_ik.GetOutputPort("joint_positions"), servo.GetInputPort("q_cmd"))
     builder.Connect(arm_state, servo.GetInputPort("state"))

@@ -1,7 +1,7 @@
 """The contact controller of any arm (``contact_controller``: the arm's measured joint state and
 wrist force in, a joint position command and contact torques out), its tick (``tick``), what it
-computes on its control plant (``kinematics``), and its wiring on a simulated arm
-(``control_loop``)."""
+computes on its control plant (``kinematics``), its wiring on a simulated arm (``control_loop``)
+and its force row designed for one's own tool and sensor (``force_row``)."""
 
 from drake_contact.controllers.contact_controller import (
     AddContactController,
@@ -17,6 +17,7 @@ from drake_contact.controllers.control_loop import (
     SetContactControlLoopState,
     SetVelocityServoGains,
 )
+from drake_contact.controllers.force_row import DesignForceRow
 from drake_contact.controllers.kinematics import (
     JOINT_CENTERING_GAIN,
     MakeControlPlant,
@@ -35,6 +36,7 @@ __all__ = [
     "ArmTick",
     "ContactControlLoop",
     "ContactController",
+    "DesignForceRow",
     "JointServo",
     "MakeControlPlant",
     "MakeToolDiffIK",

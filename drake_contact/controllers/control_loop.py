@@ -22,6 +22,10 @@ from drake_contact.controllers.kinematics import JOINT_CENTERING_GAIN
 from drake_contact.systems.force_sensor import ForceSensor
 from drake_contact.systems.joint_servo_command import JointServoCommand, SetJointServoSample
 
+#: ``Kd = SERVO_DAMPING M_jj omega_s``: the velocity servo's joint damping for a
+#: ``servo_bandwidth`` omega_s; its first-order rate on a joint is then ``SERVO_DAMPING omega_s``.
+SERVO_DAMPING = 2.0
+
 
 def SetVelocityServoGains(plant, *, arm, joint_actuators, M_jj, servo_bandwidth) -> None:
     """The plant's joint PD of ``arm`` as a velocity servo: ``Kp = 0``, ``Kd = 2 M_jj omega_s``
@@ -29,7 +33,7 @@ def SetVelocityServoGains(plant, *, arm, joint_actuators, M_jj, servo_bandwidth)
     exists only for actuators given gains by then)."""
     for name, m in zip(joint_actuators, M_jj, strict=True):
         plant.GetJointActuatorByName(name, arm).set_controller_gains(
-            PdControllerGains(p=0.0, d=2.0 * m * float(servo_bandwidth))
+            PdControllerGains(p=0.0, d=SERVO_DAMPING * m * float(servo_bandwidth))
         )
 
 
@@ -50,8 +54,7 @@ def AddJointServo(
     ``SetVelocityServoGains``): ``q_cmd`` from the output port ``position_command``, the torques
     of ``torque_command`` added to the actuation.
 
-    - ``servo_command`` (``JointServoCommand``, ``servo_bandwidth``, a command delay of one plant
-      step): ``q_cmd`` <- ``position_command``, ``state`` <- the arm's state; output
+    - ``servo_command`` (``JointServoCommand`` for the plant's time step): ``q_cmd`` <- ``position_command``, ``state`` <- the arm's state; output
       ``desired_state`` -> ``plant``'s desired-state input of ``arm``.
     - ``feedforward`` (``InverseDynamics`` of ``control_plant``):
       ``desired_acceleration`` <- ``servo_command``, ``estimated_state`` <- the arm's state.
@@ -62,7 +65,8 @@ def AddJointServo(
     n = plant.num_positions(arm)
     arm_state = plant.get_state_output_port(arm)
     servo = builder.AddNamedSystem(
-        "servo_command", JointServoCommand(n, period, servo_bandwidth, plant.time_step())
+        "servo_command",
+        JointServoCommand(n, period, SERVO_DAMPING * servo_bandwidth, plant.time_step()),
     )
     builder.Connect(position_command, servo.GetInputPort("q_cmd"))
     builder.Connect(arm_state, servo.GetInputPort("state"))

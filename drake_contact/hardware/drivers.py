@@ -165,6 +165,7 @@ def AddStationServoDriver(builder, driver: StationServoDriver, *, plant, instanc
     ``driver.ext_joint_filter_tau`` -> ``IiwaStatusSender`` -> ``IIWA_STATUS`` every
     ``driver.lcm_status_period``. Returns ``{"servo": ..., "sample": ...}`` (their first
     samples: ``SetStationServoDriverState``)."""
+    from drake_contact.controllers.control_loop import SERVO_DAMPING
     from drake_contact.systems.joint_servo_command import StatusServoCommand
 
     n = plant.num_positions(instance)
@@ -188,7 +189,9 @@ def AddStationServoDriver(builder, driver: StationServoDriver, *, plant, instanc
     builder.Connect(receiver.GetOutputPort("position"), sample.GetInputPort("q_cmd"))
     servo = builder.AddNamedSystem(
         "servo_command",
-        StatusServoCommand(n, h, servo_bandwidth_of(driver, scenario), plant.time_step()),
+        StatusServoCommand(
+            n, h, SERVO_DAMPING * servo_bandwidth_of(driver, scenario), plant.time_step()
+        ),
     )
     builder.Connect(receiver.GetOutputPort("position"), servo.GetInputPort("q_cmd"))
     builder.Connect(sample.get_output_port(), servo.GetInputPort("status_state"))

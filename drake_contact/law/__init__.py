@@ -30,6 +30,16 @@ from drake_contact.law.equations import (
     normal_gain_region1,
     slide_attractor,
 )
+from drake_contact.law.force_design import (
+    ArmAdmittance,
+    ContactRange,
+    DesignRequest,
+    ForceRowDesign,
+    SensorModel,
+    check_force_row,
+    design_force_row,
+)
+from drake_contact.law.force_filter import ForceFilter
 from drake_contact.law.law import F_ZERO, ContactTransitionLaw, LawEvaluation, Tick
 from drake_contact.law.nominal import LinearSecondOrderDS, NominalDS
 from drake_contact.law.params import ModulationParams, Phase, Task
@@ -45,7 +55,6 @@ from drake_contact.law.theory import (
     PressCurve,
     entry_omega,
     eq26_height,
-    force_row_gains,
     ideal_touch,
     objective1_condition,
     proposition1,
@@ -53,11 +62,18 @@ from drake_contact.law.theory import (
     theorem1_omega_ok,
     time_to_delta,
     touch_time_bound,
-    unload_time,
 )
 
 __all__ = [
     "F_ZERO",
+    "ArmAdmittance",
+    "ContactRange",
+    "DesignRequest",
+    "ForceFilter",
+    "ForceRowDesign",
+    "SensorModel",
+    "check_force_row",
+    "design_force_row",
     "ContactTransitionLaw",
     "CurvedSurface",
     "FenderSurface",
@@ -73,7 +89,6 @@ __all__ = [
     "Tick",
     "entry_omega",
     "eq26_height",
-    "force_row_gains",
     "fade_factor",
     "ideal_touch",
     "leave_bump",
@@ -92,5 +107,4 @@ __all__ = [
     "theorem1_omega_ok",
     "time_to_delta",
     "touch_time_bound",
-    "unload_time",
 ]

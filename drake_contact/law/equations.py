@@ -56,17 +56,26 @@ def normal_gain_one(xn: float, vn: float, params: ModulationParams, omega=None) 
     return -w * w * xn
 
 
-def normal_gain_force(vn, f_measured, params: ModulationParams, f_rate=0.0, target=None):
-    """The force row (beyond the paper): ``g ((F_m - F_ref) + tau dF_m/dt) - c vn``.
+def normal_gain_force(vn, f_measured, params: ModulationParams, f_rate=0.0, target=None, bias=0.0):
+    """The force row (beyond the paper): ``g ((F_m - F_ref) + tau dF_m/dt) + b - c vn``.
 
     Floats or arrays. ``F_m`` is the measured normal contact force (N, positive pushing the tool
     out), ``f_rate`` its rate (N/s), ``F_ref = target`` (default ``contact_force``; a departing
     tool unloads toward ``-contact_force``), ``g, c, tau = force_gain, force_damping,
-    force_rate_time``; docs/theory/force-row.md derives its steady state and stability.
+    force_rate_time``; ``b = bias`` the row's terms of its own state (m/s^2,
+    ``law.force_filter.ForceReading.bias``: ``g_I I + c u``, the force error's integral and the
+    surface's estimated normal velocity u); docs/theory/force-row.md derives its stability.
     """
     ref = params.contact_force if target is None else target
     p = params
-    return p.force_gain * (f_measured - ref + p.force_rate_time * f_rate) - p.force_damping * vn
+    proportional = p.force_gain * (f_measured - ref + p.force_rate_time * f_rate)
+    return proportional + bias - p.force_damping * vn
+
+
+def lift_gain(vn, params: ModulationParams):
+    """The departure's lift (beyond the paper): ``c (lift_speed - vn)``, the normal velocity
+    ``lift_speed`` reached at the force row's rate ``c = force_damping``. Floats or arrays."""
+    return params.force_damping * (params.lift_speed - vn)
 
 
 def slide_attractor(x, xdot, x_star, q1, omega, slide_speed):

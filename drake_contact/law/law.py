@@ -15,6 +15,7 @@ from drake_contact import checks as _v
 from drake_contact.law.equations import (
     fade_factor,
     leave_bump,
+    lift_gain,
     normal_gain,
     normal_gain_force,
     normal_gain_one,
@@ -142,6 +143,8 @@ class ContactTransitionLaw:
             after = before
         self._x_star = np.stack([before, before, after, after, after])
         self._force_row = params.contact_force > 0.0
+        release = params.release_force
+        self._release = params.contact_detection_force if release is None else release
         self._tables = PhaseTables(self._force_row)
         self._init_floats()
 
@@ -295,10 +298,12 @@ class ContactTransitionLaw:
             self._measured(f_measured, "contact_force", p.contact_force)  # the row tracks it
         if self._force_row and f_measured is not None:
             fm = np.broadcast_to(np.asarray(f_measured, dtype=float), np.shape(phases))
-            loaded = fm >= p.contact_detection_force
+            loaded = fm > self._release
         return self._tables.row[phases, _index(loaded)]
 
-    def _normal_row(self, xn, vn, rows, f_measured, f_rate=0.0, omega=None) -> np.ndarray:
+    def _normal_row(
+        self, xn, vn, rows, f_measured, f_rate=0.0, omega=None, force_bias=0.0
+    ) -> np.ndarray:
         """The normal gain h of N states in their rows: the approach (with approach_depth), the
         contact's position law (with contact_depth) or the force row (toward ``contact_force``,
         or ``-contact_force`` for a departing tool still loaded)."""
@@ -309,18 +314,28 @@ class ContactTransitionLaw:
         for row, target in ((FORCE, p.contact_force), (UNLOAD, -p.contact_force)):
             if np.any(rows == row):
                 fm = np.broadcast_to(np.asarray(f_measured, dtype=float), np.shape(xn))
-                h = np.where(rows == row, normal_gain_force(vn, fm, p, f_rate, target), h)
+                if row == UNLOAD and p.lift_speed is not None:
+                    gain = lift_gain(vn, p)
+                else:
+                    bias = force_bias if row == FORCE else 0.0
+                    gain = normal_gain_force(vn, fm, p, f_rate, target, bias)
+                h = np.where(rows == row, gain, h)
         return h
 
-    def _normal_row_one(self, xn: float, vn: float, row: int, f_measured, f_rate, omega) -> float:
+    def _normal_row_one(
+        self, xn: float, vn: float, row: int, f_measured, f_rate, omega, force_bias=0.0
+    ) -> float:
         """``_normal_row`` of one state (floats) in its ``row``."""
         p = self.params
         if row == APPROACH:
             return normal_gain_one(xn + p.approach_depth, vn, p, omega)
         if row == POSITION:
             return normal_gain_one(xn + p.contact_depth, vn, p)
-        target = p.contact_force if row == FORCE else -p.contact_force
-        return normal_gain_force(vn, float(f_measured), p, f_rate, target)
+        if row == UNLOAD and p.lift_speed is not None:
+            return lift_gain(vn, p)
+        if row == FORCE:
+            return normal_gain_force(vn, float(f_measured), p, f_rate, None, force_bias)
+        return normal_gain_force(vn, float(f_measured), p, f_rate, -p.contact_force)
 
     def _measured(self, f_measured, option: str, value):
         if f_measured is None:
@@ -336,7 +351,16 @@ class ContactTransitionLaw:
         return fm
 
     def evaluate(
-        self, x, xdot, f, phase=Phase.FREE, *, f_measured=None, f_rate=0.0, omega=None
+        self,
+        x,
+        xdot,
+        f,
+        phase=Phase.FREE,
+        *,
+        f_measured=None,
+        f_rate=0.0,
+        omega=None,
+        force_bias=0.0,
     ) -> LawEvaluation:
         """``M`` and ``M f`` at one state or N states, for the given phase(s).
 
@@ -348,6 +372,9 @@ class ContactTransitionLaw:
             f_measured: the measured normal contact force (N, positive pushing the tool out), a
                 scalar or (N,); required in CONTACT and STOPPED when ``contact_force > 0``.
             f_rate: its rate (N/s), for the force row's ``force_rate_time``.
+            force_bias: the force row's terms of its own state (m/s^2,
+                ``law.force_filter.ForceReading``): the integral term and the surface's
+                estimated normal velocity times the row's damping.
             omega: the approach's omega in force (a scalar or (N,)); default ``params.omega``.
         """
         single = np.ndim(x) == 1
@@ -370,7 +397,7 @@ class ContactTransitionLaw:
             np.asarray(p.omega if omega is None else omega, dtype=float), X.shape[:1]
         )
         rows = self._rows(phases, f_measured)
-        h = self._normal_row(xn, vn, rows, f_measured, f_rate, w)
+        h = self._normal_row(xn, vn, rows, f_measured, f_rate, w, force_bias)
         h = h - self.surface.normal_rate(X, V)
         s = np.where(rows == OFF, 0.0, fade_factor(gamma, p))
         holds = self._tables.holds[rows]
@@ -408,7 +435,7 @@ class ContactTransitionLaw:
         return out
 
     def step(
-        self, phase, x, xdot, f, *, f_measured=None, f_rate=0.0, omega=None
+        self, phase, x, xdot, f, *, f_measured=None, f_rate=0.0, omega=None, force_bias=0.0
     ) -> tuple[np.ndarray, LawEvaluation]:
         """One controller tick: update the phase from the state, then evaluate the law in it.
 
@@ -429,7 +456,9 @@ class ContactTransitionLaw:
                 w[i] = entry_omega(float(xn[i]), float(vn[i]), self.params)
         if np.ndim(x) == 1:
             w = w[0]
-        return new, self.evaluate(x, xdot, f, new, f_measured=f_measured, f_rate=f_rate, omega=w)
+        return new, self.evaluate(
+            x, xdot, f, new, f_measured=f_measured, f_rate=f_rate, omega=w, force_bias=force_bias
+        )
 
     def tick(
         self,
@@ -444,6 +473,7 @@ class ContactTransitionLaw:
         f_rate=0.0,
         omega=None,
         offset=None,
+        force_bias=0.0,
     ) -> Tick:
         """``step`` for one state, fast (plain floats): the new phase, then the law in it.
 
@@ -455,7 +485,8 @@ class ContactTransitionLaw:
         The law's other state, what the last tick returned: ``omega`` (``Tick.omega``: the
         approach's omega in force; a tool still FREE takes ``entry_omega`` of its state, so the
         entry latches it) and ``offset`` (``Tick.offset``, ``anchor_at_touch``: the law acts at
-        ``x - offset``, set at the contact latch). ``f_rate`` is the measured force's rate (N/s).
+        ``x - offset``, set at the contact latch). ``f_rate`` is the measured force's rate (N/s),
+        ``force_bias`` the row's terms of its own state (m/s^2, ``ForceReading.bias``).
         """
         x, xdot, f, R = self._law_frame_one(x, xdot, f, R, t)
         if offset is not None:
@@ -480,12 +511,12 @@ class ContactTransitionLaw:
         if self._force_row and (new == CONTACT or new == STOPPED):
             self._measured(f_measured, "contact_force", p.contact_force)  # the row tracks it
         loaded = self._force_row and f_measured is not None
-        row = self._row[new][loaded and bool(f_measured >= p.contact_detection_force)]
+        row = self._row[new][loaded and bool(f_measured > self._release)]
         if row == OFF:  # Lambda = I
             a, s = f, 0.0
         else:
             s = math.exp(min(0.0, (p.rho - gamma) / p.sigma))
-            h = self._normal_row_one(xn, vn, row, f_measured, f_rate, omega) - rate
+            h = self._normal_row_one(xn, vn, row, f_measured, f_rate, omega, force_bias) - rate
             a = self._acceleration_one(x, xdot, f, q, s, h, new)
         acc = np.array(a)
         offset = None if offset is None else tuple(offset)

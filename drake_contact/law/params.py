@@ -97,6 +97,24 @@ class ModulationParams:
     #: docs/theory/force-row.md). A noiseless reading is exactly 0 off contact, so any level > 0
     #: latches only on a real touch; it sits below every preload and well above a sensor's noise.
     contact_detection_force: float = 0.1
+    #: rad/s, > 0, or None (beyond the paper): the sensed normal force is filtered by
+    #: ``w^2 / (s + w)^2`` (``law.force_filter``) and its rate taken from the filter's state
+    #: (None: the reading itself, its rate from differences).
+    force_filter_bandwidth: float | None = None
+    #: m/s^2 per N s, >= 0 (beyond the paper): the force row's integral gain g_I on the integral
+    #: of the filtered force's error over the contact (``law.force_filter.ForceReading``), so a
+    #: surface that rises or falls under the tool unknown to the law leaves no steady error.
+    force_integral_gain: float = 0.0
+    #: s, > 0, or None (beyond the paper): the force row's damping acts on the normal velocity
+    #: relative to the surface's, estimated as the tool's own while loaded, low-passed over this
+    #: time (``law.force_filter.ForceReading``); None: on the absolute normal velocity.
+    force_washout_time: float | None = None
+    #: m/s, > 0, or None (beyond the paper): a departing tool still loaded is lifted at this
+    #: normal speed (None: the force row unloads it toward -contact_force).
+    lift_speed: float | None = None
+    #: N, >= 0, or None: a departing tool counts as loaded (lifted, its force held) while its
+    #: reading is above this (None: contact_detection_force).
+    release_force: float | None = None
 
     def __post_init__(self):
         for name in ("rho", "sigma", "omega", "v"):
@@ -132,6 +150,15 @@ class ModulationParams:
             "modulation.contact_detection", self.contact_detection, ("position", "force", "either")
         )
         _v.positive("modulation.contact_detection_force", self.contact_detection_force)
+        if self.force_filter_bandwidth is not None:
+            _v.positive("modulation.force_filter_bandwidth", self.force_filter_bandwidth)
+        _v.nonnegative("modulation.force_integral_gain", self.force_integral_gain)
+        if self.force_washout_time is not None:
+            _v.positive("modulation.force_washout_time", self.force_washout_time)
+        if self.lift_speed is not None:
+            _v.positive("modulation.lift_speed", self.lift_speed)
+        if self.release_force is not None:
+            _v.nonnegative("modulation.release_force", self.release_force)
         if not isinstance(self.elastic, bool | np.bool_):
             _v.fail("modulation.elastic", self.elastic, "true or false")
         _v.choice("modulation.tangential", self.tangential, ("attractor", "normal_only"))

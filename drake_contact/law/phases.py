@@ -45,9 +45,11 @@ class Row(enum.IntEnum):
     APPROACH = 0
     #: In contact without the force row: the paper's position law at ``xn + contact_depth``.
     POSITION = 1
-    #: In contact, loaded: the force row toward ``contact_force``.
+    #: In contact with the force row on, loaded or not: the force row toward ``contact_force``
+    #: (unloaded it approaches at ``force_gain contact_force / force_damping``, no faster).
     FORCE = 2
-    #: DEPARTED while still loaded: the force row toward ``-contact_force`` (it unloads the tool).
+    #: DEPARTED while its reading is above ``release_force``: the tool is lifted off at
+    #: ``lift_speed`` (without one, the force row toward ``-contact_force`` unloads it).
     UNLOAD = 3
     #: DEPARTED and unloaded: the law is off (``Lambda = I``, ``M f = f``).
     OFF = 4
@@ -57,14 +59,12 @@ APPROACH, POSITION, FORCE, UNLOAD, OFF = Row
 
 
 def normal_row(phase: int, loaded: bool, force_row: bool) -> int:
-    """The row of a state in ``phase``; ``loaded``: the measured force is at least the latch's
-    level (``contact_detection_force``) with ``force_row`` (``contact_force > 0``) on."""
+    """The row of a state in ``phase``; ``loaded``: the measured force is above
+    ``release_force`` with ``force_row`` (``contact_force > 0``) on."""
     if phase == DEPARTED:
         return UNLOAD if loaded else OFF
     if phase == CONTACT or phase == STOPPED:
-        if not force_row:
-            return POSITION
-        return FORCE if loaded else APPROACH
+        return FORCE if force_row else POSITION
     return APPROACH
 
 

@@ -10,7 +10,7 @@ from typing import NamedTuple
 import numpy as np
 
 from drake_contact import checks as _v
-from drake_contact.law.equations import normal_gain_force, normal_gain_one
+from drake_contact.law.equations import normal_gain_one
 from drake_contact.law.integration import rk4_step
 from drake_contact.law.params import ModulationParams
 
@@ -127,61 +127,6 @@ class PressCurve:
         i = int(np.clip(np.searchsorted(self.depths, d), 1, len(self.depths) - 1))
         lo, hi = max(i - 1, 0), min(i + 1, len(self.depths) - 1)
         return float((self.forces[hi] - self.forces[lo]) / (self.depths[hi] - self.depths[lo]))
-
-
-def force_row_gains(
-    bandwidth: float, damping_ratio: float, stiffness: float
-) -> tuple[float, float]:
-    """``(force_gain, force_rate_time)`` that give the force loop ``s^2 + 2 zeta w s + w^2`` on a
-    contact of ``stiffness`` k (N/m): ``g = w^2 / k`` and ``tau = 2 zeta / w`` (the loop of the
-    force row on an acceleration-tracking tool, with ``force_damping`` small beside ``g tau k``)."""
-    w = _v.positive("modulation.force_bandwidth", bandwidth)
-    zeta = _v.positive("modulation.force_damping_ratio", damping_ratio)
-    k = _v.positive("contact stiffness", stiffness)
-    return w * w / k, 2.0 * zeta / w
-
-
-def unload_time(
-    press: PressCurve,
-    params: ModulationParams,
-    period: float,
-    delay: float,
-    dt: float = 1e-5,
-    t_max: float = 1.0,
-) -> float:
-    """How long (s) a departing tool held at ``contact_force`` takes to lift off: the force row
-    unloading toward ``-contact_force`` until the contact force is zero.
-
-    The model of the closed loop: the tool follows the commanded normal acceleration exactly, the
-    command computed at each tick (every ``period`` s) from the force sampled there (and its rate
-    over the tick) and applied ``delay`` s later for a period; the contact force is
-    ``press.force(d)`` (N) at a penetration d (m), the tool's measured press curve, and the tool
-    starts at rest at the penetration that carries ``contact_force``. This is the
-    ``departure_lead`` that makes a preloaded tool lift off physically at x^l.
-    """
-    p = params
-    F_d = _v.positive("modulation.contact_force", p.contact_force)
-    h, dp = _v.positive("period", period), _v.nonnegative("delay", delay)
-    press_force = press.force
-    depth, vel, t = press.depth(F_d), 0.0, 0.0
-    ticks = int(round(h / dt))
-    lag = int(round(dp / dt))
-    pending, applied, F_prev = [], 0.0, F_d
-    for i in range(int(round(t_max / dt))):
-        F = press_force(depth) if depth > 0.0 else 0.0
-        if F <= 0.0 and i > 0:
-            return t
-        if i % ticks == 0:
-            rate = (F - F_prev) / h
-            F_prev = F
-            a = normal_gain_force(vel, F, p, rate, target=-F_d)
-            pending.append((i + lag, a))
-        while pending and pending[0][0] <= i:
-            applied = pending.pop(0)[1]
-        vel += applied * dt  # vel: the tool's normal velocity (out of the surface positive)
-        depth -= vel * dt
-        t += dt
-    return math.inf
 
 
 def theorem1_omega_ok(xn0: float, vn0: float, omega: float) -> bool:

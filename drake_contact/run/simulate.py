@@ -165,13 +165,16 @@ def without_modulation(setup: Setup, baseline: str | None = None) -> Setup:
 
 def paper_law(setup: Setup) -> Setup:
     """The same setup under the paper's law exactly: the extensions beyond it off
-    (``modulation.approach_depth = 0``, ``contact_force = 0`` and its force row,
+    (``modulation.approach_depth = 0``, ``contact_force = 0`` and its force row and design,
     ``departure_lead = 0``, no slide cap, no anchor) and omega fixed (Theorem 2: no
     ``eta_bar``)."""
-    return setup.varied(modulation=dict(
-        approach_depth=0.0, contact_force=0.0, departure_lead=0.0, force_bandwidth=None,
-        slide_speed=None, anchor_at_touch=False, eta_bar=None, entry_acceleration_limit=None,
-    ))  # fmt: skip
+    return setup.varied(
+        force_design=None,
+        modulation=dict(
+            approach_depth=0.0, contact_force=0.0, departure_lead=0.0, slide_speed=None,
+            anchor_at_touch=False, eta_bar=None, entry_acceleration_limit=None,
+        ),
+    )  # fmt: skip
 
 
 def RunModes(setup: Setup) -> dict:

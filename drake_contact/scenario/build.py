@@ -52,6 +52,11 @@ def make_law(scenario: Scenario) -> ContactTransitionLaw:
         anchor_at_touch=m.anchor_at_touch,
         contact_detection=m.contact_detection,
         contact_detection_force=m.contact_detection_force,
+        force_filter_bandwidth=m.force_filter_bandwidth,
+        force_integral_gain=m.force_integral_gain,
+        force_washout_time=m.force_washout_time,
+        lift_speed=m.lift_speed,
+        release_force=m.release_force,
     )
     task = Task(scenario.contact_point, scenario.leave_point, scenario.stop_point)
     return ContactTransitionLaw(surface, params, task)

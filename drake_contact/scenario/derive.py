@@ -8,7 +8,7 @@ import math
 import numpy as np
 
 from drake_contact import checks as _v
-from drake_contact.law import proposition1
+from drake_contact.law import ModulationParams, proposition1
 from drake_contact.law.nominal import fitted_time_scale, paper_gains
 from drake_contact.scenario.build import make_surface, surface_is_flat
 from drake_contact.scenario.fender import plane_through_points
@@ -92,7 +92,8 @@ def apply_tilt(scenario: Scenario) -> Scenario:
 def derive_parameters(scenario: Scenario, press_curve=None) -> Scenario:
     """Applies ``tilt_deg`` and the contact preset (``resolve_contact``), then fills rho and omega
     from Proposition 1 when ``modulation.normal_limits`` is set (ERRATA 1), Eq 16's cap from them
-    with ``eta_bar``, and the force row from the tool's press curve with ``force_bandwidth``.
+    with ``eta_bar``, the sensor's default delay, and the force row designed for the
+    ``force_design`` block's contacts and sensor.
 
     ``press_curve(contact) -> law.PressCurve`` is what the derivation needs from the scenario's
     station (``registry.StationEntry.press_curve``): the edge that resolves the scenario hands it
@@ -110,7 +111,7 @@ def derive_parameters(scenario: Scenario, press_curve=None) -> Scenario:
         )
         m = dataclasses.replace(m, rho=rho, omega=omega)
         scenario = dataclasses.replace(scenario, modulation=m)
-    scenario = derive_paper_nominal(scenario)
+    scenario = derive_paper_nominal(derive_sensing(scenario))
     return derive_force_row(derive_entry_limit(scenario), press_curve)
 
 
@@ -123,41 +124,157 @@ def derive_entry_limit(scenario: Scenario) -> Scenario:
     return dataclasses.replace(scenario, modulation=m)
 
 
-def derive_force_row(scenario: Scenario, press_curve=None) -> Scenario:
-    """With ``modulation.force_bandwidth``: the force row sized on the station's tool.
-
-    The tool's press curve (``press_curve(contact)``, the station's, with the scenario's contact
-    properties) gives its stiffness k at ``contact_force``; ``law.force_row_gains`` makes the loop
-    of that bandwidth and damping ratio (``g = w^2 / k``, ``tau = 2 zeta / w``), and
-    ``law.unload_time`` of that loop on the press curve is the departure lead (the controller's
-    period, its command one plant step late), so a preloaded tool lifts off at x^l."""
-    from drake_contact.law import ModulationParams, force_row_gains, unload_time
-
-    m = scenario.modulation
-    if m.force_bandwidth is None:
+def derive_sensing(scenario: Scenario) -> Scenario:
+    """The force sensor's delay: ``sensing.force_delay`` None is one controller period."""
+    if scenario.sensing.force_delay is not None:
         return scenario
-    _v.positive("modulation.force_bandwidth", m.force_bandwidth)
+    period = _v.positive("controller.period", scenario.controller.period)
+    sensing = dataclasses.replace(scenario.sensing, force_delay=period)
+    return dataclasses.replace(scenario, sensing=sensing)
+
+
+#: How many press curves a modulus range is sampled with (geometrically, its ends included).
+DESIGN_MODULI = 3
+
+
+def force_design_request(scenario: Scenario, press_curve):
+    """The ``law.force_design.DesignRequest`` of the scenario's ``force_design`` block (without
+    one: of its own contact and sensor): its contacts (``_contact_range``, the station's tool
+    pressed by ``press_curve(contact)``), the sensor's noise and delay, the approach's delta and
+    latch."""
+    from drake_contact.law.force_design import DesignRequest, SensorModel
+    from drake_contact.scenario.schema import ForceDesignConfig, ForceDesignContact
+
+    design = scenario.force_design or ForceDesignConfig()
+    where = "force_design" if scenario.force_design is not None else "modulation.contact_force"
+    m, contact = scenario.modulation, scenario.contact
     F_d = _v.positive("modulation.contact_force", m.contact_force)
     if press_curve is None:
-        _v.fail(
-            "modulation.force_bandwidth", m.force_bandwidth, f"None on station {scenario.station!r}"
-        )
+        _v.fail(where, "set", f"none on station {scenario.station!r} (no press curve)")
     from drake_contact.scenario.validate import validate_contact
 
     validate_contact(scenario.contact)  # what the press test is built from, checked first
-    press = press_curve(scenario.contact)
-    k = press.stiffness(F_d)
-    gain, rate_time = force_row_gains(m.force_bandwidth, m.force_damping_ratio, k)
-    loop = ModulationParams(
-        contact_force=F_d, force_gain=gain, force_rate_time=rate_time,
-        force_damping=_v.nonnegative("modulation.force_damping", m.force_damping),
-    )  # fmt: skip
-    period = _v.positive("controller.period", scenario.controller.period)
-    lead = unload_time(press, loop, period, delay=scenario.plant.time_step)
-    derived = dict(
-        force_gain=gain, force_rate_time=rate_time, contact_stiffness=k, departure_lead=lead
+    boxes = design.contacts if design.contacts else [ForceDesignContact()]
+    ranges = tuple(_contact_range(box, i, contact, press_curve) for i, box in enumerate(boxes))
+    # Each value is named where it was written: the design's own field, or the sensor's.
+    noise, noise_name = design.force_noise, "force_design.force_noise"
+    if noise is None:
+        noise, noise_name = scenario.sensing.force_noise, "sensing.force_noise"
+    delay, delay_name = design.force_delay, "force_design.force_delay"
+    if delay is None:
+        delay, delay_name = scenario.sensing.force_delay, "sensing.force_delay"
+    latch = "force" if m.contact_detection == "force" else "position"
+    return DesignRequest(
+        contact_force=F_d,
+        period=_v.positive("controller.period", scenario.controller.period),
+        contact=ranges,
+        sensor=SensorModel(_v.nonnegative(noise_name, noise), _v.nonnegative(delay_name, delay)),
+        delta=m.delta,
+        latch=latch,
+        peak_ratio=_v.positive("force_design.peak_ratio", design.peak_ratio),
+        stiffness_margin=_v.positive("force_design.stiffness_margin", design.stiffness_margin),
+        delay_margin_ticks=int(
+            _v.nonnegative("force_design.delay_margin_ticks", design.delay_margin_ticks)
+        ),
     )
-    _refuse_written(m, derived, "modulation.force_bandwidth", m.force_bandwidth)
+
+
+def _contact_range(box, i: int, contact, press_curve):
+    """The ``law.force_design.ContactRange`` of ``force_design.contacts[i]``: the station's tool
+    pressed at moduli across the box (its fields left None: the scenario's own contact)."""
+    from drake_contact.law.force_design import ContactRange
+
+    where = f"force_design.contacts[{i}]"
+
+    def span(name, own):
+        value = getattr(box, name)
+        lo, hi = _v.vector(f"{where}.{name}", [own, own] if value is None else value, 2)
+        if not 0.0 <= lo <= hi:
+            _v.fail(f"{where}.{name}", value, "[low, high], 0 <= low <= high")
+        return lo, hi
+
+    lo, hi = span("modulus", contact.hydroelastic_modulus)
+    if not lo > 0.0:
+        _v.fail(f"{where}.modulus", box.modulus, "[low, high] Pa, 0 < low <= high")
+    moduli = np.geomspace(lo, hi, DESIGN_MODULI) if hi > lo else [lo]
+    curves = tuple(
+        press_curve(dataclasses.replace(contact, hydroelastic_modulus=float(E))) for E in moduli
+    )
+    return ContactRange(
+        curves,
+        span("dissipation", contact.hunt_crossley_dissipation),
+        span("relaxation_time", contact.relaxation_time),
+    )
+
+
+def check_hand_force_row(scenario: Scenario, press_curve) -> None:
+    """Without a ``force_design``, a force row's gains as written must hold the scenario's own
+    contact and sensor (``law.force_design.check_force_row``) and approach no faster than delta
+    when unloaded; else ValueError naming ``modulation.force_gain``."""
+    from drake_contact.law.force_design import check_force_row
+
+    m = scenario.modulation
+    if scenario.force_design is not None or m.contact_force <= 0.0 or not m.enabled:
+        return
+    req = force_design_request(scenario, press_curve)
+    params = ModulationParams(
+        contact_force=m.contact_force, force_gain=m.force_gain, force_damping=m.force_damping,
+        force_rate_time=m.force_rate_time, force_filter_bandwidth=m.force_filter_bandwidth,
+        force_integral_gain=m.force_integral_gain, force_washout_time=m.force_washout_time,
+    )  # fmt: skip
+    check = check_force_row(params, req.period, req.contact, req.sensor)
+    if not check.stable:
+        _v.fail(
+            "modulation.force_gain",
+            m.force_gain,
+            "a force row stable on the scenario's own contact and sensor (its loop's largest "
+            f"eigenvalue modulus is {check.spectral_radius:.4g} a tick; a force_design block "
+            "derives one that is)",
+        )
+    unloaded = m.force_gain * m.contact_force / m.force_damping if m.force_damping > 0 else np.inf
+    if unloaded > abs(m.delta):
+        _v.fail(
+            "modulation.force_gain",
+            m.force_gain,
+            f"<= {abs(m.delta) * m.force_damping / m.contact_force:.4g}: unloaded in contact the "
+            f"row approaches at force_gain contact_force / force_damping = {unloaded:.4g} m/s, "
+            f"faster than |delta| = {abs(m.delta):g}",
+        )
+
+
+#: The modulation fields a force_design derives.
+FORCE_DESIGN_FIELDS = (
+    "force_gain", "force_damping", "force_rate_time", "force_integral_gain",
+    "force_washout_time", "force_filter_bandwidth",
+    "contact_detection_force", "release_force", "lift_speed", "departure_lead",
+)  # fmt: skip
+
+
+def underived_force_row(scenario: Scenario) -> Scenario:
+    """``scenario`` with what its ``force_design`` derived back at the defaults: a resolved
+    scenario whose contact, sensor or preload a study changes, derived again from them."""
+    if scenario.force_design is None:
+        return scenario
+    defaults = ModulationConfig()
+    reset = {name: getattr(defaults, name) for name in FORCE_DESIGN_FIELDS}
+    return dataclasses.replace(
+        scenario, modulation=dataclasses.replace(scenario.modulation, **reset)
+    )
+
+
+def derive_force_row(scenario: Scenario, press_curve=None) -> Scenario:
+    """With a ``force_design`` block: the force row designed for its contacts and sensor
+    (``law.force_design.design_force_row``): gains, filter, detection level, lift speed and
+    departure lead, written into ``modulation`` (a different value written there is refused)."""
+    from drake_contact.law.force_design import design_force_row
+
+    if scenario.force_design is None:
+        check_hand_force_row(scenario, press_curve)
+        return scenario
+    design = design_force_row(force_design_request(scenario, press_curve))
+    m = scenario.modulation
+    derived = {name: getattr(design, name) for name in FORCE_DESIGN_FIELDS}
+    _refuse_written(m, derived, "force_design", "set")
     return dataclasses.replace(scenario, modulation=dataclasses.replace(m, **derived))
 
 
@@ -167,14 +284,13 @@ def _refuse_written(m, derived: dict, source: str, value) -> None:
     defaults = ModulationConfig()
     for name, derived_value in derived.items():
         given = getattr(m, name)
-        if given != getattr(defaults, name) and not math.isclose(
-            given, derived_value, rel_tol=1e-9
-        ):
+        if given == getattr(defaults, name) or given == derived_value:
+            continue
+        if None in (given, derived_value) or not math.isclose(given, derived_value, rel_tol=1e-9):
             _v.fail(
                 f"modulation.{name}",
                 given,
-                f"{derived_value!r}, what {source} = {value!r} derives (set {source}=null to "
-                "choose it)",
+                f"{derived_value!r}, what {source} derives (set {source}=null to choose it)",
             )
 
 

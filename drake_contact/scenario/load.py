@@ -11,6 +11,7 @@ from pathlib import Path
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 
 from drake_contact.scenario import schema
+from drake_contact.scenario.derive import underived_force_row
 from drake_contact.scenario.schema import CONTACT_PRESETS, Scenario
 from drake_contact.scenario.setup import Setup, changed, derived, resolve
 
@@ -246,8 +247,10 @@ def _set_overrides(data: dict, overrides, check_each: bool = False) -> None:
 
 
 def apply_overrides(scenario: Scenario, overrides) -> Scenario:
-    """``scenario`` with dotted ``KEY=VALUE`` overrides applied, derived fields refreshed."""
-    data = scenario_to_dict(scenario)
+    """``scenario`` with dotted ``KEY=VALUE`` overrides applied, derived fields refreshed: what
+    its ``force_design`` derived is derived again from the changed scenario (a different value
+    written by an override is still refused)."""
+    data = scenario_to_dict(underived_force_row(scenario))
     _set_overrides(data, overrides)
     return derived(_from_data(data, f"scenario {scenario.name}"))
 

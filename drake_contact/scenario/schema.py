@@ -53,22 +53,14 @@ class ModulationConfig:
     #: N, >= 0: the normal force the force row holds in contact, from the measured force, while
     #: the tool is loaded (0: the paper's law; docs/theory/force-row.md).
     contact_force: float = 0.0
-    #: m/s^2 per N, > 0: the force row's gain g (derived with force_bandwidth).
+    #: m/s^2 per N, > 0: the force row's gain g (derived with a force_design block).
     force_gain: float = 9e-3
-    #: 1/s, >= 0: its damping c of the absolute normal velocity. On a surface moving at u it
-    #: leaves a steady force error c u / g, so a row sized on the tool keeps it small.
+    #: 1/s, >= 0: its velocity feedback c (derived with force_design: the commanded normal
+    #: velocity g (F - F_d) / c is reached in one tick).
     force_damping: float = 30.0
-    force_rate_time: float = 0.0  # s, >= 0: its rate time tau of the measured force (derived)
-    #: 1/s, > 0, or None: the force loop's bandwidth. When set, force_gain, force_rate_time,
-    #: contact_stiffness and departure_lead are derived at load (``scenario.derive``) from the
-    #: station's tool press curve at contact_force; a different value written beside it is refused.
-    force_bandwidth: float | None = None
-    force_damping_ratio: float = 0.9  # > 0: the force loop's damping ratio, with force_bandwidth
-    #: N/m: the tool's normal contact stiffness at contact_force, the slope of its press curve
-    #: (derived with force_bandwidth; None otherwise).
-    contact_stiffness: float | None = None
+    force_rate_time: float = 0.0  # s, >= 0: its rate time tau of the filtered force
     #: s, >= 0: depart when x + lead xdot reaches x^l (0: the paper), so that a preloaded tool,
-    #: which takes that long to unload, lifts off at x^l (derived with force_bandwidth).
+    #: which takes that long to unload, lifts off at x^l (derived with force_design).
     departure_lead: float = 0.0
     #: m/s, > 0, or None: in contact the tangential attractor slides no faster (None: Eq 6).
     slide_speed: float | None = None
@@ -82,6 +74,21 @@ class ModulationConfig:
     #: (the force row then gives way to the approach's band): below every preload, above a
     #: sensor's noise.
     contact_detection_force: float = 0.1
+    #: rad/s, > 0, or None: the sensed force's low-pass w^2 / (s + w)^2; its rate is the
+    #: filter's (derived with force_design; None: the raw reading).
+    force_filter_bandwidth: float | None = None
+    #: m/s^2 per N s, >= 0: the force row's integral gain (derived with force_design).
+    force_integral_gain: float = 0.0
+    #: s, > 0, or None (beyond the paper): the force row's damping acts on the normal velocity
+    #: relative to the surface's, estimated as the tool's own while loaded, low-passed over this
+    #: time (``law.force_filter.ForceReading``); None: on the absolute normal velocity.
+    force_washout_time: float | None = None
+    #: m/s, > 0, or None: the normal speed at which a departing tool is lifted off while still
+    #: loaded (derived with force_design; None: the force row unloads it toward -contact_force).
+    lift_speed: float | None = None
+    #: N, >= 0, or None: a departing tool is lifted while its reading is above this (derived
+    #: with force_design: the filtered noise's 5 sigma; None: contact_detection_force).
+    release_force: float | None = None
 
 
 @dataclass
@@ -213,7 +220,37 @@ class SensingConfig:
     angle_noise_deg: float = 0.0  # deg, per sample
     use_velocity: bool = True  # the law acts on the velocity relative to the surface
     force_noise: float = 0.0  # N, per axis, per sample (Gaussian)
-    force_delay: float = 0.0  # s, a whole number of controller periods
+    #: s, a whole number of controller periods; None: one period (a command computed from a
+    #: reading is a tick late on every robot), written as that number at load.
+    force_delay: float | None = None
+
+
+@dataclass
+class ForceDesignContact:
+    """One box of contacts the tool may have; a field left None is the scenario's own."""
+
+    #: Pa, [low, high]: the tool tip's hydroelastic modulus (press curves of the station's tool).
+    modulus: list[float] | None = None
+    dissipation: list[float] | None = None  # s/m, [low, high]: Hunt-Crossley ("lagged", "similar")
+    relaxation_time: list[float] | None = None  # s, [low, high]: SAP's linear dissipation
+
+
+@dataclass
+class ForceDesignConfig:
+    """What the force row is designed for (``law.force_design``): the contacts the tool may have
+    and the sensor that reads them. With this block the row's gains, filter, detection level,
+    release level, lift speed and departure lead are derived at load, and a different value
+    written beside it in ``modulation`` is refused; a field left None takes the scenario's own
+    (``contact``, ``sensing``), so an empty block designs for exactly what is simulated."""
+
+    #: The contacts, their union: each a box of modulus, dissipation and relaxation time
+    #: (None: one box, the scenario's own contact).
+    contacts: list[ForceDesignContact] | None = None
+    force_noise: float | None = None  # N, per axis, per reading
+    force_delay: float | None = None  # s, the latest reading (whole controller periods)
+    peak_ratio: float = 1.5  # the touch's force peak allowed, over contact_force
+    stiffness_margin: float = 2.0  # stable up to this times the stiffest contact
+    delay_margin_ticks: int = 1  # ... and with this many more ticks of delay
 
 
 @dataclass
@@ -342,6 +379,9 @@ class Scenario:
     stop_point: list[float] | None = None  # m: x^s, where to stop (Scenario 2; x^l or x^s)
     surface_motion: SurfaceMotionConfig | None = None
     sensing: SensingConfig = field(default_factory=SensingConfig)
+    #: The contacts and sensor the force row is designed for (derives its gains; None: the
+    #: gains as written in ``modulation``).
+    force_design: ForceDesignConfig | None = None
     push: PushConfig | None = None
     #: Set-up 2: a bumpy fender is the true surface, the law's is the plane through its markers.
     fender: FenderConfig | None = None

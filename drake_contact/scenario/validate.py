@@ -86,14 +86,20 @@ def checked_parts(scenario: Scenario):
     _v.nonnegative("sensing.position_noise", sensing.position_noise)
     _v.nonnegative("sensing.angle_noise_deg", sensing.angle_noise_deg)
     _v.nonnegative("sensing.force_noise", sensing.force_noise)
-    _v.nonnegative("sensing.force_delay", sensing.force_delay)
+    if sensing.force_delay is not None:
+        _v.nonnegative("sensing.force_delay", sensing.force_delay)
     m = scenario.modulation
-    if m.contact_detection != "position" and m.contact_detection_force < 5.0 * sensing.force_noise:
+    noise = sensing.force_noise
+    if m.force_filter_bandwidth is not None:
+        from drake_contact.law.force_filter import ForceFilter
+
+        noise *= ForceFilter(m.force_filter_bandwidth, scenario.controller.period).noise_gain
+    if m.contact_detection != "position" and m.contact_detection_force < 5.0 * noise:
         # Below 5 sigma the sensor's noise alone latches a contact in the air (p ~ 3e-7 a tick).
         _v.fail(
             "modulation.contact_detection_force",
             m.contact_detection_force,
-            f">= 5 sensing.force_noise = {5.0 * sensing.force_noise} N with contact_detection = "
+            f">= 5 sigma of the (filtered) sensed force = {5.0 * noise} N with contact_detection = "
             f"{m.contact_detection!r}",
         )
     if scenario.push is not None:
@@ -106,11 +112,6 @@ def checked_parts(scenario: Scenario):
             _v.fail(
                 "surface_offset_range", scenario.surface_offset_range, "[low, high], low <= high"
             )
-    if m.force_bandwidth is not None:
-        _v.positive("modulation.force_bandwidth", m.force_bandwidth)
-    _v.positive("modulation.force_damping_ratio", m.force_damping_ratio)
-    if m.contact_stiffness is not None:
-        _v.positive("modulation.contact_stiffness", m.contact_stiffness)
     start = np.array(scenario.initial_position, float)
     height = float(law.surface.distance(start))
     if not height > 0.0:

@@ -33,13 +33,19 @@ fender:
     - [0.50, 0.30, 0.0947478476188096]
   marker_noise: 0.001          # m, per coordinate (drawn from `seed`)
 modulation:
+  # m/s: the band's bound (and v = -delta, Eq 16). The panel is found by force alone, at the
+  # band's speed: the fastest touch whose force peak the design (leave's force_design: a tip up
+  # to 1e9 Pa, a sensor 10 ms late) keeps within 1.5 contact_force (`drake-contact design fender`).
+  delta: -0.001
+  v: 0.001
   # Beyond the paper: CONTACT latches on the sensed force, i.e. on the real panel, which lies a
   # few mm above the markers' plane where the tool meets it (the position latch would not fire
   # there). Not "either": below the plane toward the start the position latch would fire in the air.
   contact_detection: force
-  # m/s: the wiping speed. The force row follows a panel that rises and falls under the tool with
-  # a force error that grows with the square of the speed (the panel's curvature under the slide).
-  slide_speed: 0.15
+  # m/s: the wiping speed. The panel rises and falls under the tool, unknown to the law: the row
+  # follows it within a loop slow enough for the stiffest, latest contact of the design, so the
+  # wipe is slow (`drake-contact robustness fender` measures it over the design's range).
+  slide_speed: 0.02
 nominal:
   # x^t 50 mm above the markers' plane, 10 mm higher than table1_leave's: the departed tool's
   # way back passes over the panel's crown, which stands above that plane.
@@ -51,4 +57,4 @@ surface:
 initial_position: [0.5, -0.2, 0.5]
 initial_position_range: [0.1, 0.3, 0.2]   # m: Table I, set-up 2, Scenario 1
 initial_position_draw: feasible
-duration: 20.0   # s: a start inside the transition region creeps down at about delta
+duration: 40.0   # s: the slow touch (delta), the slow wipe and the lift-off

@@ -32,19 +32,26 @@ modulation:
   # Beyond the paper (docs: theory). approach_depth: below delta the band acts on the height above
   # a plane 20 mm below the table, a few v/omega, so the touch is near delta in bounded time.
   approach_depth: 0.02
-  # contact_force: the preload held on the table by the force row, sized on the tool's own press
-  # curve (force_bandwidth, force_damping_ratio), so the same loop holds 0.5 N or 5 N; a small
-  # damping of the absolute velocity only, so a surface that moves under the tool is followed.
+  # contact_force: the preload held on the table by the force row, designed (force_design below)
+  # for every tool tip, dissipation and sensor of that block, so the same loop holds 0.5 N or 5 N.
   contact_force: 0.5
-  force_bandwidth: 70.0
-  force_damping_ratio: 0.9
-  force_damping: 2.0
   # CONTACT also latches on the sensed force, so a surface a little above the believed one is
   # still found; with the table where the law believes it the position latch fires first.
   contact_detection: either
-  contact_detection_force: 0.1
   # The law, and the nominal's target, move onto the surface the touch found.
   anchor_at_touch: true
+  # m/s: the wiping speed: the slide is long beside the time a soft tip takes to load.
+  slide_speed: 0.1
+# The force row's gains, filter, detection level, lift and lead are derived for these (docs:
+# theory, the force row): tool tips from a compliant one to a nearly rigid one, elastic to strongly
+# dissipative under Hunt-Crossley (Drake's lagged and similar), and up to SAP's damped relaxation
+# on the softer two decades; a wrist sensor up to 0.1 N noisy and 10 ms late.
+force_design:
+  contacts:
+    - {modulus: [1.0e7, 1.0e9], dissipation: [0.0, 50.0], relaxation_time: [0.0, 0.0]}
+    - {modulus: [1.0e7, 1.0e8], dissipation: [0.0, 0.0], relaxation_time: [0.0, 0.1]}
+  force_noise: 0.1
+  force_delay: 0.01
 surface:
   normal: [0.0, 0.0, 1.0]
   point: [0.8, 0.0, 0.3]   # the centre of the table top (the plane z = 0.3 m)

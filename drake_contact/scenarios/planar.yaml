@@ -20,9 +20,6 @@ modulation:
   # Fig. 2's nominal DS presses the tool back down (ERRATA item 5).
   approach_depth: 0.005
   contact_force: 0.5
-  force_bandwidth: 70.0
-  force_damping_ratio: 0.9
-  force_damping: 2.0
 surface:
   normal: [0.0, 1.0]
   point: [0.0, 0.0]
@@ -46,3 +43,5 @@ contact:
 controller:
   period: 0.005
   servo_bandwidth: 100.0   # rad/s: a much stiffer servo pins the unmodulated tool down, no bounce
+# The force row designed for this scenario's own tool tip and sensor (docs: theory, the force row).
+force_design: {}

@@ -21,11 +21,7 @@ modulation:
   # the force row sized on the tool; CONTACT also latches on the sensed force.
   approach_depth: 0.005
   contact_force: 0.5
-  force_bandwidth: 70.0
-  force_damping_ratio: 0.9
-  force_damping: 2.0
   contact_detection: either
-  contact_detection_force: 0.1
   anchor_at_touch: true
   # m/s: the slide over the circle. Eq 6 at Fig. 2's omega starts the slide at omega |x^l - x^c|,
   # faster than the force row can hold on a surface that curves away under it (the force error
@@ -55,3 +51,5 @@ contact:
 controller:
   period: 0.005
   servo_bandwidth: 100.0
+# The force row designed for this scenario's own tool tip and sensor (docs: theory, the force row).
+force_design: {}

@@ -34,11 +34,7 @@ modulation:
   departure: latch
   approach_depth: 0.02
   contact_force: 0.5
-  force_bandwidth: 70.0
-  force_damping_ratio: 0.9
-  force_damping: 2.0
   contact_detection: either
-  contact_detection_force: 0.1
   anchor_at_touch: true
 surface:
   shape: sphere
@@ -70,3 +66,5 @@ contact:
 controller:
   period: 0.005   # 200 Hz, as on the paper's robot
   servo_bandwidth: 100.0
+# The force row designed for this scenario's own tool tip and sensor (docs: theory, the force row).
+force_design: {}

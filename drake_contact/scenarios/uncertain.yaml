@@ -30,3 +30,9 @@ initial_position_range: [0.05, 0.05, 0.0]   # m, campaigns (the arm's reach is t
 surface_offset: 0.06                         # m, eta of a single run (Table II's mean)
 surface_offset_range: [-0.15, 0.15]          # m, campaigns: eta in [-eta_bar, eta_bar]
 duration: 45.0   # s: a table eta_bar below the believed one is reached after ~2 eta_bar / |delta|
+# The force row designed for this scenario's own tool tip and sensor (not leave's range): the
+# touch of a table found by force alone is as fast as the approach's band allows.
+force_design:
+  contacts: null
+  force_noise: null
+  force_delay: null

@@ -204,8 +204,8 @@ def MakeArmStation(arm: ArmModel, setup, meshcat=None) -> Station:
     posture, ``omega_s = controller.servo_bandwidth``) toward ``v(t_k) + beta (v_ik - v(t_k))``,
     plus ``feedforward`` (InverseDynamics of ``(v_ik - v(t_k)) / h``) and the tick's
     ``tau_contact`` (the held force's ``-J_v^T F``) into the actuation input. ``beta``
-    (``servo_target_fraction``) lands both on ``v_ik`` at the next tick, so the tool's
-    acceleration is the DS's.
+    (``servo_target_fraction``: the servo's net correction zero on the feed-forward's exact ramp)
+    lands both on ``v_ik`` at the next tick, so the tool's acceleration is the DS's.
 
     Exported output ports (``"<instance>.<port>"``): ``tool.p_WT``, ``tool.v_WT`` (the measured tool
     tip, m and m/s, world frame), ``tool.F_T_W`` (net contact force on the tool, N), ``ds.a_cmd``,

@@ -138,13 +138,24 @@ def ToolPressCurve(tool_model: str, contact: ContactConfig, *, max_force: float 
     stiffness the force row's gains are sized with (``scenario.derive``). Cached per tool and
     contact properties.
     """
+    return SpherePressCurve(_tip_radius(tool_model), contact, max_force=max_force)
+
+
+def SpherePressCurve(radius: float, contact: ContactConfig, *, max_force: float = 40.0):
+    """The press curve (``law.PressCurve``) of a compliant hydroelastic sphere of ``radius`` (m)
+    with ``contact``'s modulus, resolution and margin, pressed pole first into a rigid half
+    space, at penetrations every ``PRESS_STEP`` from 0 until the force exceeds ``max_force`` (N):
+    a tool tip of one's own, for ``law.force_design`` (``ContactRange``). Cached."""
     c = contact
-    key = (tool_model, c.hydroelastic_modulus, c.resolution_hint, c.margin)
+    radius = float(radius)
+    if not radius > 0.0:
+        raise ValueError(f"radius = {radius!r} is invalid: allowed > 0 (m)")
+    key = (radius, c.hydroelastic_modulus, c.resolution_hint, c.margin)
     return _press_curve(*key, max_force)
 
 
 @functools.cache
-def _press_curve(tool_model, modulus, hint, margin, max_force):
+def _press_curve(radius, modulus, hint, margin, max_force):
     from pydrake.geometry import Box, Sphere
     from pydrake.math import RigidTransform, RotationMatrix
     from pydrake.multibody.tree import SpatialInertia
@@ -152,7 +163,6 @@ def _press_curve(tool_model, modulus, hint, margin, max_force):
 
     from drake_contact.law import PressCurve
 
-    radius = _tip_radius(tool_model)
     builder = DiagramBuilder()
     config = MultibodyPlantConfig(
         time_step=1e-3, contact_model="hydroelastic_with_fallback", use_sampled_output_ports=False
@@ -193,6 +203,7 @@ def _press_curve(tool_model, modulus, hint, margin, max_force):
     return PressCurve(tuple(depths), tuple(forces))
 
 
+@functools.cache
 def _tip_radius(tool_model: str) -> float:
     """The radius of the sphere the body ``tool`` of ``tool_model`` collides with."""
     from pydrake.geometry import SceneGraph, Sphere

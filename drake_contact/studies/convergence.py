@@ -22,7 +22,7 @@ def refined(setup: Setup) -> Setup:
     return setup.varied(
         plant={"time_step": scenario.plant.time_step / 2},
         contact={"resolution_hint": scenario.contact.resolution_hint / 2},
-        modulation={"force_bandwidth": None},
+        force_design=None,
     )
 
 

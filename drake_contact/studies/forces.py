@@ -30,7 +30,8 @@ class HeldRun:
     liftoff_error: float | None  # m
     stop_error: float | None  # m
     stopped: bool | None
-    contact_stiffness: float | None  # N/m, the tool's at F_d (the force row is sized on it)
+    force_gain: float  # m/s^2 per N, the row's g at F_d (designed at each preload)
+    peak_normal_force: float | None  # N, the largest from the touch to the departure switch
 
 
 def sweep_forces(scenarios, forces, *, overrides=()) -> list[HeldRun]:
@@ -65,7 +66,8 @@ def sweep_forces(scenarios, forces, *, overrides=()) -> list[HeldRun]:
                 liftoff_error=m.liftoff_error,
                 stop_error=m.stop_error,
                 stopped=m.stopped,
-                contact_stiffness=p.contact_stiffness,
+                force_gain=p.force_gain,
+                peak_normal_force=m.peak_normal_force,
             )
         )
     return runs
@@ -79,8 +81,8 @@ def forces_markdown(runs: list[HeldRun]) -> str:
     """The sweep as a Markdown table: one row a run."""
     lines = [
         "| scenario | F_d [N] | impacts, hops | touch \\|vn\\|/\\|δ\\| | held force min / mean / max "
-        "[N] | held within F_d ± 20 % | lift-off / stop error [mm] | k at F_d [N/m] |",
-        "|---|---|---|---|---|---|---|---|",
+        "[N] | held within F_d ± 20 % | peak force / F_d | lift-off / stop error [mm] | g [m/s²/N] |",
+        "|---|---|---|---|---|---|---|---|---|",
     ]
     for r in runs:
         touch = (
@@ -95,10 +97,12 @@ def forces_markdown(runs: list[HeldRun]) -> str:
             lo, hi = 0.8 * r.contact_force, 1.2 * r.contact_force
             within = "yes" if lo <= r.held_force_min and r.held_force_max <= hi else "no"
         error = _mm(r.liftoff_error) if r.stop_error is None else f"stop {_mm(r.stop_error)}"
-        k = "-" if r.contact_stiffness is None else f"{r.contact_stiffness:.4g}"
+        peak = (
+            "-" if r.peak_normal_force is None else f"{r.peak_normal_force / r.contact_force:.2f}"
+        )
         lines.append(
             f"| {r.scenario} | {r.contact_force:g} | {r.impacts}, {r.hops} | {touch} | {held} | "
-            f"{within} | {error} | {k} |"
+            f"{within} | {peak} | {error} | {r.force_gain:.4g} |"
         )
     return "\n".join(lines) + "\n"
 

@@ -5,34 +5,32 @@ from pydrake.systems.framework import Diagram, DiagramBuilder
 from pydrake.systems.primitives import MatrixGain, Multiplexer, ZeroOrderHold
 
 
-def servo_target_fraction(servo_bandwidth: float, period: float, delay: float = 0.0) -> float:
+def servo_target_fraction(servo_rate: float, period: float, plant_step: float) -> float:
     """``beta``: where in the period's velocity change the servo's target must sit.
 
-    Each period of length ``h`` the joints must go from their measured velocity ``v_k`` to the
-    commanded ``v_next``. The feed-forward is ``a = (v_next - v_k) / h`` and a first-order servo
-    ``dv/dt = a + omega_s (v_d - v)`` pulls toward the held target ``v_d = v_k + beta (v_next - v_k)``.
-    The plant sees each new command ``delay`` seconds late (one plant step: the plant's update at the
-    tick itself still reads the previous command, whose target is ``v_k - (1 - beta) (v_next - v_k)``
-    on a steady ramp). ``beta`` is the value that lands the velocity exactly on ``v_next`` at the next
-    tick. With ``x = omega_s h`` and no delay it is ``(1 - (1 - e^-x) / x) / (1 - e^-x)`` (1/2 as
-    x -> 0, the period's mid-point); a delay raises it, since the plant's update at the tick still
-    pulls toward the previous target. The landing depends little on the servo's true bandwidth,
-    which a target placed this way tolerates better than a feed-forward scaled to land on
-    ``v_d = v_next`` would.
+    Each period of length ``h`` the joints go from their measured velocity ``v_k`` to the
+    commanded ``v_next``: the feed-forward is ``a = (v_next - v_k) / h`` and a first-order servo
+    ``dv/dt = a + w (v_d - v)`` (``w = servo_rate``, the PD's ``Kd / M_jj``) pulls toward the held
+    target ``v_d = v_k + beta (v_next - v_k)``. ``beta`` is the value that lands the velocity on
+    ``v_next`` at the next tick: with ``x = w h``, ``(1 - (1 - e^-x) / x) / (1 - e^-x)`` for a
+    continuous servo (1/2 as x -> 0, the period's mid-point); a discrete plant of step ``dt``,
+    whose PD acts at each step on the velocity at the step's end and takes a new command at the
+    step it was computed at, adds ``dt / (2 h)``: its steps see the ramp half a step later on
+    average. The landing then holds to the servo's model error only, which the DS's measured
+    state corrects every tick.
     """
-    w, h, d = float(servo_bandwidth), float(period), float(delay)
-    if not 0.0 <= d < h:
-        raise ValueError(f"delay = {delay!r} is invalid: allowed 0 <= delay < period = {period!r}")
-    if w * h < 1e-6:  # no servo to speak of: the feed-forward alone lands on v_next
-        return 0.5
-    lag = 1.0 / w  # the servo's steady-state lag behind a ramp, per unit acceleration (s)
-    e1, e2 = np.exp(-w * d), np.exp(-w * (h - d))
-    numerator = h - lag * (1.0 - e2) - (lag - h) * (1.0 - e1) * e2
-    return numerator / (h * -np.expm1(-w * h))
+    w, h, dt = float(servo_rate), float(period), float(plant_step)
+    if not 0.0 <= dt <= h:
+        raise ValueError(
+            f"plant_step = {plant_step!r} is invalid: allowed 0 <= plant_step <= period = {period!r}"
+        )
+    x = w * h
+    continuous = 0.5 if x < 1e-6 else (1.0 - (1.0 - np.exp(-x)) / x) / -np.expm1(-x)
+    return float(continuous + 0.5 * dt / h)
 
 
 def JointServoCommand(
-    num_joints: int, period: float, servo_bandwidth: float, command_delay: float = 0.0
+    num_joints: int, period: float, servo_rate: float, plant_step: float = 0.0
 ) -> Diagram:
     """Desired joint state and acceleration for a velocity-resolved joint servo, all in C++.
 
@@ -55,11 +53,12 @@ def JointServoCommand(
     - ``desired_acceleration`` (n): ``(v_ik - v(t_k)) / h``, the constant joint acceleration that
       takes the joints from their measured velocity to ``v_ik`` in one period (the feed-forward).
     - ``desired_state`` (2n): ``[q_cmd, v_d]`` with ``v_d = v(t_k) + beta (v_ik - v(t_k))``, the
-      servo's target: with ``beta`` from ``servo_target_fraction(servo_bandwidth, period,
-      command_delay)`` the servo's correction and the feed-forward together land on ``v_ik`` at
-      the next tick (``command_delay``: how late the plant sees a new command, one plant step for
-      a discrete plant). The servo still rejects any disturbance (a contact force, a model error)
-      at its bandwidth.
+      servo's target: with ``beta`` from ``servo_target_fraction(servo_rate, period,
+      plant_step)`` the servo's correction and the feed-forward together land on ``v_ik`` at the
+      next tick (``servo_rate``: the PD's ``Kd / M_jj``, 1/s; ``plant_step``: the discrete
+      plant's time step).
+      The servo still rejects any disturbance (a contact force, a model error) at its
+      bandwidth.
 
     ``q(t_k)`` and ``v(t_k)`` are the measured state sampled at the controller ticks by a
     ``ZeroOrderHold`` named ``sample`` (every ``period`` seconds, at the same instants as the IK's
@@ -72,7 +71,7 @@ def JointServoCommand(
     there because the plant's desired-state port is ``[q, v]``.
     """
     n, h = int(num_joints), float(period)
-    beta = servo_target_fraction(servo_bandwidth, period, command_delay)
+    beta = servo_target_fraction(servo_rate, period, plant_step)
     builder = DiagramBuilder()
     sample = builder.AddNamedSystem("sample", ZeroOrderHold(h, 2 * n))
     stack = builder.AddNamedSystem("stack", Multiplexer([n, 2 * n]))
@@ -102,7 +101,7 @@ def SetJointServoSample(servo: Diagram, root_context, state) -> None:
 
 
 def StatusServoCommand(
-    num_joints: int, period: float, servo_bandwidth: float, command_delay: float = 0.0
+    num_joints: int, period: float, servo_rate: float, plant_step: float = 0.0
 ) -> Diagram:
     """``JointServoCommand``'s outputs for a command that arrives over a link: computed from the
     state it answers (``status_state``, the ``[q, v]`` its status carried) and realized from the
@@ -126,7 +125,7 @@ def StatusServoCommand(
     With ``status_state`` the sample itself it is ``JointServoCommand``.
     """
     n, h = int(num_joints), float(period)
-    beta = servo_target_fraction(servo_bandwidth, period, command_delay)
+    beta = servo_target_fraction(servo_rate, period, plant_step)
     builder = DiagramBuilder()
     sample = builder.AddNamedSystem("sample", ZeroOrderHold(h, 2 * n))
     stack = builder.AddNamedSystem("stack", Multiplexer([n, 2 * n, 2 * n]))

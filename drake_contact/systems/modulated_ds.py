@@ -13,6 +13,7 @@ from drake_contact.law import (
     Phase,
     PlaneSurface,
 )
+from drake_contact.law.force_filter import ForceReading
 from drake_contact.law.nominal import NominalDS
 
 
@@ -180,13 +181,13 @@ class LawStep:
     evaluate from their inputs and latched state (``law.tick`` with the nominal DS, the surface's
     motion and the sensed force around it; the baseline when ``modulated`` is false).
 
-    Called as ``step(x, xdot, X_WS, V_WS, F_T_W, phase, omega, offset, f_last)`` (None for what
+    Called as ``step(x, xdot, X_WS, V_WS, F_T_W, phase, omega, offset, f_state)`` (None for what
     is not connected: ``X_WS`` a ``RigidTransform``, ``V_WS`` ``[w, v]``, ``F_T_W`` the sensed
     force; ``offset`` None unless the law anchors at the touch), it returns the evaluation
-    ``(phase, gamma, a, x_cmd, held, omega, offset, f_read)``: the next phase and ``Gamma``, the
+    ``(phase, gamma, a, x_cmd, held, omega, offset, f_state)``: the next phase and ``Gamma``, the
     acceleration and ``x_cmd = [x + h xdot + h^2 a / 2, xdot + h a]``, the sensed force held
-    (None when the law holds none), and the law's state to latch (omega, the offset, the normal
-    force read).
+    (None when the law holds none), and the law's state to latch (omega, the offset, the force
+    read and the row's own state: ``f_state = (F_f, dF_f, I, u, held)``, ``law.force_filter.ForceReading``'s).
     """
 
     def __init__(self, law, nominal, period, modulated=True, baseline="identity", X_WS0=None):
@@ -198,6 +199,7 @@ class LawStep:
         self._baseline = registry.baseline(baseline)
         self._d = law.dim
         self._X_S0W = (RigidTransform() if X_WS0 is None else X_WS0).inverse()
+        self._reading = ForceReading(law.params, period)
 
     def motion_of(self, X_WS):
         """``(R, t)``: the surface's rigid motion from ``X_WS0`` to ``X_WS``."""
@@ -224,22 +226,28 @@ class LawStep:
         _, Q = surface.local_frame(np.atleast_2d(x))
         return float(F @ Q[0, :, 0])
 
-    def __call__(self, x, xdot, X_WS, V_WS, F_T_W, phase, omega, offset, f_last) -> tuple:
+    def __call__(self, x, xdot, X_WS, V_WS, F_T_W, phase, omega, offset, f_state) -> tuple:
         R, t = (None, None) if X_WS is None else self.motion_of(X_WS)
         # The law acts on the velocity relative to the surface; the nominal DS is the world's,
         # anchored with the law on the surface the touch found.
         x_nominal = x if offset is None else x - (offset if R is None else R @ offset)
         f = np.asarray(self._nominal(x_nominal, xdot), dtype=float)
-        f_measured, f_rate = None, 0.0
+        f_measured, f_rate, bias = None, 0.0, 0.0
         if F_T_W is not None:
-            f_measured = self.normal_force(x, F_T_W, R, t)
-            f_rate = (f_measured - f_last) / self._h
+            reading = self.normal_force(x, F_T_W, R, t)
+            f_measured, f_rate = self._reading.step(f_state, reading)
+            bias = self._reading.bias(f_state, f_measured)
         xdot_rel = xdot
         if V_WS is not None:
             xdot_rel = self._relative(x, xdot, X_WS, V_WS)
         out = self._law.tick(
-            phase, x, xdot_rel, f, f_measured, R, t, f_rate=f_rate, omega=omega, offset=offset
-        )
+            phase, x, xdot_rel, f, f_measured, R, t, f_rate=f_rate, omega=omega, offset=offset,
+            force_bias=bias,
+        )  # fmt: skip
+        f_state_next = (0.0, 0.0, 0.0, 0.0, 0.0)
+        if f_measured is not None:
+            now = (f_measured, f_rate, *f_state[2:])
+            f_state_next = (f_measured, f_rate, *self._reading.advance(now, out.phase, out.vn))
         held = None
         if self._modulated:
             a = np.asarray(out.acceleration, dtype=float)
@@ -249,8 +257,16 @@ class LawStep:
             a = self._baseline.acceleration(f, xdot, out.fade, self._law.params)
         h = self._h
         x_cmd = np.concatenate([x + h * xdot + 0.5 * h * h * a, xdot + h * a])
-        f_read = 0.0 if f_measured is None else f_measured
-        return (float(out.phase), float(out.gamma), a, x_cmd, held, out.omega, out.offset, f_read)
+        return (
+            float(out.phase),
+            float(out.gamma),
+            a,
+            x_cmd,
+            held,
+            out.omega,
+            out.offset,
+            f_state_next,
+        )
 
 
 class DsState:
@@ -268,7 +284,7 @@ class DsState:
         self._x_cmd = system.DeclareDiscreteState(2 * d)
         self._omega = system.DeclareDiscreteState(BasicVector([law.params.omega]))
         self._offset = system.DeclareDiscreteState(d)
-        self._f_last = system.DeclareDiscreteState(1)
+        self._f_state = system.DeclareDiscreteState(5)
         self._anchor = bool(law.params.anchor_at_touch)
 
     @property
@@ -292,7 +308,7 @@ class DsState:
         """What an evaluation reads of the state (the law's own state)."""
         return {
             system.discrete_state_ticket(i)
-            for i in (self._phase, self._omega, self._offset, self._f_last)
+            for i in (self._phase, self._omega, self._offset, self._f_state)
         }
 
     def DeclareOutputPorts(self, system) -> None:
@@ -304,7 +320,7 @@ class DsState:
         system.DeclareStateOutputPort("last_x_cmd", self._x_cmd)
 
     def Read(self, context) -> tuple:
-        """``(phase, omega, offset, f_last)`` of ``context`` (offset None unless the law anchors
+        """``(phase, omega, offset, f_state)`` of ``context`` (offset None unless the law anchors
         its task at the touch): ``LawStep``'s last arguments."""
         state = context.get_discrete_state()
         phase = int(state.get_vector(self._phase).GetAtIndex(0))
@@ -312,16 +328,16 @@ class DsState:
         offset = None
         if self._anchor:
             offset = state.get_vector(self._offset).CopyToVector()
-        return phase, omega, offset, state.get_vector(self._f_last).GetAtIndex(0)
+        return phase, omega, offset, tuple(state.get_vector(self._f_state).CopyToVector())
 
     def Write(self, discrete_state, evaluation) -> None:
         """Latches a ``LawStep`` evaluation into ``discrete_state``."""
-        phase, gamma, a, x_cmd, _, omega, offset, f_read = evaluation
+        phase, gamma, a, x_cmd, _, omega, offset, f_state = evaluation
         discrete_state.get_mutable_vector(self._phase).SetAtIndex(0, phase)
         discrete_state.get_mutable_vector(self._gamma).SetAtIndex(0, gamma)
         discrete_state.set_value(self._a, a)
         discrete_state.set_value(self._x_cmd, x_cmd)
         discrete_state.get_mutable_vector(self._omega).SetAtIndex(0, omega)
-        discrete_state.get_mutable_vector(self._f_last).SetAtIndex(0, f_read)
+        discrete_state.set_value(self._f_state, f_state)
         if offset is not None:
             discrete_state.set_value(self._offset, offset)
