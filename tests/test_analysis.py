@@ -217,3 +217,23 @@ def test_held_force_runs_from_the_settling_time_to_the_switch():
     assert (held.mean, held.min, held.max) == (window.mean(), window.min(), window.max())
     assert held.min > 0.85  # the unloading is outside
     assert held_force(dataclasses.replace(logs, f_normal_plant=np.zeros_like(tp))) is None
+
+
+def test_a_preloaded_contact_is_held_from_the_step_it_is_loaded():
+    """With a preload the held force starts where the contact first comes within 10 % of it
+    (a slow loading is the load time's, not the held force's), never before the settling time."""
+    from drake_contact.metrics.analysis import held_force, load_time
+
+    tp = np.arange(0.0, 2.0, 0.001)
+    # Touch at 0.5 s, a ramp to 1 N over 0.5 s, held to the switch at 1.5 s.
+    f = np.clip((tp - 0.5) / 0.5, 0.0, 1.0)
+    f[tp < 0.5] = 0.0
+    t = np.arange(0.0, 2.0, 0.005)
+    logs = RunLogs(t_plant=tp, f_normal_plant=f, t=t, phase=np.where(t >= 1.5, 3, 2))
+    loaded = load_time(logs, 1.0)
+    assert loaded == pytest.approx(0.45, abs=5e-3)  # 0.9 N 0.45 s into the ramp
+    held = held_force(logs, settling=0.2, contact_force=1.0)
+    assert held.min == pytest.approx(0.9, abs=3e-3) and held.max == 1.0
+    # Without the preload the window starts at the settling time: the ramp's 0.4 N is in it.
+    assert held_force(logs, settling=0.2).min == pytest.approx(0.4, abs=5e-3)
+    assert load_time(logs, 0.0) is None

@@ -54,7 +54,15 @@ def test_a_noisy_tracker_still_touches_at_xc():
     m = RunScenario(
         load_setup(
             "moving",
-            overrides=["sensing.position_noise=0.0005", "modulation.contact_detection=force"],
+            overrides=[
+                "sensing.position_noise=0.0005",
+                "modulation.contact_detection=force",
+                # The row designed for this run's own tip and sensor: leave's range (a 1e9 Pa
+                # tip read 10 ms late) would need a far slower approach for a force latch.
+                "force_design.contacts=null",
+                "force_design.force_noise=null",
+                "force_design.force_delay=null",
+            ],
         )
     ).metrics
     # Objective 1 holds for the touch: it is slow.

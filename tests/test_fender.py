@@ -194,14 +194,14 @@ def test_short_run_touches_the_panel_not_the_plane():
     from drake_contact.run import RunScenario
     from drake_contact.scenario import make_law
 
-    # 12 mm above the panel near x^c, moving at delta: the run ends after the touch, before the
+    # 3 mm above the panel near x^c, moving at delta: the run ends after the touch, before the
     # departure switch.
     setup = load_setup(
         "fender",
         overrides=[
-            "initial_position=[0.5,-0.01,0.11]",
-            "initial_velocity=[0.0,0.0,-0.01]",
-            "duration=2.0",
+            "initial_position=[0.5,-0.01,0.1005]",
+            "initial_velocity=[0.0,0.0,-0.001]",
+            "duration=5.0",
         ],
     )
     scenario = setup.scenario
@@ -218,13 +218,15 @@ def test_short_run_touches_the_panel_not_the_plane():
     # moves the tool at most |delta| dt.
     _, Q = panel.local_frame(p)
     theta = math.acos(float(Q[0, :, 0] @ np.asarray(scenario.surface.normal)))
-    bound = 0.02 * (1 - math.cos(theta)) + chord_error_bound() + 0.01 * scenario.plant.time_step
+    speed = abs(scenario.modulation.delta)
+    bound = 0.02 * (1 - math.cos(theta)) + chord_error_bound() + speed * scenario.plant.time_step
     assert abs(logs.xn_plant[k]) <= bound
     # Where it touches, the panel lies above the law's plane: the law still believes the tool
     # that far up, so the position latch could not see the contact; fender's force latch
-    # (contact_detection = force) enters CONTACT when the tip carries 0.1 N, after the touch by
-    # the time that takes near |delta| plus a 5 ms tick (a regression guard: a limit a little
-    # above today's lag).
+    # (contact_detection = force) enters CONTACT when the filtered reading reaches the detection
+    # level: after the touch by about the time the tip takes to carry it at |delta| (the flat
+    # press curve's depth; the crowned panel's patch is smaller), the sensor's delay and a tick,
+    # and the filter's lag (2 / w for w^2 / (s + w)^2); a regression guard at twice that.
     below = np.array([p[0], p[1], float(panel.height(p))])
     gap = float(plane.distance(below))
     assert gap > 1e-3
@@ -232,7 +234,11 @@ def test_short_run_touches_the_panel_not_the_plane():
     phase = logs.phase.ravel()
     assert phase.max() == Phase.CONTACT
     latched = logs.t[np.argmax(phase >= Phase.CONTACT)]
-    assert 0.0 <= latched - logs.t_plant[k] <= 0.05
+    m = scenario.modulation
+    press = setup.station.press_curve(scenario.contact)
+    lag = press.depth(m.contact_detection_force) / speed + scenario.sensing.force_delay
+    lag += scenario.controller.period + 2.0 / m.force_filter_bandwidth
+    assert 0.0 <= latched - logs.t_plant[k] <= 2.0 * lag
     assert float(plane.distance(logs.p_WT[np.argmax(phase >= Phase.CONTACT)])) > 1e-3
 
 

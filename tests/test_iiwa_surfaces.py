@@ -71,7 +71,7 @@ def tool_axis_errors(setup, logs) -> np.ndarray:
 @pytest.fixture(scope="module")
 def tilted():
     # Long enough past the departure on every tilt to show the latch and the lift-off.
-    return {a: RunScenario(tilted_leave(a, ["duration=6.5"])) for a in TILTS}
+    return {a: RunScenario(tilted_leave(a, ["duration=8.5"])) for a in TILTS}
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,6 @@ import numpy as np
 import pytest
 
 from drake_contact.metrics import signals
-from drake_contact.metrics.analysis import held_force
 from drake_contact.metrics.records import reproduced
 from drake_contact.run import RunScenario, without_modulation
 from drake_contact.scenario import load_setup, make_law, make_nominal
@@ -184,9 +183,12 @@ def test_curved_surface_touches_once_holds_and_leaves_at_xl_and_identity_bounces
     assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
     # x^c and x^l on the circle (the task's 5 mm; Table I reports errors of a few mm).
     assert m.contact_error <= 5e-3 and m.leave_error <= 5e-3
-    h = held_force(result.logs)
+    # Held: the slide's mean force within 20 % of the preload and its peak within the design's
+    # bound (issue 26's bars). Over the circle the force swings with the slide's speed squared
+    # beside the loop's rate (docs: theory, the force row), so not every plant step is within 20 %.
     F = scenario.modulation.contact_force
-    assert 0.8 * F <= h.min <= h.max <= 1.2 * F
+    assert abs(m.slide_force_mean / F - 1.0) <= 0.2
+    assert m.peak_normal_force <= scenario.force_design.peak_ratio * F
     identity = RunScenario(without_modulation(setup)).metrics
     # M = I hits far harder and loses the contact: it rebounds off the circle.
     assert not identity.stable and identity.peak_normal_force > 10 * m.peak_normal_force

@@ -16,7 +16,7 @@ pytestmark = pytest.mark.slow
 
 @pytest.fixture(scope="module")
 def near_eta_bar():
-    return RunScenario(load_setup("uncertain", overrides=["surface_offset=0.14", "duration=4"]))
+    return RunScenario(load_setup("uncertain", overrides=["surface_offset=0.14", "duration=6"]))
 
 
 def test_the_entry_takes_eq16s_omega_and_reaches_delta_at_eta_bar(near_eta_bar):

@@ -120,6 +120,7 @@ def hardware_record(setup, log, side) -> tuple[HardwareRunRecord, dict]:
             rho=scenario.modulation.rho, force_floor=floor,
             contact_point=_arr(scenario.contact_point), leave_point=_arr(scenario.leave_point),
             stop_point=_arr(scenario.stop_point),
+            contact_force=scenario.modulation.contact_force,
         )  # fmt: skip
         control = side.controller.control_plant
         signals = RunLogs.of(logs)

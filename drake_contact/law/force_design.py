@@ -521,11 +521,11 @@ class DesignRequest:
 #: is reached in one tick), largest first: a strongly damped contact adds to it through the force.
 VELOCITY_FRACTIONS = (1.0, 0.5, 0.25)
 #: The force error's integral enters the commanded velocity at this fraction of the loop's rate
-#: on the stiffest contact (the PI zero at INTEGRAL_FRACTION omega_F): a surface rising or falling
-#: under the tool unknown to the law leaves no steady force error.
+#: on the softest contact (the PI zero there): a surface rising or falling under the tool unknown
+#: to the law leaves no steady force error.
 INTEGRAL_FRACTION = 0.25
 #: The row's damping acts on the velocity relative to the surface's estimate, the tool's own
-#: low-passed at this fraction of the loop's rate on the stiffest contact: it damps the loop,
+#: low-passed at this fraction of the loop's rate on the softest contact: it damps the loop,
 #: and lets a surface that rises or falls under the tool be followed.
 WASHOUT_FRACTION = 0.1
 
@@ -535,11 +535,14 @@ def _row(
 ) -> ModulationParams:
     c = fraction / req.period
     g = c * rate / k_hi
+    # The integral's zero and the washout's corner sit below the loop's rate on the SOFTEST
+    # contact, where the loop is slowest: there they would otherwise eat its phase and ring.
+    soft = rate * stiffness_span(req.contact, req.contact_force)[0] / k_hi
     return ModulationParams(
         contact_force=req.contact_force,
         force_gain=g,
-        force_integral_gain=g * INTEGRAL_FRACTION * rate,
-        force_washout_time=1.0 / (WASHOUT_FRACTION * rate) if WASHOUT_FRACTION else None,
+        force_integral_gain=g * INTEGRAL_FRACTION * soft,
+        force_washout_time=1.0 / (WASHOUT_FRACTION * soft) if WASHOUT_FRACTION else None,
         force_damping=c,
         force_rate_time=0.0,
         force_filter_bandwidth=bandwidth,

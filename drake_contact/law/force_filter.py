@@ -63,7 +63,9 @@ class ForceReading:
     contact has been held (1: the force has come within ``INTEGRAL_BAND`` of contact_force).
 
     ``step(state, reading)`` gives ``(F_f, dF_f)`` of the new normal reading (N) for this tick's
-    law; ``bias(state, F_f)`` the row's own terms, ``g_I I + c u`` (0 while unloaded); ``advance(state, phase, vn)`` the
+    law; ``bias(state, F_f)`` the row's own terms, ``g_I I + c u`` (0 while unloaded);
+    ``pressed(state)`` whether the contact has been held, so the slide may start (the law holds
+    the tool at x^c until then: wiping with an unloaded tool is not wiping); ``advance(state, phase, vn)`` the
     integral, the estimate and the flag after the tick, in the phase the law chose: in CONTACT and
     STOPPED, once held, I gains ``h (F_f - contact_force)`` and u moves toward vn, while loaded
     (unloaded, in a hop, both hold); before (the approach, the loading ramp of the touch) the
@@ -90,6 +92,11 @@ class ForceReading:
         if f < p.contact_detection_force:
             return 0.0
         return p.force_integral_gain * state[2] + p.force_damping * state[3]
+
+    def pressed(self, state) -> bool:
+        """Whether the contact has been held (the flag), so the slide may start: always without
+        a force row (the paper's law slides at the touch)."""
+        return self._params.contact_force <= 0.0 or bool(state[4])
 
     def advance(self, state, phase: int, vn: float) -> tuple[float, float, float]:
         from drake_contact.law.params import Phase

@@ -361,6 +361,7 @@ class ContactTransitionLaw:
         f_rate=0.0,
         omega=None,
         force_bias=0.0,
+        pressed=True,
     ) -> LawEvaluation:
         """``M`` and ``M f`` at one state or N states, for the given phase(s).
 
@@ -375,6 +376,9 @@ class ContactTransitionLaw:
             force_bias: the force row's terms of its own state (m/s^2,
                 ``law.force_filter.ForceReading``): the integral term and the surface's
                 estimated normal velocity times the row's damping.
+            pressed: whether the contact has been loaded (a bool or (N,)): in CONTACT with a
+                force row the slide toward Eq 8's or Eq 9's x* waits for it, the tool held at x^c
+                while it loads (``ForceReading``'s flag).
             omega: the approach's omega in force (a scalar or (N,)); default ``params.omega``.
         """
         single = np.ndim(x) == 1
@@ -391,6 +395,11 @@ class ContactTransitionLaw:
         vn = np.einsum("ni,ni->n", V, q1)
         gamma = self.gamma(X)
         x_star = self._x_star[phases]
+        waiting = np.zeros(phases.shape, dtype=bool)
+        if self._force_row:
+            loaded = np.broadcast_to(np.asarray(pressed, dtype=bool), phases.shape)
+            waiting = (phases == CONTACT) & ~loaded
+            x_star = np.where(waiting[:, None], self._x_star[TRANSITION], x_star)
         # On a curved surface the normal turns under a moving tool: d vn/dt = q1^T xddot + rate.
         # Commanding q1^T xddot = h - rate makes the distance itself obey Eqs 17 / 22-24.
         w = np.broadcast_to(
@@ -403,7 +412,7 @@ class ContactTransitionLaw:
         holds = self._tables.holds[rows]
         if p.tangential == "attractor":
             W = -2.0 * p.omega * V - p.omega**2 * (X - x_star)  # Eq 6: g_i = q_i^T W
-            sliding = phases >= CONTACT
+            sliding = (phases >= CONTACT) & ~waiting
             if p.slide_speed is not None and np.any(sliding):
                 capped = slide_attractor(X, V, x_star, q1, p.omega, p.slide_speed)
                 W = np.where(sliding[:, None], capped, W)
@@ -435,7 +444,17 @@ class ContactTransitionLaw:
         return out
 
     def step(
-        self, phase, x, xdot, f, *, f_measured=None, f_rate=0.0, omega=None, force_bias=0.0
+        self,
+        phase,
+        x,
+        xdot,
+        f,
+        *,
+        f_measured=None,
+        f_rate=0.0,
+        omega=None,
+        force_bias=0.0,
+        pressed=True,
     ) -> tuple[np.ndarray, LawEvaluation]:
         """One controller tick: update the phase from the state, then evaluate the law in it.
 
@@ -457,7 +476,15 @@ class ContactTransitionLaw:
         if np.ndim(x) == 1:
             w = w[0]
         return new, self.evaluate(
-            x, xdot, f, new, f_measured=f_measured, f_rate=f_rate, omega=w, force_bias=force_bias
+            x,
+            xdot,
+            f,
+            new,
+            f_measured=f_measured,
+            f_rate=f_rate,
+            omega=w,
+            force_bias=force_bias,
+            pressed=pressed,
         )
 
     def tick(
@@ -474,6 +501,7 @@ class ContactTransitionLaw:
         omega=None,
         offset=None,
         force_bias=0.0,
+        pressed=True,
     ) -> Tick:
         """``step`` for one state, fast (plain floats): the new phase, then the law in it.
 
@@ -517,7 +545,8 @@ class ContactTransitionLaw:
         else:
             s = math.exp(min(0.0, (p.rho - gamma) / p.sigma))
             h = self._normal_row_one(xn, vn, row, f_measured, f_rate, omega, force_bias) - rate
-            a = self._acceleration_one(x, xdot, f, q, s, h, new)
+            waits = self._force_row and new == CONTACT and not pressed
+            a = self._acceleration_one(x, xdot, f, q, s, h, TRANSITION if waits else new)
         acc = np.array(a)
         offset = None if offset is None else tuple(offset)
         held = self._holds[row]

@@ -90,6 +90,9 @@ class ImpactSpec:
     force_floor: float = 1e-12
     #: s: the slide force is measured this long after the first touch (the touch's transient).
     slide_settling_time: float = 0.2
+    #: N: the preload the task holds (0: none). The held force is measured once it is loaded:
+    #: from the first plant step within ``LOAD_BAND`` of it (``held_force``, ``load_time``).
+    contact_force: float = 0.0
 
 
 def contact_intervals(f_normal, force_floor: float = 0.0):
@@ -160,7 +163,8 @@ def impact_metrics(logs: RunLogs, spec: ImpactSpec) -> ImpactMetrics:
         out["lowest_height"] = float(np.asarray(logs.xn, float)[before].min())
     held = None
     if logs.t_plant is not None:
-        held = held_force(logs, spec.slide_settling_time, spec.force_floor)
+        held = held_force(logs, spec.slide_settling_time, spec.force_floor, spec.contact_force)
+        out["load_time"] = load_time(logs, spec.contact_force, spec.force_floor)
     if held is not None:
         out["held_force_mean"], out["held_force_min"] = held.mean, held.min
         out["held_force_max"] = held.max
@@ -246,15 +250,36 @@ class HeldForce:
     max: float
 
 
-def held_force(
-    logs: RunLogs, settling: float = 0.2, force_floor: float = 1e-12
-) -> HeldForce | None:
-    """The normal force the slide held, ``HeldForce`` (N), over the plant steps from
-    ``settling`` s after the first touch to the controller's switch to DEPARTED (the end of the
-    run without one), zero-force steps included; None without a touch or with a shorter slide.
+#: A preloaded contact is loaded from the first plant step within this fraction of its preload
+#: (half the held bars' 20 %, so a force still settling at the edge is not yet held).
+LOAD_BAND = 0.1
 
-    ``slide_force_*`` run to the physical lift-off, so they include the unloading that the
-    departure itself commands; this is the force while the law still holds the contact.
+
+def load_time(logs: RunLogs, contact_force: float, force_floor: float = 1e-12) -> float | None:
+    """s: from the first touch to the first plant step whose force is within ``LOAD_BAND`` of
+    ``contact_force`` (the contact loaded); None without a preload, a touch, or that step."""
+    if not contact_force > 0.0:
+        return None
+    tp = np.asarray(logs.t_plant, float)
+    f = np.asarray(logs.f_normal_plant, float)
+    touching = np.flatnonzero(f > force_floor)
+    if not touching.size:
+        return None
+    first = touching[0]
+    loaded = np.flatnonzero(np.abs(f[first:] - contact_force) <= LOAD_BAND * contact_force)
+    return float(tp[first + loaded[0]] - tp[first]) if loaded.size else None
+
+
+def held_force(
+    logs: RunLogs, settling: float = 0.2, force_floor: float = 1e-12, contact_force: float = 0.0
+) -> HeldForce | None:
+    """The normal force the slide held, ``HeldForce`` (N), over the plant steps from ``settling``
+    s after the first touch, or from the contact loaded when later (``load_time``, with a
+    ``contact_force``), to the controller's switch to DEPARTED (the end of the run without one),
+    zero-force steps included; None without a touch, a loaded contact or with a shorter slide.
+
+    ``slide_force_*`` run to the physical lift-off, so they include the loading and the
+    unloading that the touch and the departure make; this is the force while the law holds it.
     """
     tp = np.asarray(logs.t_plant, float)
     f = np.asarray(logs.f_normal_plant, float)
@@ -263,9 +288,15 @@ def held_force(
         return None
     t, phase = np.asarray(logs.t, float), np.asarray(logs.phase).astype(int)
     t_first = tp[touching[0]]
+    start = t_first + settling
+    if contact_force > 0.0:
+        loading = load_time(logs, contact_force, force_floor)
+        if loading is None:
+            return None
+        start = max(start, t_first + loading)
     departed = np.flatnonzero((phase == Phase.DEPARTED) & (t >= t_first))
     t_switch = t[departed[0]] if departed.size else np.inf
-    held = np.where(f > force_floor, f, 0.0)[(tp >= t_first + settling) & (tp < t_switch)]
+    held = np.where(f > force_floor, f, 0.0)[(tp >= start) & (tp < t_switch)]
     if not held.size:
         return None
     return HeldForce(float(held.mean()), float(held.min()), float(held.max()))

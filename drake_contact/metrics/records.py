@@ -117,8 +117,12 @@ class RunMetrics:
     slide_force_max: float | None = metric(
         unit="N", summary=S, label="Slide force, max [N]", row=19, convergence=0.1
     )
-    #: The force the law held: from 0.2 s after the touch to the departure switch (the end of the
-    #: run without one), at every plant step (``metrics.analysis.held_force``).
+    #: s: from the first touch to the contact loaded, its force first within 10 % of the preload
+    #: (``metrics.analysis.load_time``; None without a preload).
+    load_time: float | None = metric(unit="s", summary=S, label="Load time [s]", line="{:.3g} s")
+    #: The force the law held: from the contact loaded (and at least 0.2 s after the touch) to
+    #: the departure switch (the end of the run without one), at every plant step
+    #: (``metrics.analysis.held_force``).
     held_force_mean: float | None = metric(
         unit="N", summary=S, label="Held force, mean [N]", row=20
     )

@@ -58,6 +58,7 @@ def impact_spec(setup: Setup) -> ImpactSpec:
         true_contact_point=on_true(scenario.contact_point),
         true_leave_point=on_true(scenario.leave_point),
         true_stop_point=on_true(scenario.stop_point),
+        contact_force=scenario.modulation.contact_force if scenario.modulation.enabled else 0.0,
     )
 
 

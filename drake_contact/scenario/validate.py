@@ -13,7 +13,7 @@ from drake_contact.scenario.schema import ContactConfig, EndingConfig, Scenario
 
 #: m: how far a task point (contact_point, leave_point, stop_point) may lie from the surface the
 #: law believes in. They are where the tool is while in contact, so on that surface; in contact the
-#: tool sits within its tip's penetration of it (about ``contact_force / contact_stiffness`` when
+#: tool sits within its tip's penetration of it (about ``contact_force`` over the contact's slope when
 #: a preload is held), so a point much farther off cannot be reached in contact. 1 mm is also
 #: below the default ``modulation.stop_tolerance`` (2 mm), within which a stop point must be
 #: reached.

@@ -50,7 +50,7 @@ def sweep_forces(scenarios, forces, *, overrides=()) -> list[HeldRun]:
     for setup in setups:
         result = RunScenario(setup)
         m, p = result.metrics, setup.scenario.modulation
-        held = held_force(result.logs)
+        held = held_force(result.logs, contact_force=p.contact_force)
         runs.append(
             HeldRun(
                 scenario=setup.scenario.name,

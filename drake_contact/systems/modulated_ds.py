@@ -242,7 +242,7 @@ class LawStep:
             xdot_rel = self._relative(x, xdot, X_WS, V_WS)
         out = self._law.tick(
             phase, x, xdot_rel, f, f_measured, R, t, f_rate=f_rate, omega=omega, offset=offset,
-            force_bias=bias,
+            force_bias=bias, pressed=self._reading.pressed(f_state),
         )  # fmt: skip
         f_state_next = (0.0, 0.0, 0.0, 0.0, 0.0)
         if f_measured is not None:
