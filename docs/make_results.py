@@ -85,7 +85,7 @@ def campaign(name, page, scenario, trials=30, workers=2, extra=()):
 
 ROBUSTNESS = (
     "robustness.json", "table.md", "robustness_held.png", "robustness_hops.png",
-    "robustness_slide_force_error.png", "robustness_position_error.png",
+    "robustness_held_force_error.png", "robustness_position_error.png",
 )  # fmt: skip
 
 

@@ -5,9 +5,9 @@ With leave's defaults (the held contact; Proposition 1's rho and omega), base ag
 plant step 1 ms -> 0.5 ms, the resolution hint 10 -> 5 mm.
 
 Measured at the plant step (``drake_contact.analysis``). The velocities and the held force converge
-(with a preload the slide force is a real quantity); the touch's force, instant and place do not,
-for reasons that are properties of the discretisation of the tip and of the arm's servo, not of the
-law; each is explained where its bound is asserted below.
+(with a preload the held force is a real quantity); the loading after the touch and the touch's
+instant and place do not, for reasons that are properties of the discretisation of the tip and of
+the arm's servo, not of the law; each is explained where its bound is asserted below.
 
 Except the impact, hop and slide-contact counts (facts: one touch, no hop, force at every step of
 the slide at both resolutions) and the 5 % of the held force (the issue's criterion), every bound
@@ -34,8 +34,20 @@ GUARDS = {
     # The instant of the creeping touch moves with the plant step (see contact_error).
     "time_to_contact": 0.1,
     "slide_contact_fraction": 0.0,  # a fact: force at every step of both slides
-    # The held preload converges: the issue's 5 % for the mean (not a guard: its criterion).
-    "slide_force_mean": 0.05,
+    # The held preload converges: the issue's 5 % (not a guard: its criterion), from the contact
+    # loaded to the departure switch, at every plant step.
+    "held_force_mean": 0.05,
+    "held_force_min": 0.05,
+    "held_force_max": 0.05,
+    # The loading after the touch is a sub-millimetre press of the compliant tip sphere, whose
+    # piecewise-linear pressure field lives on a tetrahedral mesh of edge ~hint: at the default
+    # hint (half the tip's radius) the few coarse tets at the pole are softer at sub-mm depth than
+    # the finer mesh's, so the tip presses deeper, at the FORCE row's creep, before it is loaded.
+    # The load time shrinks with the hint and settles only below the refined run's (``drake-contact
+    # run leave --check-convergence`` prints both); the slide's mean, which counts the loading,
+    # moves with it. The slide's peak is the held force's.
+    "load_time": 0.6,
+    "slide_force_mean": 0.1,
     "slide_force_max": 0.05,
     # The minimum is the last step of the unloading after the switch (the slide runs to the
     # lift-off), a near-zero force: its change is a tiny fraction of the 0.1 N scale.

@@ -25,8 +25,9 @@ pytestmark = pytest.mark.slow
 RUN_LENGTH = {"sim_time", "wall_time", "realtime_factor"}
 
 CASES = [
-    ("leave", False, ()),
-    ("leave", True, ()),
+    # Its duration ends soon after its departure: a second more, to see nothing happen after.
+    ("leave", False, ("duration=9.5",)),
+    ("leave", True, ("duration=9.5",)),
     ("stop", False, ()),
     ("stop", True, ()),
     ("table1_leave", False, ()),

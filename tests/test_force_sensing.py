@@ -142,22 +142,23 @@ def test_logged_command_is_the_law_of_the_sensed_force():
     # What the law read: ForceReading's filtered force, its rate and the row's own terms, from
     # the readings tick by tick, in the phases the ticks chose (the very numpy the DS runs).
     reading = ForceReading(p, scenario.controller.period)
-    state, f_measured, f_rate, bias = (0.0,) * 5, [], [], []
+    state, f_measured, f_rate, bias, pressed = (0.0,) * 5, [], [], [], []
     for r, phase, vn in zip(readings, logs.phase.astype(int), logs.vn, strict=True):
+        pressed.append(reading.pressed(state))
         f, df = reading.step(state, r)
         f_measured.append(f), f_rate.append(df), bias.append(reading.bias(state, f))
         state = (f, df, *reading.advance((f, df, *state[2:]), phase, vn))
     F = np.array([nominal(x, v) for x, v in zip(logs.p_WT, logs.v_WT, strict=True)])
     expected = law.evaluate(
         logs.p_WT, logs.v_WT, F, logs.phase.astype(int), f_measured=np.array(f_measured),
-        f_rate=np.array(f_rate), force_bias=np.array(bias),
+        f_rate=np.array(f_rate), force_bias=np.array(bias), pressed=np.array(pressed),
     )  # fmt: skip
     np.testing.assert_allclose(logs.a_cmd, expected.acceleration, rtol=1e-9, atol=1e-12)
     # And not the law of the true force: the noise reaches the command.
     f_true = logs.F_T_W[:, :2] @ law.surface.normal
     other = law.evaluate(
         logs.p_WT, logs.v_WT, F, logs.phase.astype(int), f_measured=f_true,
-        f_rate=np.array(f_rate), force_bias=np.array(bias),
+        f_rate=np.array(f_rate), force_bias=np.array(bias), pressed=np.array(pressed),
     )  # fmt: skip
     assert np.abs(other.acceleration - logs.a_cmd).max() > 1e-4
 

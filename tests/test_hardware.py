@@ -18,10 +18,10 @@ DRIVER_START_GUARD = 0.25
 #: Each scenario's task, short enough for the suite: its duration bounds the run (the station's
 #: task ends by then: ``run.ending``), and uncertain's table is 0.1 m above the believed one.
 PHYSICS = {
-    "leave": ["duration=7.6"],
+    "leave": ["duration=8.6"],
     "stop": ["duration=10.2"],
     "uncertain": ["surface_offset=0.1", "duration=10.1"],
-    "fender": ["duration=27.0"],
+    "fender": ["duration=15.0"],
 }
 
 

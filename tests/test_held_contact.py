@@ -23,8 +23,8 @@ CASES = {
     # (scenario, contact_force, overrides): the runs end after the lift-off, or the stop's latch.
     "leave-5N": ("leave", 5.0, ["duration=8"]),
     "stop-5N": ("stop", 5.0, ["duration=10.5"]),
-    "fender-0.5N": ("fender", 0.5, ["duration=27.5"]),
-    "fender-5N": ("fender", 5.0, ["duration=27.5"]),
+    "fender-0.5N": ("fender", 0.5, ["duration=15"]),
+    "fender-5N": ("fender", 5.0, ["duration=15"]),
     "ur5e-5N": ("ur5e_leave", 5.0, ["duration=9.5"]),
 }
 
@@ -43,14 +43,9 @@ def test_the_preload_is_held_at_every_plant_step_of_the_slide(held):
     assert 0.5 * abs(p.delta) <= -m.pre_contact_velocity <= abs(p.delta) + 1e-3
     h = held_force(held.logs, contact_force=p.contact_force)
     F = p.contact_force
-    if held.scenario.fender is None:
-        assert (1 - FORCE_BAND) * F <= h.min <= h.max <= (1 + FORCE_BAND) * F
-    else:
-        # The panel rises and falls under the wipe, unknown to the law: the row follows it within
-        # the loop its design allows on the softest tip, so the fender's bars are the slide's
-        # mean force and the peak (issue 26's), not every plant step.
-        assert abs(m.slide_force_mean / F - 1.0) <= FORCE_BAND
-        assert m.peak_normal_force <= held.scenario.force_design.peak_ratio * F
+    # On the fender the panel rises and falls under the wipe, unknown to the law: the row follows it.
+    assert (1 - FORCE_BAND) * F <= h.min <= h.max <= (1 + FORCE_BAND) * F
+    assert m.peak_normal_force <= held.scenario.force_design.peak_ratio * F
 
 
 def test_a_preloaded_tool_lifts_off_or_stops_where_the_task_says(held):

@@ -70,7 +70,7 @@ def test_the_stiffest_latest_cell_is_held(tmp_path):
     (cell,) = json.loads((out / "robustness.json").read_text())["cells"]
     assert cell["impacts"] == 1 and cell["hops"] == 0
     assert cell["peak_ratio"] <= 1.5
-    assert abs(cell["slide_force_error"]) <= 0.2
+    assert cell["held_force_error"] <= 0.2
     assert cell["position_error"] <= 2e-3
     assert cell["held"]
 

@@ -119,15 +119,21 @@ class RunMetrics:
     )
     #: s: from the first touch to the contact loaded, its force first within 10 % of the preload
     #: (``metrics.analysis.load_time``; None without a preload).
-    load_time: float | None = metric(unit="s", summary=S, label="Load time [s]", line="{:.3g} s")
+    load_time: float | None = metric(
+        unit="s", summary=S, label="Load time [s]", convergence=0.1, line="{:.3g} s"
+    )
     #: The force the law held: from the contact loaded (and at least 0.2 s after the touch) to
     #: the departure switch (the end of the run without one), at every plant step
     #: (``metrics.analysis.held_force``).
     held_force_mean: float | None = metric(
-        unit="N", summary=S, label="Held force, mean [N]", row=20
+        unit="N", summary=S, label="Held force, mean [N]", row=20, convergence=0.1
     )
-    held_force_min: float | None = metric(unit="N", summary=S, label="Held force, min [N]", row=21)
-    held_force_max: float | None = metric(unit="N", summary=S, label="Held force, max [N]", row=22)
+    held_force_min: float | None = metric(
+        unit="N", summary=S, label="Held force, min [N]", row=21, convergence=0.1
+    )
+    held_force_max: float | None = metric(
+        unit="N", summary=S, label="Held force, max [N]", row=22, convergence=0.1
+    )
     contact_point: list | None = metric(unit="m", summary=V)
     contact_error: float | None = metric(
         unit="m", summary=S, label="Contact error [m]", row=2, convergence=1e-3, line="{:.4g} m",

@@ -1,4 +1,4 @@
-"""The robustness grid's heat maps: held, hops, slide force error and position error per cell."""
+"""The robustness grid's heat maps: held, hops, held force error and position error per cell."""
 
 from __future__ import annotations
 
@@ -16,10 +16,10 @@ MAPS = (
     ),
     ("hops", "hops", "magma_r", lambda c: c.get("hops")),
     (
-        "slide_force_error",
-        "slide force error, |mean / F_d - 1|",
+        "held_force_error",
+        "held force error, max |F / F_d - 1| over the held contact",
         "magma_r",
-        lambda c: None if c.get("slide_force_error") is None else abs(c["slide_force_error"]),
+        lambda c: c.get("held_force_error"),
     ),
     (
         "position_error",

@@ -12,7 +12,8 @@ ended when one of these holds:
 * ``at_rest``: the law in STOPPED or DEPARTED, or a baseline, and over the last
   ``ending.rest_time`` the tool slower than ``ending.rest_speed`` at every plant step, with the
   same contact (touching or not) at every step and the same phase at every tick: a static world
-  holds it there.
+  holds it there. Out of contact under the nominal DS, also that DS's free path keeps it within
+  ``rest_speed * rest_time`` (an arm held short of the DS's target is not at rest).
 
 Never while a scheduled input is still to come (a push not yet over, a moving surface). The
 metrics measure the task up to the instant found (``RunMetrics.task_end_time``), whether the run
@@ -118,11 +119,26 @@ class TaskEndMonitor:
             and self._clear_ahead(context, p, v)
         ):
             return TaskEnd(t, EndReason.DEPARTED_CLEAR)
-        if np.linalg.norm(v) < self._ending.rest_speed and self._rested(
-            context, t, phase_t, phases, contact_t, touching
+        # Out of contact under the nominal DS, a slow tool is at rest only where that DS would
+        # keep it: one the arm holds short of the DS's target (a joint or reach limit) creeps on.
+        followed = not touching[-1] and (phase == Phase.DEPARTED or self._follows_nominal)
+        if (
+            np.linalg.norm(v) < self._ending.rest_speed
+            and not (followed and self._moves_ahead(context, p, v))
+            and self._rested(context, t, phase_t, phases, contact_t, touching)
         ):
             return TaskEnd(t, EndReason.AT_REST)
         return None
+
+    def _moves_ahead(self, context, p, v) -> bool:
+        """Whether the nominal DS's free path from ``(p, v)`` leaves ``p`` by more than a tool at
+        rest travels in ``rest_time`` (``rest_speed * rest_time``)."""
+        if self._nominal is None:
+            return False
+        shift = self._anchor_shift(context)
+        path = self._nominal.free_path(p, v, step=self._period, horizon=self._horizon, shift=shift)
+        reach = np.max(np.linalg.norm(path - p, axis=1))
+        return bool(reach > self._ending.rest_speed * self._ending.rest_time)
 
     def _clear_ahead(self, context, p, v) -> bool:
         """Whether the nominal DS's free path from ``(p, v)`` stays ``clearance`` above the true

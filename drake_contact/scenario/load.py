@@ -13,7 +13,7 @@ from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load
 from drake_contact.scenario import schema
 from drake_contact.scenario.derive import underived_force_row
 from drake_contact.scenario.schema import CONTACT_PRESETS, Scenario
-from drake_contact.scenario.setup import Setup, changed, derived, resolve
+from drake_contact.scenario.setup import Setup, derived, resolve, variant
 
 
 def _preset_layer(data: dict, layer: dict) -> None:
@@ -266,7 +266,7 @@ def trial_setup(scenario_yaml: str, overrides=(), **changes) -> Setup:
     # The nominal DS as the campaign derived it (``nominal.form: paper`` is fitted from the
     # scenario's own start): kept, so that resolving the trial does not fit it to its start.
     kept = dataclasses.replace(scenario.nominal, form="matrices")
-    return resolve(changed(scenario, nominal=kept, **changes))
+    return resolve(variant(scenario, nominal=kept, **changes))
 
 
 def _resolve_base(data: dict) -> dict:

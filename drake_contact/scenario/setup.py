@@ -12,7 +12,7 @@ from dataclasses import dataclass, field
 from drake_contact import registry
 from drake_contact.law import ContactTransitionLaw
 from drake_contact.law.nominal import LinearSecondOrderDS
-from drake_contact.scenario.derive import derive_parameters
+from drake_contact.scenario.derive import derive_parameters, underived_force_row
 from drake_contact.scenario.schema import Scenario
 from drake_contact.scenario.validate import checked_parts
 
@@ -54,8 +54,20 @@ class Setup:
     def varied(self, **changes) -> Setup:
         """This setup's scenario with ``changes`` (``Scenario`` fields; a block given as a dict
         changes those of its fields only), resolved: a variant is a Setup of its own, derived and
-        validated like any other. ``setup.varied(duration=2.0, modulation={"omega": 5.0})``."""
-        return resolve(changed(self._scenario, **changes))
+        validated like any other. ``setup.varied(duration=2.0, modulation={"omega": 5.0})``.
+        What a ``force_design`` derived is derived again for the variant (``variant``)."""
+        return resolve(variant(self._scenario, **changes))
+
+
+def variant(scenario: Scenario, **changes) -> Scenario:
+    """The resolved ``scenario`` with ``changes`` (``changed``), what its ``force_design`` derived
+    set back first (``underived_force_row``), so the variant's own contact, sensor and preload
+    derive it again; a derived field written in ``changes`` is still refused. With
+    ``force_design=None`` among the changes the derived row is kept as written: the same
+    controller on the changed scenario."""
+    if "force_design" not in changes or changes["force_design"] is not None:
+        scenario = underived_force_row(scenario)
+    return changed(scenario, **changes)
 
 
 def changed(scenario: Scenario, **changes) -> Scenario:

@@ -33,19 +33,24 @@ fender:
     - [0.50, 0.30, 0.0947478476188096]
   marker_noise: 0.001          # m, per coordinate (drawn from `seed`)
 modulation:
-  # m/s: the band's bound (and v = -delta, Eq 16). The panel is found by force alone, at the
-  # band's speed: the fastest touch whose force peak the design (leave's force_design: a tip up
-  # to 1e9 Pa, a sensor 10 ms late) keeps within 1.5 contact_force (`drake-contact design fender`).
-  delta: -0.001
-  v: 0.001
+  # m/s: the band's bound (and v = -delta, Eq 16). The panel is found by force alone, at a touch
+  # speed the design keeps within peak_ratio contact_force (`drake-contact design fender` prints
+  # the fastest such touch).
+  delta: -0.003
+  v: 0.003
   # Beyond the paper: CONTACT latches on the sensed force, i.e. on the real panel, which lies a
   # few mm above the markers' plane where the tool meets it (the position latch would not fire
   # there). Not "either": below the plane toward the start the position latch would fire in the air.
   contact_detection: force
   # m/s: the wiping speed. The panel rises and falls under the tool, unknown to the law: the row
-  # follows it within a loop slow enough for the stiffest, latest contact of the design, so the
-  # wipe is slow (`drake-contact robustness fender` measures it over the design's range).
-  slide_speed: 0.02
+  # follows it at its own loop's rate, so the error it leaves grows with this speed.
+  slide_speed: 0.04
+# The force row designed for the fender's own tool tip and contact (contacts: null) and leave's
+# sensor: a row for leave's whole range of tips is as slow as its stiffest tip allows, too slow
+# to follow the panel under the wipe (`drake-contact robustness fender` designs each cell for
+# the contact it meets).
+force_design:
+  contacts: null
 nominal:
   # x^t 50 mm above the markers' plane, 10 mm higher than table1_leave's: the departed tool's
   # way back passes over the panel's crown, which stands above that plane.
@@ -57,4 +62,4 @@ surface:
 initial_position: [0.5, -0.2, 0.5]
 initial_position_range: [0.1, 0.3, 0.2]   # m: Table I, set-up 2, Scenario 1
 initial_position_draw: feasible
-duration: 40.0   # s: the slow touch (delta), the slow wipe and the lift-off
+duration: 20.0   # s: the touch, the wipe and the lift-off

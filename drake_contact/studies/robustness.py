@@ -10,8 +10,8 @@ campaign machinery (workers, Dask, resume), one trial a cell at the scenario's o
 
 A cell is *held* when the contact is stable (one impact, no hop), the force's peak from the touch
 to the departure switch (``peak_normal_force``: the touch's transient, and the slide's) is within
-the design's ``peak_ratio`` of ``contact_force``, the slide's mean force within ``FORCE_BAND`` of it
-and the tool lifts off within ``LIFTOFF_BOUND`` of x^l on the true surface (a stop task: it stops
+the design's ``peak_ratio`` of ``contact_force``, the held force (from the contact loaded to the
+departure switch) within ``FORCE_BAND`` of it at every plant step, and the tool lifts off within ``LIFTOFF_BOUND`` of x^l on the true surface (a stop task: it stops
 within ``STOP_BOUND`` of x^s): issue 26's bars, every number beside the verdict.
 """
 
@@ -30,7 +30,7 @@ from drake_contact.scenario.load import trial_setup
 from drake_contact.studies.campaign import RunTrials
 from drake_contact.studies.trials import TrialSpec
 
-#: The slide's mean force within this fraction of contact_force.
+#: The held force within this fraction of contact_force at every plant step.
 FORCE_BAND = 0.2
 #: m: the lift-off within this of x^l (on the true surface); a stop within STOP_BOUND of x^s.
 LIFTOFF_BOUND = 5e-3
@@ -163,6 +163,7 @@ def summarize(setup: Setup, cells, refused, records) -> dict:
         out.append(entry)
     return {
         "scenario": scenario.name,
+        "designed_for": designed_for(design),
         "peak_ratio": peak_ratio,
         "force_band": FORCE_BAND,
         "position_bound": STOP_BOUND if stop_task else LIFTOFF_BOUND,
@@ -174,10 +175,24 @@ def summarize(setup: Setup, cells, refused, records) -> dict:
     }
 
 
+def designed_for(design) -> str:
+    """What each cell's force row is designed for: the ``force_design`` block's contacts and
+    sensor (one row a preload for the whole grid), or, where the block leaves them null, the
+    cell's own (a row a cell)."""
+    if design is None:
+        return "no design: the scenario's force row as written, in every cell"
+    contacts = "the cell's own contact" if design.contacts is None else "the block's contacts"
+    noise = "the cell's" if design.force_noise is None else "the block's"
+    delay = "the cell's" if design.force_delay is None else "the block's"
+    return f"force_design: {contacts}, {noise} sensor noise and {delay} sensor delay"
+
+
 def cell_verdict(m, force: float, peak_ratio: float, stop_task: bool) -> dict:
     """The numbers of one run against the bars (None where the run has no such number)."""
     peak = None if m.peak_normal_force is None else m.peak_normal_force / force
-    slide = None if m.slide_force_mean is None else m.slide_force_mean / force - 1.0
+    held_error = None
+    if m.held_force_min is not None:
+        held_error = max(abs(m.held_force_min / force - 1.0), abs(m.held_force_max / force - 1.0))
     if stop_task:
         position, bound = m.stop_error_true, STOP_BOUND
     else:
@@ -189,8 +204,8 @@ def cell_verdict(m, force: float, peak_ratio: float, stop_task: bool) -> dict:
         and m.hops == 0
         and peak is not None
         and peak <= peak_ratio
-        and slide is not None
-        and abs(slide) <= FORCE_BAND
+        and held_error is not None
+        and held_error <= FORCE_BAND
         and position is not None
         and position <= bound
     )
@@ -199,7 +214,8 @@ def cell_verdict(m, force: float, peak_ratio: float, stop_task: bool) -> dict:
         "impacts": m.impacts,
         "hops": m.hops,
         "peak_ratio": peak,
-        "slide_force_error": slide,
+        "held_force_error": held_error,
+        "held_force_mean": m.held_force_mean,
         "position_error": position,
         "pre_contact_velocity": m.pre_contact_velocity,
         "time_to_contact": m.time_to_contact,
@@ -212,11 +228,13 @@ def robustness_markdown(result: dict) -> str:
     lines = [
         f"Robustness of `{result['scenario']}`: {result['held']} of {result['total']} cells held "
         f"({result['refused']} refused before simulating). Held: one impact, no hop, peak force "
-        f"<= {result['peak_ratio']:g} F_d, slide mean force within +-{result['force_band']:.0%}, "
-        f"{pos.split(' [')[0]} <= {result['position_bound'] * 1e3:g} mm.",
+        f"<= {result['peak_ratio']:g} F_d, held force within +-{result['force_band']:.0%} at every "
+        f"plant step, "
+        f"{pos.split(' [')[0]} <= {result['position_bound'] * 1e3:g} mm. Each cell's force row: "
+        f"{result['designed_for']}.",
         "",
         f"| F_d [N] | modulus [Pa] | dissipation [s/m] | solver | noise [N] | delay [ms] | held "
-        f"| impacts | peak force / F_d | slide force error | {pos} |",
+        f"| impacts | peak force / F_d | held force error | {pos} |",
         "|---|---|---|---|---|---|---|---|---|---|---|",
     ]
     for c in result["cells"]:
@@ -233,7 +251,7 @@ def robustness_markdown(result: dict) -> str:
         else:
             lines.append(
                 f"{head} {'yes' if c['held'] else 'no'} | {c['impacts']} | "
-                f"{_g(c['peak_ratio'], '.3g')} | {_g(c['slide_force_error'], '+.1%')} | "
+                f"{_g(c['peak_ratio'], '.3g')} | {_g(c['held_force_error'], '.1%')} | "
                 f"{_g(None if c['position_error'] is None else c['position_error'] * 1e3, '.3g')} |"
             )
     return "\n".join(lines) + "\n"
