@@ -183,11 +183,10 @@ def test_curved_surface_touches_once_holds_and_leaves_at_xl_and_identity_bounces
     assert scenario.modulation.delta <= m.pre_contact_velocity <= 0.0
     # x^c and x^l on the circle (the task's 5 mm; Table I reports errors of a few mm).
     assert m.contact_error <= 5e-3 and m.leave_error <= 5e-3
-    # Held: the slide's mean force within 20 % of the preload and its peak within the design's
-    # bound (issue 26's bars). Over the circle the force swings with the slide's speed squared
-    # beside the loop's rate (docs: theory, the force row), so not every plant step is within 20 %.
+    # Held: the force within 20 % of the preload at every plant step from the contact loaded to
+    # the departure, and its peak within the design's bound (issue 26's bars).
     F = scenario.modulation.contact_force
-    assert abs(m.slide_force_mean / F - 1.0) <= 0.2
+    assert 0.8 * F <= m.held_force_min <= m.held_force_max <= 1.2 * F
     assert m.peak_normal_force <= scenario.force_design.peak_ratio * F
     identity = RunScenario(without_modulation(setup)).metrics
     # M = I hits far harder and loses the contact: it rebounds off the circle.

@@ -48,6 +48,11 @@ plant:   # Drake's MultibodyPlantConfig
 gravity: [0.0, -9.81, 0.0]
 contact:
   preset: elastic
+  # m: the mesh of the tip and of the rigid circle. The circle is a polygon of edges about this
+  # long: under a tool sliding at slide_speed its corners are bumps at the edge rate, which a
+  # coarser mesh makes large enough to swing the held force (`drake-contact run planar_circle
+  # --set contact.resolution_hint=0.01` shows them).
+  resolution_hint: 0.0025
 controller:
   period: 0.005
   servo_bandwidth: 100.0
