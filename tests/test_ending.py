@@ -35,8 +35,9 @@ CASES = [
     # The believed table 0.1 m above the true one: the descent below it, the touch, the slide.
     ("uncertain", False, ("surface_offset=-0.1", "duration=25")),
     ("uncertain", True, ("surface_offset=-0.1", "duration=25")),
-    ("fender", False, ()),
-    ("fender", True, ()),
+    # Its slow touch (delta) and wipe end at about 23 s: a second more.
+    ("fender", False, ("duration=24",)),
+    ("fender", True, ("duration=24",)),
 ]
 
 

@@ -35,9 +35,10 @@ fender:
 modulation:
   # m/s: the band's bound (and v = -delta, Eq 16). The panel is found by force alone, at a touch
   # speed the design keeps within peak_ratio contact_force (`drake-contact design fender` prints
-  # the fastest such touch).
-  delta: -0.003
-  v: 0.003
+  # the fastest such touch), also on the stiffest, most damped tool of the robustness grid, the
+  # slowest (`... --set contact.hydroelastic_modulus=1e9 --set contact.preset=damped`).
+  delta: -0.0008
+  v: 0.0008
   # Beyond the paper: CONTACT latches on the sensed force, i.e. on the real panel, which lies a
   # few mm above the markers' plane where the tool meets it (the position latch would not fire
   # there). Not "either": below the plane toward the start the position latch would fire in the air.
@@ -62,4 +63,4 @@ surface:
 initial_position: [0.5, -0.2, 0.5]
 initial_position_range: [0.1, 0.3, 0.2]   # m: Table I, set-up 2, Scenario 1
 initial_position_draw: feasible
-duration: 20.0   # s: the touch, the wipe and the lift-off
+duration: 30.0   # s: the slow touch (delta), the wipe and the lift-off

@@ -11,4 +11,4 @@ leave_point: null
 stop_point: [0.5, 0.25, 0.0966327736747451]    # on the panel
 initial_position: [0.5, 0.0, 0.5]
 initial_position_range: [0.1, 0.3, 0.2]   # m: Table I, set-up 2, Scenario 2
-duration: 20.0   # s: the touch, the slide to x^s and the hold there
+duration: 30.0   # s: the slow touch, the slide to x^s and the hold there
