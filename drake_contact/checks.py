@@ -10,7 +10,12 @@ import numpy as np
 
 
 def _fmt(value) -> str:
-    array = np.asarray(value)
+    if isinstance(value, list | tuple | dict) and len(repr(value)) <= 200:
+        return " ".join(repr(value).split())  # as the user wrote it (YAML's lists are lists)
+    try:
+        array = np.asarray(value)
+    except ValueError:  # ragged
+        return " ".join(repr(value).split())
     if array.ndim == 0:
         return repr(value)
     text = np.array2string(array, separator=", ", precision=6, max_line_width=10_000)
@@ -22,6 +27,8 @@ def fail(name: str, value, allowed: str):
 
 
 def finite_scalar(name: str, value) -> float:
+    if isinstance(value, str | bytes | bool | np.bool_):  # float("8") and float(True) work
+        fail(name, value, "a finite real number")
     try:
         number = float(value)
     except (TypeError, ValueError):
@@ -54,6 +61,8 @@ def nonpositive(name: str, value) -> float:
 
 def vector(name: str, value, dim: int | None = None) -> np.ndarray:
     """A finite 1-D float vector, of dimension ``dim`` when given (``dim`` >= 2 otherwise)."""
+    if isinstance(value, str | bytes | dict):
+        fail(name, value, f"a vector of {dim or 'd >= 2'} finite numbers")
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError):

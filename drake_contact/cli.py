@@ -14,7 +14,12 @@ class CliError(Exception):
 
 
 def _bench(args) -> int:
-    out = Path(args.output_dir) if args.output_dir else None
+    _at_least("dim", args.dim, 2)
+    _at_least("repeats", args.repeats, 1)
+    _at_least("workers", args.workers, 1)
+    if args.trials is not None:
+        _at_least("trials", args.trials, 1)
+    out = _claim(args, "bench", Path(args.output_dir)) if args.output_dir else None
     if args.what == "law":
         from drake_contact.bench.law import bench_law, print_law
 
@@ -38,7 +43,21 @@ def _bench(args) -> int:
         from drake_contact.bench.hardware import bench_hardware, print_hardware
 
         print_hardware(
-            bench_hardware(args.scenario or "leave", duration=args.duration, output_dir=out)
+            bench_hardware(
+                args.scenario or "leave",
+                duration=10.0 if args.duration is None else args.duration,
+                output_dir=out,
+            )
+        )
+    elif args.what == "scale":
+        from drake_contact.bench.scale import bench_scale, print_scale
+
+        duration = 0.2 if args.duration is None else args.duration
+        if not duration > 0.0:
+            raise CliError(f"--duration = {duration!r} is invalid: allowed a number > 0 (s)")
+        trials = 1000 if args.trials is None else args.trials
+        print_scale(
+            bench_scale(args.scenario or "planar", trials, args.workers, duration, output_dir=out)
         )
     elif args.what == "station":
         from drake_contact.bench.station import bench_station, print_station
@@ -70,17 +89,21 @@ def _hardware(args) -> int:
     name = setup.scenario.name
     if args.side == "sim":
         out = Path(args.output_dir or Path("out") / f"hardware_sim_{name}")
+        _claim(args, "hardware_sim", out, setup.scenario, create=False)
         robot, context = RunRobotSide(setup, until=args.duration)
+        _claim(args, "hardware_sim", out, setup.scenario)
         write_robot_run(robot_logs(robot, context, setup), setup, drivers, out)
         print(f"robot side of {name}: simulated {context.get_time():.3f} s")
     else:
         from drake_contact.hardware.safety import StartRefusedError
 
         out = Path(args.output_dir or Path("out") / f"hardware_{name}")
+        _claim(args, "hardware", out, setup.scenario, create=False)
         try:
             record, logs, loop = RunControllerSide(setup, timeout=args.timeout)
         except StartRefusedError as error:
             raise CliError(str(error)) from None
+        _claim(args, "hardware", out, setup.scenario)
         write_controller_run(record, logs, setup, drivers, out)
         if record.metrics.impacts is not None:
             print(_summary_line(record.metrics))
@@ -119,8 +142,8 @@ def _summary_line(metrics) -> str:
 
 def _run(args) -> int:
     import dataclasses
-    import json
 
+    from drake_contact.outputs.files import write_json
     from drake_contact.outputs.run_plots import save_comparison_plots, save_run_plots
     from drake_contact.run import RunScenario, without_modulation, write_result
     from drake_contact.scenario import load_setup
@@ -135,12 +158,15 @@ def _run(args) -> int:
     if args.no_modulation and args.compare:
         raise CliError("--no-modulation and --compare exclude each other: --compare runs both")
     out = Path(args.output_dir or Path("out") / scenario.name)
+    _claim(args, "run", out, scenario, create=False)
     baseline = without_modulation(setup, args.baseline)
     cases = [setup, baseline] if args.compare else [baseline if args.no_modulation else setup]
     meshcat = _meshcat() if args.html else None
     results = []
-    for case in cases:
+    for i, case in enumerate(cases):
         result = RunScenario(case, meshcat=meshcat, recording=meshcat is not None)
+        if i == 0:
+            _claim(args, "run", out, scenario)
         where = out / result.setup.case if args.compare else out
         write_result(result, where)
         save_run_plots(result, where)
@@ -157,9 +183,7 @@ def _run(args) -> int:
             where = out / result.setup.case if args.compare else out
             fine = RunScenario(refined(result.setup))
             report = convergence_report(result.metrics, fine.metrics)
-            (where / "convergence.json").write_text(
-                json.dumps(report_json(report), indent=2) + "\n"
-            )
+            write_json(where / "convergence.json", report_json(report))
             print(f"convergence ({result.setup.case}): time step / 2, resolution / 2")
             for key, row in report.items():
                 change = row.relative_change
@@ -168,7 +192,7 @@ def _run(args) -> int:
     if args.compare:
         save_comparison_plots(results[0], results[1], out)
         both = {r.setup.case: dataclasses.asdict(r.metrics) for r in results}
-        (out / "comparison.json").write_text(json.dumps(both, indent=2) + "\n")
+        write_json(out / "comparison.json", both)
     print(f"wrote {out}/")
     return 0
 
@@ -177,8 +201,13 @@ def _forces(args) -> int:
     from drake_contact.studies.forces import forces_markdown, sweep_forces, write_forces
 
     values = _floats("forces", args.forces)
-    runs = sweep_forces(args.scenario, values, overrides=args.set or [])
+    if not values:
+        raise CliError(f"--forces = {args.forces!r} is invalid: allowed one or more numbers")
     out = Path(args.output_dir or Path("out") / "forces")
+    _claim(args, "forces", out, create=False)
+    runs = sweep_forces(
+        args.scenario, values, overrides=args.set or [], before=lambda: _claim(args, "forces", out)
+    )
     write_forces(runs, out)
     print(forces_markdown(runs), end="")
     print(f"wrote {out}/")
@@ -195,6 +224,7 @@ def _assess(args) -> int:
     scenario = setup.scenario
     _check_replays(args.replays)
     out = Path(args.output_dir or Path("out") / f"assess_{scenario.name}")
+    _claim(args, "campaign", out, scenario, resume=args.resume, create=False)
     records = RunCampaign(
         setup,
         trials=args.trials,
@@ -205,6 +235,7 @@ def _assess(args) -> int:
         resume=args.resume,
         dask_address=args.dask,
         overrides=args.set or [],
+        overwrite=args.overwrite,
     )
     summary = write_assessment(records, scenario, out)
     save_campaign_plots(records, scenario, out)
@@ -226,13 +257,43 @@ def _write_report(args, out: Path, records) -> None:
     """``command.txt``, the replays of the ``--replays`` worst trials and ``report.html``."""
     import shlex
 
+    from drake_contact.outputs.files import write_text
     from drake_contact.outputs.report import WriteTrialReplays, write_report
 
     argv = getattr(args, "argv", None)
     if argv is not None:
-        (out / "command.txt").write_text("drake-contact " + shlex.join(argv) + "\n")
+        write_text(out / "command.txt", "drake-contact " + shlex.join(argv) + "\n")
     WriteTrialReplays(out, records, args.replays)
-    print(f"report: {write_report(out)}")
+    print(f"report: {write_report(out, records)}")
+
+
+def _claim(args, kind: str, out: Path, scenario=None, resume=False, create=True) -> Path:
+    """``--output-dir`` for this command (``outputs.files.claim_folder``): checked before any
+    simulation (``create=False``), claimed when the command writes."""
+    from drake_contact.outputs.files import claim_folder
+
+    return claim_folder(
+        out, kind, resume=resume, overwrite=getattr(args, "overwrite", False),
+        scenario=getattr(scenario, "name", None), create=create,
+    )  # fmt: skip
+
+
+def _as_flags(message: str, flags: dict) -> str:
+    """A message of the API's names given with the CLI flags the user wrote."""
+    for name, flag in flags.items():
+        if message.startswith(name + " "):
+            return flag + message[len(name) :]
+    return message
+
+
+def _whole_numbers(name, text, count=None):
+    values = _floats(name, text)
+    if any(v != int(v) or v < 1 for v in values) or (count and len(values) != count):
+        shown = f"{count} " if count else ""
+        raise CliError(
+            f"--{name} = {text!r} is invalid: allowed {shown}comma-separated whole numbers >= 1"
+        )
+    return [int(v) for v in values]
 
 
 def _floats(name, text):
@@ -272,8 +333,7 @@ def _design(args) -> int:
 
 
 def _robustness(args) -> int:
-    import json
-
+    from drake_contact.outputs.files import write_json, write_text
     from drake_contact.outputs.robustness_plots import save_robustness_plots
     from drake_contact.scenario import load_setup
     from drake_contact.studies.robustness import (
@@ -291,22 +351,34 @@ def _robustness(args) -> int:
             if len(pair) != 2:
                 raise CliError(f"--sensor = {args.sensor!r} is invalid: allowed NOISE:DELAY pairs")
             sensors.append(pair)
-    grid = RobustnessGrid(
-        modulus=_floats("modulus", args.modulus),
-        dissipation=_floats("dissipation", args.dissipation),
-        solver=[s for s in args.solver.split(",") if s],
-        force_noise=_floats("noise", args.noise),
-        force_delay=_floats("delay", args.delay),
-        sensors=sensors,
-        forces=_floats("forces", args.forces),
-    )
+    sensor = "--sensor" if sensors is not None else None
+    flags = {
+        "robustness.modulus": "--modulus", "robustness.dissipation": "--dissipation",
+        "robustness.solver": "--solver", "robustness.force_noise": sensor or "--noise",
+        "robustness.force_delay": sensor or "--delay", "robustness.sensors": "--sensor",
+        "robustness.forces": "--forces", "seed": "--seed", "workers": "--workers",
+        "dask_address": "--dask",
+    }  # fmt: skip
     out = Path(args.output_dir or Path("out") / f"robustness_{setup.scenario.name}")
-    result = RunRobustness(
-        setup, grid, out, seed=args.seed, workers=args.workers, resume=args.resume,
-        dask_address=args.dask,
-    )  # fmt: skip
-    (out / "robustness.json").write_text(json.dumps(result, indent=2) + "\n")
-    (out / "table.md").write_text(robustness_markdown(result))
+    _claim(args, "robustness", out, setup.scenario, resume=args.resume, create=False)
+    try:
+        grid = RobustnessGrid(
+            modulus=_floats("modulus", args.modulus),
+            dissipation=_floats("dissipation", args.dissipation),
+            solver=[s for s in args.solver.split(",") if s],
+            force_noise=_floats("noise", args.noise),
+            force_delay=_floats("delay", args.delay),
+            sensors=sensors,
+            forces=_floats("forces", args.forces),
+        )
+        result = RunRobustness(
+            setup, grid, out, seed=args.seed, workers=args.workers, resume=args.resume,
+            dask_address=args.dask, overwrite=args.overwrite,
+        )  # fmt: skip
+    except ValueError as error:
+        raise CliError(_as_flags(str(error), flags)) from None
+    write_json(out / "robustness.json", result)
+    write_text(out / "table.md", robustness_markdown(result))
     save_robustness_plots(result, out)
     print(
         f"{result['scenario']}: {result['held']} of {result['total']} cells held, "
@@ -323,16 +395,25 @@ def _map(args) -> int:
 
     setup = load_setup(args.scenario, args.scenario_file, args.set or [])
     scenario = setup.scenario
-    grid = MapGrid(
-        dissipation=_floats("dissipation", args.dissipation),
-        delta=_floats("delta", args.delta),
-        time_scale=_floats("time-scale", args.time_scale),
-    )
+    try:
+        grid = MapGrid(
+            dissipation=_floats("dissipation", args.dissipation),
+            delta=_floats("delta", args.delta),
+            time_scale=_floats("time-scale", args.time_scale),
+        )
+    except ValueError as error:
+        flags = {
+            f"map.{k}": f"--{k.replace('_', '-')}" for k in ("dissipation", "delta", "time_scale")
+        }
+        raise CliError(_as_flags(str(error), flags)) from None
+    _at_least("trials-per-cell", args.trials_per_cell, 1)
     _check_replays(args.replays)
     out = Path(args.output_dir or Path("out") / f"map_{scenario.name}")
+    _claim(args, "map", out, scenario, resume=args.resume, create=False)
     result = RunStabilityMap(
         setup, grid, out, baseline=args.baseline, trials_per_cell=args.trials_per_cell,
         seed=args.seed, workers=args.workers, resume=args.resume, dask_address=args.dask,
+        overwrite=args.overwrite,
     )  # fmt: skip
     save_map_plots(result, out)
     for cell in result.cells:
@@ -352,22 +433,23 @@ def _map(args) -> int:
 
 
 def _reach(args) -> int:
-    import json
 
+    from drake_contact.outputs.files import write_json
     from drake_contact.outputs.reach_plot import save_reach_plot
     from drake_contact.scenario import load_setup
     from drake_contact.studies.reach import DeriveLimits, ReachabilityMap, TaskChecker
 
     setup = load_setup(args.scenario, args.scenario_file, args.set or [])
     scenario = setup.scenario
-    grid = [int(g) for g in _floats("grid", args.grid)]
+    grid = _whole_numbers("grid", args.grid, count=3)
+    out = Path(args.output_dir or Path("out") / f"reach_{scenario.name}")
+    _claim(args, "reach", out, scenario, create=False)
     checker = TaskChecker(setup, joint_margin=args.joint_margin)
     result = ReachabilityMap(setup, grid, checker=checker, keep_postures=True)
     if result.postures:
         result.limits = DeriveLimits(checker, result.postures)
-    out = Path(args.output_dir or Path("out") / f"reach_{scenario.name}")
-    out.mkdir(parents=True, exist_ok=True)
-    (out / "reach.json").write_text(json.dumps(result.as_json(), indent=2) + "\n")
+    _claim(args, "reach", out, scenario)
+    write_json(out / "reach.json", result.as_json())
     save_reach_plot(result, out / "reach.png")
     print(
         f"{scenario.name}: the whole task from {result.share:.3f} of the start box "
@@ -384,6 +466,8 @@ def _reach(args) -> int:
 
 
 def _restitution(args) -> int:
+    import math
+
     from drake_contact.scenario import (
         CONTACT_PRESETS,
         ContactConfig,
@@ -393,12 +477,23 @@ def _restitution(args) -> int:
     )
     from drake_contact.studies.restitution import MeasureRestitution
 
+    if not (math.isfinite(args.speed) and args.speed > 0.0):
+        raise CliError(f"--speed = {args.speed!r} is invalid: allowed a finite number > 0 (m/s)")
+    if args.preset is not None and args.preset not in CONTACT_PRESETS:
+        raise CliError(
+            f"--preset = {args.preset!r} is invalid: allowed one of {', '.join(CONTACT_PRESETS)}"
+        )
     presets = [args.preset] if args.preset else list(CONTACT_PRESETS)
     plant = default_plant_config()
     plant.time_step = args.time_step
     plant.discrete_contact_approximation = args.approximation
     for preset in presets:
-        validate_plant(plant, contact=resolve_contact(ContactConfig(preset=preset)))
+        try:
+            validate_plant(plant, contact=resolve_contact(ContactConfig(preset=preset)))
+        except ValueError as error:
+            flag = {"plant.time_step": "--time-step",
+                    "plant.discrete_contact_approximation": "--approximation"}  # fmt: skip
+            raise CliError(_as_flags(str(error), flag)) from None
     print(
         f"free drop of contact_tool at {args.speed} m/s, time step {args.time_step} s, "
         f"{args.approximation}"
@@ -449,9 +544,25 @@ def _add_hardware_parser(sub) -> None:
         "--timeout", type=float, default=10.0, help="control: seconds to wait for a first status"
     )
     hardware.add_argument("--output-dir", default=None)
+    _overwrite(hardware)
     hardware.add_argument("--scenario-file", default=None)
     hardware.add_argument("--set", action="append", metavar="KEY=VALUE")
     hardware.set_defaults(handler=_hardware)
+
+
+def _overwrite(parser) -> None:
+    parser.add_argument(
+        "--overwrite", action="store_true",
+        help="replace the results of the same kind that --output-dir holds (without it a "
+        "command writes only into an empty folder)",
+    )  # fmt: skip
+
+
+def _at_least(name: str, value, low, kind="a whole number"):
+    """A CLI argument's range check, naming its flag."""
+    if not value >= low:
+        raise CliError(f"--{name} = {value!r} is invalid: allowed {kind} >= {low}")
+    return value
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -492,6 +603,7 @@ def _add_run_parser(sub) -> None:
         "plant.time_step=0.0005 (Drake's MultibodyPlantConfig), gravity=[0,0,-9.8]",
     )
     run.add_argument("--output-dir", default=None, help="where to write (default out/<scenario>)")
+    _overwrite(run)
     run.add_argument("--html", action="store_true", help="also write replay.html (Meshcat)")
     run.add_argument(
         "--paper-law", action="store_true",
@@ -512,6 +624,7 @@ def _add_forces_parser(sub) -> None:
     )
     forces.add_argument("--set", action="append", metavar="KEY=VALUE")
     forces.add_argument("--output-dir", default=None, help="default out/forces")
+    _overwrite(forces)
     forces.set_defaults(handler=_forces)
 
 
@@ -526,6 +639,7 @@ def _add_assess_parser(sub) -> None:
     )
     assess.add_argument("--output-dir", default=None, help="default out/assess_<scenario>")
     assess.add_argument("--resume", action="store_true", help="run only the missing trials")
+    _overwrite(assess)
     assess.add_argument("--dask", default=None, metavar="ADDRESS", help="a Dask scheduler")
     assess.add_argument(
         "--replays", type=int, default=0, metavar="N",
@@ -567,6 +681,7 @@ def _add_robustness_parser(sub) -> None:
     rob.add_argument("--workers", type=int, default=1)
     rob.add_argument("--output-dir", default=None, help="default out/robustness_<scenario>")
     rob.add_argument("--resume", action="store_true")
+    _overwrite(rob)
     rob.add_argument("--dask", default=None, metavar="ADDRESS")
     rob.add_argument("--scenario-file", default=None)
     rob.add_argument("--set", action="append", metavar="KEY=VALUE")
@@ -587,6 +702,7 @@ def _add_map_parser(sub) -> None:
     smap.add_argument("--workers", type=int, default=1)
     smap.add_argument("--output-dir", default=None, help="default out/map_<scenario>")
     smap.add_argument("--resume", action="store_true")
+    _overwrite(smap)
     smap.add_argument("--dask", default=None, metavar="ADDRESS")
     smap.add_argument(
         "--replays", type=int, default=0, metavar="N", help="replays of the N worst trials"
@@ -604,6 +720,7 @@ def _add_reach_parser(sub) -> None:
     reach.add_argument("--grid", default="5,9,3", help="starts per axis x,y,z (default 5,9,3)")
     reach.add_argument("--joint-margin", type=float, default=0.0, help="rad inside the limits")
     reach.add_argument("--output-dir", default=None, help="default out/reach_<scenario>")
+    _overwrite(reach)
     reach.add_argument("--scenario-file", default=None)
     reach.add_argument("--set", action="append", metavar="KEY=VALUE")
     reach.set_defaults(handler=_reach)
@@ -620,7 +737,7 @@ def _add_restitution_parser(sub) -> None:
 
 def _add_bench_parser(sub) -> None:
     bench = sub.add_parser("bench", help="benchmarks (speed is measured here, not in tests)")
-    bench.add_argument("what", choices=["law", "campaign", "station", "hardware"])
+    bench.add_argument("what", choices=["law", "campaign", "station", "hardware", "scale"])
     bench.add_argument(
         "--scenario", default=None, help="scenario for 'campaign' and 'station' (default leave)"
     )
@@ -640,10 +757,12 @@ def _add_bench_parser(sub) -> None:
     )  # fmt: skip
     bench.add_argument("--dim", type=int, default=3, help="state dimension for 'law' (default 3)")
     bench.add_argument(
-        "--duration", type=float, default=10.0,
-        help="'hardware': the task's seconds over two processes (default 10)",
+        "--duration", type=float, default=None,
+        help="'hardware': the task's seconds over two processes (default 10); 'scale': each "
+        "trial's simulated span, s (default 0.2; default trials 1000)",
     )  # fmt: skip
     bench.add_argument("--output-dir", default=None, help="write bench.json here")
+    _overwrite(bench)
     bench.set_defaults(handler=_bench)
 
 

@@ -1,5 +1,6 @@
 """Campaigns: worker-independent results, kill and resume, Dask, summaries that recompute."""
 
+import dataclasses
 import json
 import os
 import signal
@@ -296,8 +297,13 @@ def test_dask_runs_a_killed_workers_trial_again_then_records_it_failed(
 
 def test_existing_output_needs_resume(setup, tmp_path):
     (tmp_path / "trials.jsonl").write_text(json.dumps({"trial": 0, "case": "modulated"}) + "\n")
-    with pytest.raises(ValueError, match=r"^output_dir = .*--resume"):
+    with pytest.raises(ValueError, match=r"^output_dir = .*not drake-contact results"):
         RunCampaign(setup, 1, tmp_path, progress=False)
+    (tmp_path / "campaign.json").write_text("{}")  # a campaign's folder: resumed, or replaced
+    with pytest.raises(ValueError, match=r"^output_dir = .*--overwrite replaces it.*--resume"):
+        RunCampaign(setup, 1, tmp_path, progress=False)
+    with pytest.raises(ValueError, match=r"^output_dir = .*a folder holding a campaign to resume"):
+        RunCampaign(setup, 1, tmp_path / "nothing", progress=False, resume=True)
 
 
 def test_random_directions_reach_the_trials_scenario():
@@ -433,3 +439,23 @@ def test_sensor_noise_is_seeded_by_the_campaign_seed_and_the_trial_index():
     assert all(a != b for a, b in zip(seeds[0], seeds[9], strict=True))
     assert len(set(seeds[0])) == 3
     assert seeds[9] == [trial_seed(9, i) for i in range(3)]
+
+
+def test_a_start_the_run_refuses_is_redrawn_from_the_trials_own_stream():
+    from drake_contact.studies.trials import run_trial
+
+    base = load_setup("leave", overrides=["duration=0.5", "ending.enabled=false"])
+    (spec,) = trial_specs(base, 1, seed=3, baseline=None)
+    # a start the arm cannot put its tool at, normal to the table (test_iiwa_station's)
+    far = dataclasses.replace(spec, initial_position=[1.5, 0.0, 0.6])
+    records = [run_trial(far), run_trial(dataclasses.replace(far, case="identity"))]
+    centre = np.array(base.scenario.initial_position)
+    half = np.array(base.scenario.initial_position_range)
+    for record in records:
+        assert record["status"] == "ok", record.get("error")
+        assert record["start_redraws"] >= 1
+        assert np.all(np.abs(np.array(record["initial_position"]) - centre) <= half)
+    # paired: the baseline runs from the same redrawn start; a rerun draws it again
+    assert records[0]["initial_position"] == records[1]["initial_position"]
+    assert run_trial(far)["initial_position"] == records[0]["initial_position"]
+    assert run_trial(spec)["start_redraws"] == 0

@@ -162,9 +162,9 @@ BAD_INPUTS = [
     (["assess", "planar", "--seed", "-1"], "seed = -1"),
     (["assess", "planar", "--dask", "tcp://127.0.0.1:1"], "dask_address = 'tcp://127.0.0.1:1'"),
     (["map", "planar", "--delta=abc"], "--delta"),
-    (["map", "planar", "--trials-per-cell", "0"], "trials_per_cell"),
-    (["restitution", "--preset", "soft"], "contact.preset"),
-    (["restitution", "--time-step", "0"], "plant.time_step"),
+    (["map", "planar", "--trials-per-cell", "0"], "--trials-per-cell = 0"),
+    (["restitution", "--preset", "soft"], "--preset = 'soft'"),
+    (["restitution", "--time-step", "0"], "--time-step = 0.0"),
 ]
 
 

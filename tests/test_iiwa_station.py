@@ -229,7 +229,7 @@ def test_unreachable_start_is_rejected_before_any_simulation(monkeypatch):
             return super().AdvanceTo(*args)
 
     monkeypatch.setattr(run_module, "Simulator", Simulator)
-    with pytest.raises(ValueError, match=r"^initial_position = \[1\.5, 0\. *, 0\.6\]") as error:
+    with pytest.raises(ValueError, match=r"^initial_position = \[1\.5, 0\.0?, 0\.6\]") as error:
         RunScenario(setup)
     assert "a point the arm reaches with the tool normal to the surface" in str(error.value)
     assert simulated == []  # rejected while setting the initial state, before Initialize

@@ -40,8 +40,8 @@ from drake_contact.law import (
         ({"slide_speed": 0.0}, "modulation.slide_speed", "> 0"),
         ({"entry_acceleration_limit": -1.0}, "modulation.entry_acceleration_limit", "> 0"),
         ({"eta_bar": -0.01, "v": 0.02}, "modulation.eta_bar", ">= 0"),
-        ({"eta_bar": 0.1, "rho": 0.1, "v": 0.02}, "modulation.eta_bar", "< rho"),
-        ({"v": 0.01, "eta_bar": 0.05}, "modulation.v", "-delta"),
+        ({"eta_bar": 0.1, "rho": 0.1, "v": 0.02}, "modulation.eta_bar", "< modulation.rho"),
+        ({"v": 0.01, "eta_bar": 0.05}, "modulation.v", "-modulation.delta"),
         ({"anchor_at_touch": "yes"}, "modulation.anchor_at_touch", "true or false"),
         ({"approach_depth": 0.01, "elastic": True}, "modulation.approach_depth", "elastic"),
     ],
@@ -68,23 +68,23 @@ def test_bad_parameters_are_named(kwargs, name, allowed):
     ],
 )
 def test_bad_surfaces_are_named(normal, point, name, allowed):
-    with pytest.raises(ValueError, match=rf"^{name} = .*allowed .*{allowed}"):
+    with pytest.raises(ValueError, match=rf"^(--set )?{name} = .*allowed .*{allowed}"):
         PlaneSurface(normal, point)
 
 
 def test_task_points_have_the_surface_dimension():
     surface = PlaneSurface([0, 0, 1.0], [0, 0, 0])
-    with pytest.raises(ValueError, match=r"^contact_point = .*3 finite numbers"):
+    with pytest.raises(ValueError, match=r"^(--set )?contact_point = .*3 finite numbers"):
         ContactTransitionLaw(surface, ModulationParams(), Task(contact_point=[0.0, 0.0]))
-    with pytest.raises(ValueError, match=r"^leave_point = .*different from contact_point"):
+    with pytest.raises(ValueError, match=r"^(--set )?leave_point = .*different from contact_point"):
         ContactTransitionLaw(surface, ModulationParams(), Task([0, 0, 0.0], [0, 0, 0.0]))
-    with pytest.raises(ValueError, match=r"^leave_point/stop_point"):
+    with pytest.raises(ValueError, match=r"^(--set )?leave_point/stop_point"):
         Task([0, 0, 0.0], [1, 0, 0.0], [2, 0, 0.0])
-    with pytest.raises(ValueError, match=r"^modulation.Sigma = .*3x3"):
+    with pytest.raises(ValueError, match=r"^(--set )?modulation.Sigma = .*3x3"):
         ContactTransitionLaw(
             surface, ModulationParams(Sigma=np.eye(2)), Task([0, 0, 0.0], [1, 0, 0.0])
         )
-    with pytest.raises(ValueError, match=r"^contact_point = None .*attractor"):
+    with pytest.raises(ValueError, match=r"^(--set )?contact_point = None .*attractor"):
         ContactTransitionLaw(surface, ModulationParams(), Task())
 
 
@@ -92,28 +92,28 @@ def test_state_shapes_are_checked():
     law = ContactTransitionLaw(
         PlaneSurface([0, 1.0], [0, 0]), ModulationParams(), Task(contact_point=[0, 0.0])
     )
-    with pytest.raises(ValueError, match=r"^x/xdot/f shapes"):
+    with pytest.raises(ValueError, match=r"^(--set )?x = .*shape \(2,\)"):
         law.evaluate(np.zeros(3), np.zeros(3), np.zeros(3))
-    with pytest.raises(ValueError, match=r"^x = .*allowed a vector of 2 numbers"):
+    with pytest.raises(ValueError, match=r"^(--set )?x = .*allowed a vector of 2 finite numbers"):
         law.tick(0, np.zeros(3), np.zeros(2), np.zeros(2))
-    with pytest.raises(ValueError, match=r"^f = .*allowed a vector of 2 numbers"):
+    with pytest.raises(ValueError, match=r"^(--set )?f = .*allowed a vector of 2 finite numbers"):
         law.tick(0, np.zeros(2), np.zeros(2), np.zeros((2, 2)))
-    with pytest.raises(ValueError, match=r"^R = .*allowed a 2x2 rotation"):
+    with pytest.raises(ValueError, match=r"^(--set )?R = .*allowed a 2x2 rotation"):
         law.tick(0, np.zeros(2), np.zeros(2), np.zeros(2), R=np.eye(3), t=np.zeros(2))
-    with pytest.raises(ValueError, match=r"^t = .*allowed a vector of 2 numbers"):
+    with pytest.raises(ValueError, match=r"^(--set )?t = .*allowed a vector of 2 finite numbers"):
         law.tick(0, np.zeros(2), np.zeros(2), np.zeros(2), R=np.eye(2), t=np.zeros(3))
 
 
 def test_parameter_helpers_reject_their_premises():
-    with pytest.raises(ValueError, match=r"^vn_max = 0.0 .*non-zero"):
+    with pytest.raises(ValueError, match=r"^(--set )?vn_max = 0.0 .*non-zero"):
         proposition1(0.0, 1.0)
-    with pytest.raises(ValueError, match=r"^vn0 = -0.005 .*< delta = -0.01"):
+    with pytest.raises(ValueError, match=r"^(--set )?vn0 = -0.005 .*< delta = -0.01"):
         proposition4(0.2, -0.005, -0.01, 0.1)
-    with pytest.raises(ValueError, match=r"^xn0 = 0.1 .*> eta_bar = 0.15"):
+    with pytest.raises(ValueError, match=r"^(--set )?xn0 = 0.1 .*> eta_bar = 0.15"):
         proposition4(0.1, -0.4, -0.01, 0.15)
-    with pytest.raises(ValueError, match=r"^eta_bar = -0.1 .*>= 0"):
+    with pytest.raises(ValueError, match=r"^(--set )?eta_bar = -0.1 .*>= 0"):
         proposition4(0.2, -0.4, -0.01, -0.1)
-    with pytest.raises(ValueError, match=r"^delta = 0.0 .*< 0"):
+    with pytest.raises(ValueError, match=r"^(--set )?delta = 0.0 .*< 0"):
         proposition4(0.2, -0.4, 0.0, 0.1)
 
 
@@ -139,7 +139,7 @@ def test_scenario_rejects_bad_extension_fields(override, name, allowed):
 
     # The gains written by hand: the force row is not designed (force_design).
     by_hand = "force_design=null"
-    with pytest.raises(ValueError, match=rf"^{name} = .*allowed {allowed}"):
+    with pytest.raises(ValueError, match=rf"^(--set )?{name} = .*allowed {allowed}"):
         load_setup("planar", overrides=[by_hand, override])
 
 
@@ -148,7 +148,9 @@ def test_a_gain_written_beside_force_design_is_refused(field):
     from drake_contact.scenario import load_setup
 
     derived = getattr(load_setup("planar").scenario.modulation, field)
-    with pytest.raises(ValueError, match=rf"^modulation.{field} = 0.123 .*force_design=null"):
+    with pytest.raises(
+        ValueError, match=rf"^(--set )?modulation.{field} = 0.123 .*force_design=null"
+    ):
         load_setup("planar", overrides=[f"modulation.{field}=0.123"])
     # The derived value itself (a dumped scenario) is accepted.
     again = load_setup("planar", overrides=[f"modulation.{field}={derived!r}"])
@@ -188,7 +190,9 @@ def test_force_latch_level_must_clear_the_sensor_noise():
     ok = [*by_hand, "modulation.contact_detection=force", "modulation.delta=-0.005",
           "modulation.v=0.005", "sensing.force_noise=0.02"]  # fmt: skip
     assert load_setup("planar", overrides=ok).scenario.modulation.contact_detection_force == 0.1
-    with pytest.raises(ValueError, match=r"^modulation.contact_detection_force = 0.1 .*>= 5 sig"):
+    with pytest.raises(
+        ValueError, match=r"^(--set )?modulation.contact_detection_force = 0.1 .*>= 5 sig"
+    ):
         load_setup("planar", overrides=[*ok[:-1], "sensing.force_noise=0.03"])
     # The paper's position latch does not read the sensor: any noise is allowed.
     load_setup("planar", overrides=[*by_hand, "sensing.force_noise=0.03"])
@@ -201,7 +205,7 @@ def test_rho_or_omega_written_beside_normal_limits_is_refused():
     from drake_contact.scenario import load_setup
 
     derived = load_setup("leave").scenario.modulation
-    with pytest.raises(ValueError, match=r"^modulation.omega = 5.0 .*normal_limits=null"):
+    with pytest.raises(ValueError, match=r"^(--set )?modulation.omega = 5.0 .*normal_limits=null"):
         load_setup("leave", overrides=["modulation.omega=5.0"])
     # Proposition 1's own value (a dumped scenario) is accepted; with normal_limits off, any is.
     assert (

@@ -153,6 +153,14 @@ def dataclass_rows(cls) -> list[Row]:
         unit, meaning = split_unit(comments.get(f.name, ""))
         # Field metadata, where the class keeps its units there (``metrics.records.metric``).
         unit = f.metadata.get("unit") or unit
+        # A declared field (``drake_contact.declared``): its unit, meaning and range.
+        declared = f.metadata.get("declared")
+        if declared is not None:
+            unit = declared.unit or unit
+            meaning = declared.doc or meaning
+            allowed = declared.range_text()
+            if allowed:
+                meaning = f"{meaning} (allowed: {allowed})" if meaning else f"allowed: {allowed}"
         if not meaning and f.metadata.get("label"):
             meaning = re.sub(r"\s*\[[^]]*\]$", "", f.metadata["label"])
             meaning = re.sub(r",\s*\\\|[^|]*\\\|$", "", meaning)  # Table I's magnitude
@@ -165,9 +173,17 @@ def dataclass_rows(cls) -> list[Row]:
             first = next(iter(default.values()), None)
             block_default = first if isinstance(first, block or ()) else None
         rows.append(
-            Row(f.name, annotations.get(f.name, str(f.type)), default, unit, meaning, block, block_default)
+            Row(f.name, annotations.get(f.name) or _type_name(hints.get(f.name, f.type)), default,
+                unit, meaning, block, block_default)
         )  # fmt: skip
     return rows
+
+
+def _type_name(t) -> str:
+    """A type as its annotation reads (``float | None``, ``list[float]``)."""
+    if isinstance(t, type) and not typing.get_args(t):
+        return t.__name__
+    return str(t).replace("typing.", "").replace("NoneType", "None")
 
 
 def _first_sentences(doc: str | None) -> str:

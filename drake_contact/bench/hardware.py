@@ -7,13 +7,14 @@ from __future__ import annotations
 
 import contextlib
 import dataclasses
-import json
 import os
 import subprocess
 import sys
 import tempfile
 import time
 from pathlib import Path
+
+from drake_contact.bench.timing import write_bench
 
 #: A multicast URL of the benchmark's own (hardware_sim's example, one port up), time to live 0:
 #: the messages stay on this host.
@@ -109,9 +110,7 @@ def bench_hardware(
         "impacts": record.metrics.impacts, "pre_contact_velocity": record.metrics.pre_contact_velocity,
         "liftoff_error": record.metrics.liftoff_error,
     }  # fmt: skip
-    if output_dir is not None:
-        output_dir.mkdir(parents=True, exist_ok=True)
-        (output_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+    write_bench(result, output_dir)
     return result
 
 

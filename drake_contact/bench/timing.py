@@ -1,10 +1,11 @@
 """What every benchmark shares: best-of timing, a timed simulation and ``bench.json``."""
 
-import json
 import time
 from pathlib import Path
 
 import numpy as np
+
+from drake_contact.outputs.files import write_json
 
 
 def best_of(fn, repeats: int, number: int) -> float:
@@ -22,7 +23,7 @@ def write_bench(result: dict, output_dir: Path | None) -> None:
     """``output_dir/bench.json``, when a folder is given."""
     if output_dir is not None:
         output_dir.mkdir(parents=True, exist_ok=True)
-        (output_dir / "bench.json").write_text(json.dumps(result, indent=2) + "\n")
+        write_json(output_dir / "bench.json", result)
 
 
 def timed_advance(diagram, set_state, sim_time: float, simulator_config=None):

@@ -34,7 +34,7 @@ from drake_contact.law.phases import (
     UNLOAD,
     PhaseTables,
 )
-from drake_contact.law.surfaces import PlaneSurface
+from drake_contact.law.surfaces import CurvedSurface, PlaneSurface
 from drake_contact.law.theory import entry_omega
 
 #: Below this norm of f (m/s^2) the nominal acceleration is treated as zero (docs/theory/silent.md).
@@ -81,17 +81,56 @@ _F64 = np.dtype(np.float64)
 
 def _floats(name: str, value, d: int) -> list:
     if type(value) is np.ndarray and value.shape == (d,) and value.dtype == _F64:
-        return value.tolist()  # the usual case, checked fast
-    if isinstance(value, np.ndarray):
-        out = value.astype(float).tolist()
-    else:
-        try:
-            out = [float(a) for a in value]
-        except (TypeError, ValueError):
-            _v.fail(name, value, f"a vector of {d} numbers")
-    if len(out) != d or (out and isinstance(out[0], list)):
-        _v.fail(name, value, f"a vector of {d} numbers")
+        out = value.tolist()  # the usual case, checked fast
+        if math.isfinite(sum(out)):  # NaN or inf in any entry makes the sum so
+            return out
+        _v.fail(name, value, f"a vector of {d} finite numbers")
+    if isinstance(value, str | dict | bytes):
+        _v.fail(name, value, f"a vector of {d} finite numbers")
+    try:
+        out = np.asarray(value, dtype=float).tolist()
+    except (TypeError, ValueError):
+        _v.fail(name, value, f"a vector of {d} finite numbers")
+    if not isinstance(out, list) or len(out) != d or (out and isinstance(out[0], list)):
+        _v.fail(name, value, f"a vector of {d} finite numbers")
+    if not math.isfinite(sum(out)):
+        _v.fail(name, value, f"a vector of {d} finite numbers")
     return out
+
+
+def _phase(value) -> int:
+    """A phase: a ``Phase`` or its number (a name or a bool is refused, naming ``phase``)."""
+    if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer):
+        _v.fail("phase", value, f"a Phase ({', '.join(p.name for p in Phase)}) or its number")
+    if not FREE <= value <= STOPPED:
+        _v.fail("phase", value, f"a Phase, {int(FREE)} to {int(STOPPED)}")
+    return int(value)
+
+
+def _states(d: int, phase, **arrays) -> None:
+    """The batch methods' inputs: each array (d,) or (N, d) of finite numbers, all one shape,
+    the phase(s) valid; a ValueError or TypeError naming the argument otherwise."""
+    shape = None
+    for name, value in arrays.items():
+        if isinstance(value, str | dict | bytes):
+            _v.fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            _v.fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
+        if array.ndim not in (1, 2) or array.shape[-1] != d or not np.isfinite(array).all():
+            _v.fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
+        if shape is not None and array.shape != shape:
+            _v.fail(name, value, f"the shape of x, {shape}")
+        shape = array.shape
+    phases = np.asarray(phase, dtype=object) if phase is None else np.asarray(phase)
+    if phases.ndim == 0:
+        _phase(phase.item() if isinstance(phase, np.ndarray) else phase)
+    else:
+        if phases.dtype.kind not in "iu" or phases.shape != shape[:1]:
+            _v.fail("phase", phase, f"a Phase, or {shape[0]} of them (integers)")
+        if np.any(phases < FREE) or np.any(phases > STOPPED):
+            _v.fail("phase", phase, f"phases {int(FREE)} to {int(STOPPED)}")
 
 
 class ContactTransitionLaw:
@@ -112,6 +151,16 @@ class ContactTransitionLaw:
 
     def __init__(self, surface, params: ModulationParams, task: Task = Task()):  # noqa: B008 - frozen
         """``surface`` is a ``PlaneSurface`` or a ``CurvedSurface``."""
+        for name, value, kind in (
+            ("surface", surface, (PlaneSurface, CurvedSurface)),
+            ("params", params, (ModulationParams,)),
+            ("task", task, (Task,)),
+        ):
+            if not isinstance(value, kind):
+                raise TypeError(
+                    f"{name} = a {type(value).__name__} is invalid: allowed a "
+                    + " or a ".join(k.__name__ for k in kind)
+                )
         self.surface = surface
         self.params = params
         d = surface.dim
@@ -222,6 +271,7 @@ class ContactTransitionLaw:
         """The phase after observing ``(x, xdot)`` (and, with ``contact_detection`` "force" or
         "either", the measured normal force ``f_measured``, N, scalar or (N,)); CONTACT, DEPARTED
         and STOPPED latch (``law.phases``' rules)."""
+        _states(self.dim, phase, x=x, xdot=xdot)
         x = np.asarray(x, dtype=float)
         xdot = np.asarray(xdot, dtype=float)
         phase = np.asarray(phase, dtype=np.int64)
@@ -381,6 +431,7 @@ class ContactTransitionLaw:
                 while it loads (``ForceReading``'s flag).
             omega: the approach's omega in force (a scalar or (N,)); default ``params.omega``.
         """
+        _states(self.dim, phase, x=x, xdot=xdot, f=f)
         single = np.ndim(x) == 1
         X, V, F = (np.atleast_2d(np.asarray(a, dtype=float)) for a in (x, xdot, f))
         d = self.dim
@@ -523,7 +574,7 @@ class ContactTransitionLaw:
         p = self.params
         xn, q, vn, rate = self.surface.frame_one(x, xdot)
         gamma = self._gamma_one(x, xn)
-        old = int(phase)
+        old = phase if type(phase) is int and FREE <= phase <= STOPPED else _phase(phase)
         new = self._phase_one(old, x, xdot, xn, gamma, f_measured, q)
         if old == FREE and p.eta_bar is not None:  # the entry's omega, latched by the entry
             omega = entry_omega(xn, vn, p)

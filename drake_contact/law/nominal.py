@@ -26,10 +26,29 @@ class LinearSecondOrderDS:
         self.K = c * c * _matrix("nominal.K", K, d)
 
     def __call__(self, x, xdot):
-        """``f`` at one state ``(d,)``, or at N states ``(N, d)`` at once."""
-        if np.ndim(xdot) == 2:
-            return -xdot @ self.D.T - (x - self.target) @ self.K.T
-        return -self.D @ xdot - self.K @ (np.asarray(x) - self.target)
+        """``f`` at one state ``(d,)``, or at N states ``(N, d)`` at once (finite, of the DS's
+        dimension: a ValueError naming ``x`` or ``xdot`` otherwise)."""
+        try:
+            if np.ndim(xdot) == 2:
+                f = -xdot @ self.D.T - (x - self.target) @ self.K.T
+            else:
+                f = -self.D @ xdot - self.K @ (np.asarray(x) - self.target)
+            if np.shape(f) == np.shape(xdot) == np.shape(x) and np.isfinite(f).all():
+                return f
+        except (TypeError, ValueError):
+            pass
+        self._refuse(x, xdot)
+
+    def _refuse(self, x, xdot):
+        d = self.target.shape[0]
+        for name, value in (("x", x), ("xdot", xdot)):
+            try:
+                array = np.asarray(value, dtype=float)
+            except (TypeError, ValueError):
+                _v.fail(name, value, f"a state of {d} finite numbers, or N of them (N, {d})")
+            if array.ndim not in (1, 2) or array.shape[-1] != d or not np.isfinite(array).all():
+                _v.fail(name, value, f"a state of {d} finite numbers, or N of them (N, {d})")
+        _v.fail("x/xdot shapes", [np.shape(x), np.shape(xdot)], f"equal shapes, (d,) or (N, {d})")
 
     def free_path(self, x, xdot, *, step: float, horizon: float, shift=None) -> np.ndarray:
         """Positions ``(N + 1, d)`` of ``xddot = f(x - shift, xdot)`` from ``(x, xdot)`` at
@@ -81,6 +100,8 @@ def expm(A) -> np.ndarray:
 
 
 def _matrix(name, value, d):
+    if isinstance(value, str | bytes | dict):  # numpy reads "0" as a number
+        _v.fail(name, value, f"a {d}x{d} matrix of finite numbers (or a scalar)")
     try:
         array = np.array(value, dtype=float)
     except (TypeError, ValueError):

@@ -14,7 +14,7 @@ import numpy as np
 
 from drake_contact import registry
 from drake_contact.metrics import records
-from drake_contact.metrics.records import TrialRecord
+from drake_contact.metrics.records import TrialDraw, TrialRecord
 
 #: Metrics that are summarised as mean +- std (the vector ones are summarised per axis), and
 #: Table I's ``(label, key, absolute)`` rows: derived from ``metrics.records.RunMetrics`` and
@@ -65,6 +65,9 @@ class CaseSummary:
         }
 
 
+_DRAW_KEYS = frozenset(f.name for f in dataclasses.fields(TrialDraw))
+
+
 def _stats(values) -> Stats | None:
     values = [v for v in values if v is not None and not (isinstance(v, float) and math.isnan(v))]
     if not values:
@@ -79,8 +82,16 @@ def _stats(values) -> Stats | None:
     )
 
 
+def _column(records: list[TrialRecord], key: str) -> list:
+    """One metric or draw of every record (a column: one pass, no per-record look-up)."""
+    if key in _DRAW_KEYS:
+        return [getattr(r.draw, key) for r in records]
+    return [getattr(r.metrics, key) for r in records]
+
+
 def summarize_case(trials: list[TrialRecord]) -> CaseSummary:
-    ok = [r.metrics for r in trials if r.ok]
+    done = [r for r in trials if r.ok]
+    ok = [r.metrics for r in done]
     stable = sum(bool(m.stable) for m in ok)
     return CaseSummary(
         trials=len(trials),
@@ -93,10 +104,7 @@ def summarize_case(trials: list[TrialRecord]) -> CaseSummary:
         ik_limited_trials=sum((m.ik_limited_fraction or 0.0) > 0.0 for m in ok),
         objective1_violations=sum(m.objective1_condition is False for m in ok),
         objective1_checked=sum(m.objective1_condition is not None for m in ok),
-        stats={
-            key: _stats(r.value(key) for r in trials if r.ok)
-            for key in SCALAR_METRICS + VECTOR_METRICS
-        },
+        stats={key: _stats(_column(done, key)) for key in SCALAR_METRICS + VECTOR_METRICS},
     )
 
 

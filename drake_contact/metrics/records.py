@@ -63,7 +63,7 @@ def metric(
 S, V = "scalar", "vector"
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class RunMetrics:
     """One run's metrics (``metrics.json``), in this order."""
 
@@ -211,7 +211,7 @@ class RunMetrics:
     realtime_factor: float | None = metric(summary=S, source="run", line="{:.3g}x", wall_clock=True)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class TrialDraw:
     """What a campaign drew for one trial, written beside its metrics in ``trials.jsonl``."""
 
@@ -221,6 +221,9 @@ class TrialDraw:
     surface_offset: float | None = metric(
         unit="m", summary=S, label="η (surface offset) [m]", row=1, source="campaign"
     )
+    #: The starts the trial's run refused before ``initial_position`` (the arm could not put its
+    #: tool there normal to its surface), each redrawn from the trial's own seed stream.
+    start_redraws: int | None = metric(source="campaign")
 
 
 def _fields(*records):
@@ -312,7 +315,7 @@ def values(record) -> dict:
     return {f.name: getattr(record, f.name) for f in dataclasses.fields(record)}
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class TrialRecord:
     """One line of ``trials.jsonl``: a campaign trial, its draws and its metrics (``status`` ok)
     or its error (``status`` failed). ``as_json`` gives the line's flat layout."""
@@ -348,12 +351,10 @@ class TrialRecord:
     def from_json(cls, data: dict) -> TrialRecord:
         """The record of a ``trials.jsonl`` line (``as_json``'s layout; a field a record of an
         older schema lacks is None)."""
-        draw = TrialDraw(**{f.name: data.get(f.name) for f in dataclasses.fields(TrialDraw)})
+        draw = TrialDraw(**{name: data.get(name) for name in _DRAW_NAMES})
         metrics = None
         if data["status"] == "ok":
-            metrics = RunMetrics(
-                **{f.name: data.get(f.name) for f in dataclasses.fields(RunMetrics)}
-            )
+            metrics = RunMetrics(**{name: data.get(name) for name in _METRIC_NAMES})
         return cls(
             trial=data["trial"],
             case=data["case"],
@@ -384,11 +385,28 @@ _DRAW_KEYS = frozenset(f.name for f in dataclasses.fields(TrialDraw))
 _METRIC_KEYS = frozenset(f.name for f in dataclasses.fields(RunMetrics))
 
 
+_DRAW_NAMES = tuple(f.name for f in dataclasses.fields(TrialDraw))
+_METRIC_NAMES = tuple(f.name for f in dataclasses.fields(RunMetrics))
+
+
 def read_records(path: Path, cases=None) -> list[TrialRecord]:
     """The trial records of ``trials.jsonl`` (a line that is not one is left out: see
     ``scan_records``, which reports it). ``cases``: the case names a record may hold
     (``registry.case_names()`` when None)."""
-    return [TrialRecord.from_json(record) for _, record in scan_records(path, cases)[0]]
+    if not path.exists():
+        return []
+    if cases is None:
+        cases = registry.case_names()
+    out = []
+    with open(path) as f:  # line by line: a record's text and mapping are dropped as it is read
+        for line in f:
+            try:
+                record = json.loads(line)
+            except json.JSONDecodeError:
+                continue
+            if _is_record(record, cases):
+                out.append(TrialRecord.from_json(record))
+    return out
 
 
 def scan_records(path: Path, cases=None) -> tuple[list[tuple[int, dict]], list[tuple[int, str]]]:

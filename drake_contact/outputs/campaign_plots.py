@@ -20,6 +20,10 @@ def _style(case):
     return registry.case_color(case), registry.case_label(case)
 
 
+#: Up to this many trials a case, the impacts plot has a bar per trial; beyond, a histogram.
+BARS_PER_TRIAL = 200
+
+
 def _ok(records, case):
     return [r for r in records if r.case == case and r.ok]
 
@@ -78,13 +82,20 @@ def _normal_velocity_traces(records, cases, scenario):
 def _impacts_per_trial(records, cases, scenario):
     fig, ax = plt.subplots(figsize=(7, 3.5))
     width = 0.8 / max(len(cases), 1)
+    many = max(len(_ok(records, c)) for c in cases) > BARS_PER_TRIAL
     for k, case in enumerate(cases):
         color, label = _style(case)
         rs = _ok(records, case)
-        ax.bar([r.trial + k * width for r in rs], [r.metrics.impacts for r in rs], width=width,
-               color=color, label=label)  # fmt: skip
-    ax.set_xlabel("trial")
-    ax.set_ylabel("impacts")
+        impacts = np.array([r.metrics.impacts for r in rs], dtype=float)
+        if many:  # too many trials for a bar each: how many trials had each count
+            counts = np.bincount(impacts[np.isfinite(impacts)].astype(int))
+            ax.bar(np.arange(counts.size) + k * width, counts, width=width, color=color,
+                   label=f"{label} (N={len(rs)})")  # fmt: skip
+        else:
+            ax.bar([r.trial + k * width for r in rs], impacts, width=width, color=color,
+                   label=label)  # fmt: skip
+    ax.set_xlabel("impacts in a trial" if many else "trial")
+    ax.set_ylabel("trials" if many else "impacts")
     ax.legend(fontsize=8)
     return fig
 

@@ -1,14 +1,16 @@
 """What the hardware commands write: the controller side's ``metrics.json`` (a
 ``HardwareRunRecord``), ``logs.npz`` and ``scenario.yaml``; the robot side's ``robot_logs.npz``
-and ``scenario.yaml``."""
+and ``scenario.yaml``, each written whole (``outputs.files``) into the folder the command
+claimed."""
 
 from __future__ import annotations
 
 import dataclasses
-import json
 from pathlib import Path
 
 import numpy as np
+
+from drake_contact.outputs.files import save_npz, write_json
 
 
 def _dump_scenario(setup, drivers, output_dir: Path) -> None:
@@ -21,16 +23,12 @@ def _dump_scenario(setup, drivers, output_dir: Path) -> None:
 
 def write_controller_run(record, logs: dict, setup, drivers, output_dir: Path) -> None:
     """``metrics.json``, ``logs.npz`` and ``scenario.yaml`` of a controller side's run."""
-    output_dir.mkdir(parents=True, exist_ok=True)
-    (output_dir / "metrics.json").write_text(
-        json.dumps(dataclasses.asdict(record), indent=2) + "\n"
-    )
-    np.savez_compressed(output_dir / "logs.npz", **{k: np.asarray(v) for k, v in logs.items()})
+    write_json(output_dir / "metrics.json", dataclasses.asdict(record))
+    save_npz(output_dir / "logs.npz", **{k: np.asarray(v) for k, v in logs.items()})
     _dump_scenario(setup, drivers, output_dir)
 
 
 def write_robot_run(logs: dict, setup, drivers, output_dir: Path) -> None:
     """``robot_logs.npz`` (the plant-step truth) and ``scenario.yaml`` of a robot side's run."""
-    output_dir.mkdir(parents=True, exist_ok=True)
-    np.savez_compressed(output_dir / "robot_logs.npz", **logs)
+    save_npz(output_dir / "robot_logs.npz", **logs)
     _dump_scenario(setup, drivers, output_dir)

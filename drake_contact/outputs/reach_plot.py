@@ -2,6 +2,8 @@
 
 import numpy as np
 
+from drake_contact.outputs.files import save_figure
+
 
 def save_reach_plot(result, path) -> None:
     """``result`` is a ``studies.reach.ReachMap``. One panel per height of the grid: the starts (x, y) feasible (filled) or not (crossed,
@@ -48,5 +50,5 @@ def save_reach_plot(result, path) -> None:
         f"{result.centre} +- {result.half_widths} m"
     )
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    save_figure(fig, path, dpi=110)
     plt.close(fig)

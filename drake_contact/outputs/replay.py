@@ -17,6 +17,8 @@ import numpy as np
 from pydrake.geometry import Box, Cylinder, MeshcatCone, Rgba, Sphere
 from pydrake.math import RigidTransform, RotationMatrix
 
+from drake_contact.outputs.files import write_text
+
 #: Meshcat path of everything added here (under /drake, so ``Meshcat.Delete()`` clears it).
 PREFIX = "/drake/replay"
 #: N: below this the arrow is hidden (the analysis's contact threshold).
@@ -203,7 +205,7 @@ def WriteReplay(meshcat, result, path: Path) -> Path:
     camera, target = camera_pose(setup)
     meshcat.SetCameraPose(camera, target)
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(meshcat.StaticHtml())
+    write_text(path, meshcat.StaticHtml())
     meshcat.Delete()
     meshcat.DeleteRecording()
     return path

@@ -23,6 +23,7 @@ from pathlib import Path
 from drake_contact import registry
 from drake_contact.metrics import records as _records
 from drake_contact.metrics.records import TrialRecord, read_records
+from drake_contact.outputs.files import write_text
 from drake_contact.studies.trials import TrialSpec, trial_setup
 
 #: The metric columns of the trial tables, ``{metric: (title, format)}`` (after the trial and
@@ -42,6 +43,11 @@ pre { background: #f6f6f6; padding: 0.8em; overflow-x: auto; font-size: 0.85em; 
 img { max-width: 100%; display: block; margin: 0.5em 0 1.5em; border: 1px solid #ddd; }
 .bad { background: #fde2e2; }
 """
+
+
+#: The most rows a table of trials shows (a page stays small at any campaign's size); the
+#: campaign's ``trials.jsonl`` holds every record.
+TABLE_ROWS = 500
 
 
 def worst_trials(records: list[TrialRecord], n: int, case: str = registry.LAW) -> list[TrialRecord]:
@@ -198,10 +204,12 @@ def _png(path: Path) -> str:
     return f'<h3>{_esc(path.name)}</h3>\n<img alt="{_esc(path.stem)}" src="data:image/png;base64,{data}">'
 
 
-def report_html(folder: Path) -> str:
-    """The page for the campaign in ``folder`` (see the module docstring for what it reads)."""
+def report_html(folder: Path, records: list[TrialRecord] | None = None) -> str:
+    """The page for the campaign in ``folder`` (see the module docstring for what it reads);
+    ``records``: its ``trials.jsonl`` already read (a large campaign's are read once)."""
     folder = Path(folder)
-    records = read_records(folder / "trials.jsonl")
+    if records is None:
+        records = read_records(folder / "trials.jsonl")
     scenario_text = (folder / "scenario.yaml").read_text()
     name = re.search(r"^name: (.*)$", scenario_text, re.M)
     title = f"drake-contact campaign: {name.group(1) if name else folder.name}"
@@ -228,13 +236,15 @@ def report_html(folder: Path) -> str:
     failed = [r for r in records if not r.ok]
     flagged = [r for r in records if r.ok and r.case == registry.LAW and not r.metrics.stable]
     parts.append(f"<h2>Failed trials ({len(failed)})</h2>")
-    for r in failed:
+    if len(failed) > TABLE_ROWS:
+        parts.append(f"<p>The first {TABLE_ROWS}; trials.jsonl holds every one.</p>")
+    for r in failed[:TABLE_ROWS]:
         parts.append(f"<p>trial {r.trial} ({_esc(r.case)}): {_esc(r.error)}</p>")
         if r.traceback:
             parts.append(f"<pre>{_esc(r.traceback)}</pre>")
     parts.append(f"<h2>Flagged trials ({len(flagged)}): the law did not hold one contact</h2>")
     if flagged:
-        parts.append(trials_table(flagged))
+        parts.append(trials_table(flagged[:TABLE_ROWS]))
     replays = (
         sorted((folder / "replays").glob("trial_*.html")) if (folder / "replays").exists() else []
     )
@@ -253,15 +263,20 @@ def report_html(folder: Path) -> str:
     parts.append("<h2>Plots</h2>")
     parts += [_png(p) for p in sorted(folder.glob("*.png"))]
     parts.append(f"<h2>Every trial ({len(records)})</h2>")
-    parts.append(trials_table(records, links))
+    if len(records) > TABLE_ROWS:
+        parts.append(
+            f"<p>The first {TABLE_ROWS} records (of {len(records)}): trials.jsonl holds every one, "
+            "a line each.</p>"
+        )
+    parts.append(trials_table(records[:TABLE_ROWS], links))
     parts.append("<h2>Scenario (scenario.yaml)</h2>")
     parts.append(f"<pre>{_esc(scenario_text)}</pre>")
     parts.append("</body></html>")
     return "\n".join(parts) + "\n"
 
 
-def write_report(folder: Path) -> Path:
+def write_report(folder: Path, records: list[TrialRecord] | None = None) -> Path:
     """Writes ``folder/report.html``; returns its path."""
     path = Path(folder) / "report.html"
-    path.write_text(report_html(folder))
+    write_text(path, report_html(folder, records))
     return path

@@ -6,6 +6,8 @@ from pathlib import Path
 
 import numpy as np
 
+from drake_contact.outputs.files import save_figure
+
 #: (key, title, colour map, value of a cell): what each heat map shows.
 MAPS = (
     (
@@ -81,7 +83,7 @@ def save_robustness_plots(result: dict, out: Path) -> list[Path]:
         fig.colorbar(image, ax=ax, fraction=0.04)
         fig.tight_layout()
         path = out / f"robustness_{key}.png"
-        fig.savefig(path, dpi=110)
+        save_figure(fig, path, dpi=110)
         plt.close(fig)
         paths.append(path)
     return paths

@@ -13,6 +13,7 @@ import numpy as np  # noqa: E402
 
 from drake_contact import registry  # noqa: E402
 from drake_contact.law import Phase  # noqa: E402
+from drake_contact.outputs import files  # noqa: E402
 
 #: The task's points as the plots mark them: scenario field, marker, label.
 TASK_POINTS = (
@@ -247,6 +248,6 @@ def save_modes_plot(results: dict, path: Path, time_window=None) -> Path:
 def save_figure(fig, path: Path) -> Path:
     path.parent.mkdir(parents=True, exist_ok=True)
     fig.tight_layout()
-    fig.savefig(path, dpi=110)
+    files.save_figure(fig, path, dpi=110)
     plt.close(fig)
     return path

@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
 
 import numpy as np
@@ -11,6 +10,7 @@ import numpy as np
 from drake_contact import registry
 from drake_contact.metrics.assessment import TABLE_ROWS, CaseSummary, summarize
 from drake_contact.metrics.records import TrialRecord
+from drake_contact.outputs.files import write_json, write_text
 from drake_contact.scenario.paper import PAPER
 
 
@@ -91,6 +91,6 @@ def write_assessment(
     Table I (``table_markdown``) in ``table.md``; returns the summary."""
     summary = summarize(trials)
     layout = {case: s.as_json() for case, s in summary.items()}
-    (output_dir / "assessment.json").write_text(json.dumps(layout, indent=2) + "\n")
-    (output_dir / "table.md").write_text(table_markdown(scenario, summary))
+    write_json(output_dir / "assessment.json", layout)
+    write_text(output_dir / "table.md", table_markdown(scenario, summary))
     return summary

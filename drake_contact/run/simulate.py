@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import dataclasses
-import json
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -19,6 +18,7 @@ from drake_contact.metrics.analysis import (
 )
 from drake_contact.metrics.records import RunMetrics, values
 from drake_contact.metrics.signals import RunLogs
+from drake_contact.outputs.files import save_npz, write_json
 from drake_contact.run.ending import EndReason, TaskEnd, TaskEndMonitor
 from drake_contact.run.logs import collect_logs
 from drake_contact.scenario import Scenario, Setup, dump_scenario
@@ -188,6 +188,6 @@ def write_result(result: RunResult, output_dir: Path) -> None:
     """``metrics.json``, ``logs.npz`` and ``scenario.yaml`` in ``output_dir``."""
     output_dir.mkdir(parents=True, exist_ok=True)
     metrics = dataclasses.asdict(result.metrics)
-    (output_dir / "metrics.json").write_text(json.dumps(metrics, indent=2) + "\n")
-    np.savez_compressed(output_dir / "logs.npz", **result.logs.arrays())
+    write_json(output_dir / "metrics.json", metrics)
+    save_npz(output_dir / "logs.npz", **result.logs.arrays())
     dump_scenario(result.scenario, output_dir / "scenario.yaml")

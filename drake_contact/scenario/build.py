@@ -1,7 +1,7 @@
 """The parts of a run made from a scenario's blocks: the law (its surface, parameters and task), the
 nominal DS and the true surface. ``resolve`` makes each once, into the ``Setup``."""
 
-import numpy as np
+import dataclasses
 
 from drake_contact import checks as _v
 from drake_contact import registry
@@ -22,42 +22,19 @@ def make_surface(config: SurfaceConfig, offset: float = 0.0):
     return registry.surface_shape(config.shape).make_law_surface(config, offset)
 
 
+def make_params(m) -> ModulationParams:
+    """The law's parameters of a ``modulation`` block: every field of ``ModulationParams`` is one
+    of the block's (``ModulationConfig`` is made from its declarations)."""
+    return ModulationParams(
+        **{f.name: getattr(m, f.name) for f in dataclasses.fields(ModulationParams)}
+    )
+
+
 def make_law(scenario: Scenario) -> ContactTransitionLaw:
     """The law the scenario describes (raises ValueError naming any bad field)."""
     m = scenario.modulation
     surface = make_surface(scenario.surface)
-    params = ModulationParams(
-        rho=m.rho,
-        sigma=m.sigma,
-        omega=m.omega,
-        v=m.v,
-        delta=m.delta,
-        elastic=m.elastic,
-        tangential=m.tangential,
-        departure=m.departure,
-        Sigma=None if m.Sigma is None else np.array(m.Sigma),
-        contact_tolerance=m.contact_tolerance,
-        contact_depth=m.contact_depth,
-        stop_tolerance=m.stop_tolerance,
-        stop_speed=m.stop_speed,
-        approach_depth=m.approach_depth,
-        contact_force=m.contact_force,
-        force_gain=m.force_gain,
-        force_damping=m.force_damping,
-        force_rate_time=m.force_rate_time,
-        departure_lead=m.departure_lead,
-        slide_speed=m.slide_speed,
-        eta_bar=m.eta_bar,
-        entry_acceleration_limit=m.entry_acceleration_limit,
-        anchor_at_touch=m.anchor_at_touch,
-        contact_detection=m.contact_detection,
-        contact_detection_force=m.contact_detection_force,
-        force_filter_bandwidth=m.force_filter_bandwidth,
-        force_integral_gain=m.force_integral_gain,
-        force_washout_time=m.force_washout_time,
-        lift_speed=m.lift_speed,
-        release_force=m.release_force,
-    )
+    params = make_params(m)
     task = Task(scenario.contact_point, scenario.leave_point, scenario.stop_point)
     return ContactTransitionLaw(surface, params, task)
 

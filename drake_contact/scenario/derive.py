@@ -12,7 +12,13 @@ from drake_contact.law import ModulationParams, proposition1
 from drake_contact.law.nominal import fitted_time_scale, paper_gains
 from drake_contact.scenario.build import make_surface, surface_is_flat
 from drake_contact.scenario.fender import plane_through_points
-from drake_contact.scenario.schema import CONTACT_PRESETS, ContactConfig, ModulationConfig, Scenario
+from drake_contact.scenario.schema import (
+    CONTACT_PRESETS,
+    FORCE_DESIGN_FIELDS,
+    ContactConfig,
+    ModulationConfig,
+    Scenario,
+)
 
 
 def resolve_contact(contact: ContactConfig, where: str = "contact") -> ContactConfig:
@@ -240,14 +246,6 @@ def check_hand_force_row(scenario: Scenario, press_curve) -> None:
             f"row approaches at force_gain contact_force / force_damping = {unloaded:.4g} m/s, "
             f"faster than |delta| = {abs(m.delta):g}",
         )
-
-
-#: The modulation fields a force_design derives.
-FORCE_DESIGN_FIELDS = (
-    "force_gain", "force_damping", "force_rate_time", "force_integral_gain",
-    "force_washout_time", "force_filter_bandwidth",
-    "contact_detection_force", "release_force", "lift_speed", "departure_lead",
-)  # fmt: skip
 
 
 def underived_force_row(scenario: Scenario) -> Scenario:

@@ -2,7 +2,6 @@
 over it, then dotted ``KEY=VALUE`` overrides, each checked against the schema and named when bad.
 ``load_setup`` is the edge: the one call that turns them into a ``Setup``."""
 
-import copy
 import dataclasses
 import typing
 from importlib import resources
@@ -10,17 +9,20 @@ from pathlib import Path
 
 from pydrake.common.yaml import yaml_dump, yaml_dump_typed, yaml_load, yaml_load_typed
 
+from drake_contact.declared import fields_of
 from drake_contact.scenario import schema
 from drake_contact.scenario.derive import underived_force_row
 from drake_contact.scenario.schema import CONTACT_PRESETS, Scenario
 from drake_contact.scenario.setup import Setup, derived, resolve, variant
+from drake_contact.scenario.validate import check_declared
+from drake_contact.scenario.yaml_text import load_yaml, read_text
 
 
 def _preset_layer(data: dict, layer: dict) -> None:
     """A layer (a scenario file, the ``--set`` overrides) that names a contact preset resets the
     preset's fields it does not give itself, so they take the new preset's values."""
     contact = layer.get("contact") or {}
-    if not isinstance(contact, dict) or "preset" not in contact:
+    if not isinstance(contact, dict) or not isinstance(contact.get("preset"), str):
         return
     target = data.get("contact") or {}
     if isinstance(target, dict):
@@ -85,6 +87,11 @@ def _check_keys(data, cls, prefix: str = "") -> None:
                     _untagged(item), _tagged(item, entries, f"{dotted}.{name}"), f"{dotted}.{name}."
                 )
             continue
+        items = _list_block_of(fields[key])
+        if items is not None and isinstance(value, list):  # a list of blocks: each one's keys
+            for i, item in enumerate(value):
+                _check_keys(item, items, f"{dotted}[{i}].")
+            continue
         block = _block_of(fields[key])
         if block is not None:
             _check_keys(value, block, dotted + ".")
@@ -95,6 +102,7 @@ def _from_data(data: dict, where: str) -> Scenario:
         _check_keys(data, Scenario)
     except ValueError as error:
         raise ValueError(f"{where} is invalid: {error}") from None
+    check_declared(data)  # each value as written, named by its key, before Drake reads it
     try:
         return yaml_load_typed(schema=Scenario, data=yaml_dump_plain(data))
     except (RuntimeError, ValueError, TypeError, AssertionError) as error:
@@ -185,6 +193,16 @@ def _block_of(field_type):
     return None
 
 
+def _list_block_of(field_type):
+    """The block of a ``list[X]`` (or ``list[X] | None``) field's items, or None."""
+    for t in (field_type, *typing.get_args(field_type)):
+        if typing.get_origin(t) is list:
+            (item,) = typing.get_args(t)
+            if isinstance(item, type) and _is_block(item):
+                return item
+    return None
+
+
 def _schema_at(parts: list[str]):
     cls = Scenario
     for part in parts:
@@ -197,10 +215,9 @@ def parse_override(text: str) -> tuple[str, object]:
     if "=" not in text:
         raise ValueError(f"--set {text!r} is invalid: allowed KEY=VALUE, e.g. modulation.omega=5")
     key, raw = text.split("=", 1)
-    try:
-        value = yaml_load(data=f"value: {raw}")["value"]
-    except Exception as error:  # noqa: BLE001 - pydrake raises PyYAML's errors, or RuntimeError
-        raise ValueError(f"--set {key} = {raw!r} is not a YAML value: {error}") from None
+    if not key.strip() or any(not part for part in key.strip().split(".")):
+        raise ValueError(f"--set {text!r} is invalid: allowed KEY=VALUE, e.g. modulation.omega=5")
+    value = load_yaml(f"value: {raw}", f"--set {key} = {raw!r}")["value"]
     return key.strip(), value
 
 
@@ -209,17 +226,20 @@ def load_setup(
     scenario_file: str | Path | None = None,
     overrides: list[str] = (),
 ) -> Setup:
-    """A named scenario, then a YAML file's fields over it, then ``KEY=VALUE`` overrides, as a
-    ``Setup`` (``resolve``: derived and validated once): what every command, notebook and study
-    starts from."""
-    data = _resolve_base(_read_yaml(_named_yaml(name), f"scenario = {name!r}")) if name else {}
+    """A named scenario, then a YAML file's fields over it (the file may start from another with
+    ``base:``, a named scenario or a file beside it), then ``KEY=VALUE`` overrides, as a ``Setup``
+    (``resolve``: checked, derived and validated once): what every command, notebook and study
+    starts from. An empty file is no overrides."""
+    if name is not None and not isinstance(name, str):
+        raise TypeError(f"name = {name!r} is invalid: allowed a scenario's name (a string)")
+    if scenario_file is not None and not isinstance(scenario_file, str | Path):
+        raise TypeError(f"scenario_file = {scenario_file!r} is invalid: allowed a path")
+    data = _resolve_base({"base": name}, "scenario") if name is not None else {}
     if scenario_file is not None:
         path = Path(scenario_file)
-        if not path.is_file():
-            raise ValueError(
-                f"--scenario-file = {str(path)!r} is invalid: allowed an existing file"
-            )
-        extra = _read_yaml(path.read_text(), f"--scenario-file = {str(path)!r}")
+        where = f"--scenario-file = {str(path)!r}"
+        text = read_text(path, where)
+        extra = _resolve_base(_read_yaml(text, where), where, path.parent, (str(path.resolve()),))
         _preset_layer(data, extra)
         _merge(data, extra)
     _set_overrides(data, overrides, check_each=True)
@@ -228,9 +248,12 @@ def load_setup(
 
 def _set_overrides(data: dict, overrides, check_each: bool = False) -> None:
     """Sets the dotted ``KEY=VALUE`` ``overrides`` in ``data``, a layer naming a contact preset
-    resetting that preset's fields first (``_preset_layer``). ``check_each``: each override is
-    type-checked alone, on ``data`` as it was, so a bad one is named."""
-    base = copy.deepcopy(data) if check_each else None
+    resetting that preset's fields first (``_preset_layer``). ``check_each``: each value is
+    checked alone against its field's declaration, so a bad one is named by its ``--set``."""
+    if isinstance(overrides, str) or not all(isinstance(t, str) for t in overrides):
+        raise TypeError(
+            f"overrides = {overrides!r} is invalid: allowed a list of 'KEY=VALUE' strings"
+        )
     layer = {}
     for text in overrides:
         _set_dotted(layer, *parse_override(text))
@@ -239,11 +262,12 @@ def _set_overrides(data: dict, overrides, check_each: bool = False) -> None:
         key, value = parse_override(text)
         _set_dotted(data, key, value)
         if check_each:
-            alone = copy.deepcopy(base)
+            alone = {}
             _set_dotted(alone, key, value)
-            parts = key.split(".")
-            field_type = _fields_of(_schema_at(parts[:-1]))[parts[-1]]
-            _from_data(alone, f"--set {key} = {value!r} (a {_type_name(field_type)})")
+            try:
+                check_declared(alone)
+            except ValueError as error:
+                raise ValueError(f"--set {error}") from None
 
 
 def apply_overrides(scenario: Scenario, overrides) -> Scenario:
@@ -253,6 +277,17 @@ def apply_overrides(scenario: Scenario, overrides) -> Scenario:
     data = scenario_to_dict(underived_force_row(scenario))
     _set_overrides(data, overrides)
     return derived(_from_data(data, f"scenario {scenario.name}"))
+
+
+def checked_overrides(scenario: Scenario, overrides) -> Scenario:
+    """``scenario`` with dotted ``KEY=VALUE`` overrides applied and every field checked against
+    its declaration (``check_declared``: ranges and rules), not derived: a study checks the
+    values it will set before it runs anything, so a bad one is named as the field it sets."""
+    data = scenario_to_dict(underived_force_row(scenario))
+    _set_overrides(data, overrides)
+    changed_scenario = _from_data(data, f"scenario {scenario.name}")
+    check_declared(changed_scenario)
+    return changed_scenario
 
 
 def trial_setup(scenario_yaml: str, overrides=(), **changes) -> Setup:
@@ -269,29 +304,43 @@ def trial_setup(scenario_yaml: str, overrides=(), **changes) -> Setup:
     return resolve(variant(scenario, nominal=kept, **changes))
 
 
-def _resolve_base(data: dict) -> dict:
-    """A scenario file may start from another: ``base: leave`` loads it, then this file's fields
-    are merged over it (nested blocks field by field)."""
+def _resolve_base(data: dict, where: str, folder: Path | None = None, chain=()) -> dict:
+    """A scenario may start from another: ``base: leave`` (a named scenario) or, in a file,
+    ``base: other.yaml`` (a file beside it) is loaded, then this layer's fields are merged over
+    it (nested blocks field by field). A chain that comes back to a scenario is named."""
     base = data.pop("base", None)
     if base is None:
         return data
-    merged = _resolve_base(_read_yaml(_named_yaml(base), f"scenario = {base!r}"))
+    if not isinstance(base, str):
+        raise ValueError(f"{where}: base = {base!r} is invalid: allowed a scenario's name or file")
+    if folder is not None and base.endswith((".yaml", ".yml")):
+        path = (folder / base).resolve()
+        key, text, below, named = str(path), None, path.parent, f"base = {str(path)!r}"
+        text = read_text(path, f"{where}: {named}")
+    else:
+        key, text, below, named = base, _named_yaml(base), None, f"scenario = {base!r}"
+    if key in chain:
+        loop = " -> ".join([*chain, key])
+        raise ValueError(f"{where}: base = {base!r} is invalid: the base: chain loops ({loop})")
+    merged = _resolve_base(_read_yaml(text, named), named, below, (*chain, key))
     _preset_layer(merged, data)
     _merge(merged, data)
     return merged
 
 
 def _read_yaml(text: str, where: str) -> dict:
-    """A scenario file's mapping; malformed YAML is a one-line ValueError naming the file."""
-    try:
-        data = yaml_load(data=text)
-    except Exception as error:  # noqa: BLE001 - pydrake raises PyYAML's errors, or RuntimeError
-        first = " ".join(str(error).split())[:200]
-        raise ValueError(f"{where} is invalid: allowed a YAML mapping ({first})") from None
+    """A scenario layer's mapping (an empty text is no fields), its values checked against their
+    declarations: a one-line ValueError naming the file and the key."""
+    data = load_yaml(text, where)
     if data is None:
         return {}
     if not isinstance(data, dict):
         raise ValueError(f"{where} is invalid: allowed a YAML mapping of fields, not {data!r}")
+    try:
+        _check_keys({k: v for k, v in data.items() if k != "base"}, Scenario)
+        check_declared({k: v for k, v in data.items() if k != "base"})
+    except ValueError as error:
+        raise ValueError(f"{where}: {error}") from None
     return data
 
 
@@ -307,5 +356,41 @@ def _merge(base: dict, extra: dict) -> None:
             base[key] = value
 
 
+def scenario_yaml(scenario: Scenario) -> str:
+    """The scenario as YAML, complete: every field of every block in schema order, a field that
+    is null written ``null`` (Drake's ``yaml_dump_typed`` leaves them out, so a dump read over
+    a named scenario would take that scenario's value instead). Loading it gives the scenario."""
+    import yaml
+
+    class Dumper(yaml.SafeDumper):
+        pass
+
+    def lists(dumper, data):  # a vector, or a matrix's row, on one line (as Drake writes them)
+        flow = all(not isinstance(x, list | dict) for x in data)
+        return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
+
+    Dumper.add_representer(list, lists)
+    return yaml.dump(
+        _with_nulls(scenario_to_dict(scenario), Scenario), Dumper=Dumper,
+        sort_keys=False, default_flow_style=False, width=100, allow_unicode=True,
+    )  # fmt: skip
+
+
+def _with_nulls(data: dict, cls) -> dict:
+    out = {}
+    for f in fields_of(cls):
+        value = data.get(f.name)
+        block, items = _block_of(f.type), _list_block_of(f.type)
+        if isinstance(value, dict) and block is not None and (dataclasses.is_dataclass(block)):
+            value = _with_nulls(value, block)
+        elif isinstance(value, list) and items is not None:
+            value = [_with_nulls(item, items) for item in value]
+        out[f.name] = value
+    return out
+
+
 def dump_scenario(scenario: Scenario, path: Path) -> None:
-    path.write_text(yaml_dump_typed(scenario))
+    """``scenario.yaml`` beside a result: ``scenario_yaml``, written whole."""
+    from drake_contact.outputs.files import write_text
+
+    write_text(path, scenario_yaml(scenario))

@@ -9,86 +9,82 @@ from pydrake.manipulation import IiwaDriver
 from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
+from drake_contact.declared import Declaration, Rule, block_with, declare_struct, declared
+from drake_contact.law.params import ModulationParams
 
-@dataclass
+
+def _baselines() -> tuple:
+    from drake_contact import registry
+
+    return tuple(registry.baseline_names())
+
+
+@block_with(ModulationParams, before=("enabled", "baseline"))
 class ModulationConfig:
-    """The law's parameters (``drake_contact.law.ModulationParams``) and the M = I switch."""
+    """The law's parameters and the M = I switch. Every field of
+    ``drake_contact.law.ModulationParams`` is a field here, declared there once (type, default,
+    unit, range, meaning); the fields below are the scenario's own: the switch to a baseline and
+    the arm's and tool's values from which some of the law's are derived at load
+    (``scenario.derive``)."""
 
-    enabled: bool = True  # False: run the baseline instead of the law
-    baseline: str = "identity"  # when enabled is false: a registered baseline (registry.py)
-    rho: float = 0.1  # m: the transition region's depth (Eq 3); Proposition 1's with normal_limits
-    sigma: float = 0.01  # m: the length over which the modulation fades beyond rho (Eq 3)
-    omega: float = 10.0  # 1/s: the normal law's rate (Eqs 4, 12-14) and Eq 6's; see normal_limits
-    v: float = 0.01  # m/s, > 0: the inelastic law's velocity offset (Eqs 12-13); -delta for Eq 16
-    delta: float = -0.02  # m/s, <= 0: the bound on the normal velocity at the touch (Eq 11)
-    elastic: bool = False  # true: Theorem 1's law (Eq 4); false: Theorem 2's (Eqs 12-14)
-    #: "attractor": Eq 6 (the tangential rows steer to x^c, then to Eq 8's or Eq 9's x*);
-    #: "normal_only": Eq 7 (the nominal DS's own tangential motion).
-    tangential: str = "attractor"
-    #: "latch": a latched departure at x^l (docs/theory/departure.md); "bump": Eq 10 alone.
-    departure: str = "latch"
-    Sigma: list[list[float]] | None = None  # Eq 10, d x d; None = identity
-    #: m, >= 0: the position latch: CONTACT when xn <= contact_tolerance (see contact_detection).
-    contact_tolerance: float = 0.0
-    #: m, >= 0: without a force row, the penetration the position law holds once in contact.
-    contact_depth: float = 0.0
-    #: m, >= 0, < rho, or None: Proposition 4 at every entry (``ModulationParams.eta_bar``): an
-    #: entry faster than delta takes Eq 16's omega of its own state, so vn reaches delta eta_bar
-    #: above the believed surface (v must be -delta). None: omega is fixed (Theorem 2).
-    eta_bar: float | None = None
-    #: m/s^2, > 0, or None: caps Eq 16's omega so the entry's deceleration stays within it;
-    #: derived from normal_limits' an_max when those are set.
-    entry_acceleration_limit: float | None = None
-    #: [vn_max (m/s), an_max (m/s^2)]: the arm's normal velocity and acceleration limits over the
-    #: task (``drake-contact reach``, ``studies.arm_limits.ArmNormalLimits``). When set, rho and omega are
-    #: derived from them by Proposition 1 (ERRATA item 1) at load, and the dump shows both.
-    normal_limits: list[float] | None = None
-    #: m: STOPPED latches within stop_tolerance of x^s across the surface's normal, with the
-    #: tool slower than stop_speed (m/s).
-    stop_tolerance: float = 2e-3
-    stop_speed: float = 5e-3
-    #: m, >= 0 (beyond the paper, docs/theory/approach.md): the approach's band acts on the height
-    #: above a plane this far below the surface, so the touch is near delta in bounded time.
-    approach_depth: float = 0.0
-    #: N, >= 0: the normal force the force row holds in contact, from the measured force, while
-    #: the tool is loaded (0: the paper's law; docs/theory/force-row.md).
-    contact_force: float = 0.0
-    #: m/s^2 per N, > 0: the force row's gain g (derived with a force_design block).
-    force_gain: float = 9e-3
-    #: 1/s, >= 0: its velocity feedback c (derived with force_design: the commanded normal
-    #: velocity g (F - F_d) / c is reached in one tick).
-    force_damping: float = 30.0
-    force_rate_time: float = 0.0  # s, >= 0: its rate time tau of the filtered force
-    #: s, >= 0: depart when x + lead xdot reaches x^l (0: the paper), so that a preloaded tool,
-    #: which takes that long to unload, lifts off at x^l (derived with force_design).
-    departure_lead: float = 0.0
-    #: m/s, > 0, or None: in contact the tangential attractor slides no faster (None: Eq 6).
-    slide_speed: float | None = None
-    #: Beyond the paper: at the contact latch the law (and the nominal's target) moves onto the
-    #: surface the touch found (false: the believed surface throughout).
-    anchor_at_touch: bool = False
-    #: Beyond the paper: "position" (the paper: CONTACT when xn <= contact_tolerance), "force"
-    #: (when the sensed normal force reaches contact_detection_force, N) or "either".
-    contact_detection: str = "position"
-    #: N, > 0: the force latch's level, and the force below which the tool counts as unloaded
-    #: (the force row then gives way to the approach's band): below every preload, above a
-    #: sensor's noise.
-    contact_detection_force: float = 0.1
-    #: rad/s, > 0, or None: the sensed force's low-pass w^2 / (s + w)^2; its rate is the
-    #: filter's (derived with force_design; None: the raw reading).
-    force_filter_bandwidth: float | None = None
-    #: m/s^2 per N s, >= 0: the force row's integral gain (derived with force_design).
-    force_integral_gain: float = 0.0
-    #: s, > 0, or None (beyond the paper): the force row's damping acts on the normal velocity
-    #: relative to the surface's, estimated as the tool's own while loaded, low-passed over this
-    #: time (``law.force_filter.ForceReading``); None: on the absolute normal velocity.
-    force_washout_time: float | None = None
-    #: m/s, > 0, or None: the normal speed at which a departing tool is lifted off while still
-    #: loaded (derived with force_design; None: the force row unloads it toward -contact_force).
-    lift_speed: float | None = None
-    #: N, >= 0, or None: a departing tool is lifted while its reading is above this (derived
-    #: with force_design: the filtered noise's 5 sigma; None: contact_detection_force).
-    release_force: float | None = None
+    enabled: bool = declared(True, doc="false: run the baseline instead of the law")
+    baseline: str = declared(
+        "identity", choices=_baselines,
+        doc="when enabled is false: a registered baseline (registry.py)",
+    )  # fmt: skip
+    normal_limits: list[float] | None = declared(
+        None, size=2, gt=0.0, derives=("rho", "omega", "entry_acceleration_limit"),
+        doc="[vn_max (m/s), an_max (m/s^2)]: the arm's normal velocity and acceleration limits "
+        "over the task (drake-contact reach, studies.arm_limits.ArmNormalLimits). When set, rho "
+        "and omega are derived from them by Proposition 1 (ERRATA item 1) at load (with eta_bar, "
+        "entry_acceleration_limit is an_max), and the dump shows both",
+    )  # fmt: skip
+
+
+#: The modulation fields a ``force_design`` block derives (``scenario.derive.derive_force_row``).
+FORCE_DESIGN_FIELDS = (
+    "force_gain", "force_damping", "force_rate_time", "force_integral_gain",
+    "force_washout_time", "force_filter_bandwidth",
+    "contact_detection_force", "release_force", "lift_speed", "departure_lead",
+)  # fmt: skip
+
+
+def _is_identifier(b, root) -> bool:
+    return b.name.isascii() and b.name.isidentifier()
+
+
+def _station_dim(root) -> int | None:
+    from drake_contact import registry
+
+    try:
+        return registry.station(root.station).dim
+    except (KeyError, ValueError, TypeError):
+        return None
+
+
+def _dim(root) -> int:
+    """The scenario's dimension: its surface normal's."""
+    return len(root.surface.normal)
+
+
+def _of_dim(name: str) -> Rule:
+    """A vector of the scenario's dimension (its surface normal's)."""
+
+    def test(b, root):
+        value = getattr(b, name)
+        return value is None or len(value) == _dim(root)
+
+    return Rule(test, lambda b, root, at: f"a list of {_dim(root)} finite numbers (m), the "
+                "dimension of surface.normal")  # fmt: skip
+
+
+def _square_of_dim(name: str) -> Rule:
+    def test(b, root):
+        value = getattr(b, name)
+        return value is None or len(value) == _dim(root)
+
+    return Rule(test, lambda b, root, at: f"a {_dim(root)} x {_dim(root)} matrix, the "
+                "dimension of surface.normal")  # fmt: skip
 
 
 @dataclass
@@ -97,19 +93,62 @@ class SurfaceConfig:
     ``radius`` about ``point`` (the centre; for a cylinder a point of its ``axis``). In 2-D both
     curved shapes are a circle; ``normal`` then only fixes the dimension."""
 
-    shape: str = "plane"  # a registered surface shape: "plane", "sphere", "cylinder", ...
-    #: The plane's outward normal (normalised; it points into free space). For a curved shape
-    #: it only fixes the dimension.
-    normal: list[float] = field(default_factory=lambda: [0.0, 1.0])
-    #: m: a point of the plane; a sphere's centre, a point of a cylinder's axis.
-    point: list[float] = field(default_factory=lambda: [0.0, 0.0])
-    radius: float = 0.0  # m, curved shapes
-    axis: list[float] | None = None  # cylinder axis (3-D)
-    #: The physical surface's collision geometry: "box" (the model file's table top / plate, or
-    #: the curved body itself) or "halfspace" (a rigid ``HalfSpace`` through its top face that
-    #: touches the tool only; planes only): the same contact on the top face, a faster plant step
-    #: with the tip in contact (``drake-contact bench station`` times both).
-    collision_geometry: str = "box"
+    shape: str = declared(
+        "plane", choices=lambda: tuple(_registry().surface_shape_names()),
+        doc='a registered surface shape: "plane", "sphere", "cylinder", ...',
+    )  # fmt: skip
+    normal: list[float] = declared(
+        factory=lambda: [0.0, 1.0],
+        rules=(
+            Rule(lambda b, root: len(b.normal) in (2, 3) and any(x != 0.0 for x in b.normal),
+                 "a non-zero vector of 2 or 3 numbers"),
+            Rule(lambda b, root: _station_dim(root) in (None, len(b.normal)),
+                 lambda b, root, at: f"{_station_dim(root)} numbers for the {root.station} "
+                 "station"),
+        ),
+        doc="the plane's outward normal (normalised; it points into free space). For a curved "
+        "shape it only fixes the dimension of the scenario",
+    )  # fmt: skip
+    point: list[float] = declared(
+        factory=lambda: [0.0, 0.0], unit="m",
+        rules=(_of_dim("point"),),
+        doc="a point of the plane; a sphere's centre, a point of a cylinder's axis",
+    )  # fmt: skip
+    radius: float = declared(
+        0.0, unit="m", ge=0.0,
+        rules=(Rule(lambda b, root: b.radius > 0.0 if not _flat(b) else b.radius == 0.0,
+                    lambda b, root, at: "0 for a plane (it has no radius)" if _flat(b)
+                    else "> 0 for a curved shape", reads=("shape",)),),
+        doc="curved shapes' radius",
+    )  # fmt: skip
+    axis: list[float] | None = declared(
+        None, size=3, doc="a cylinder's axis (3-D)",
+        rules=(Rule(lambda b, root: b.axis is None or any(x != 0.0 for x in b.axis),
+                    "a non-zero vector"),),
+    )  # fmt: skip
+    collision_geometry: str = declared(
+        "box", choices=("box", "halfspace"),
+        rules=(Rule(lambda b, root: b.collision_geometry == "box"
+                    or _registry().surface_shape(b.shape).flat, "'box' for a curved surface",
+                    reads=("shape",)),),
+        doc='the physical surface\'s collision geometry: "box" (the model file\'s table top / '
+        'plate, or the curved body itself) or "halfspace" (a rigid HalfSpace through its top '
+        "face that touches the tool only; planes only): the same contact on the top face, a "
+        "faster plant step with the tip in contact (drake-contact bench station times both)",
+    )  # fmt: skip
+
+
+def _flat(surface) -> bool:
+    try:
+        return _registry().surface_shape(surface.shape).flat
+    except (KeyError, ValueError):
+        return True
+
+
+def _registry():
+    from drake_contact import registry
+
+    return registry
 
 
 @dataclass
@@ -120,30 +159,61 @@ class FenderConfig:
     with Gaussian noise of ``marker_noise`` (m, per coordinate) drawn from the scenario's ``seed``.
     The plane is computed at load and written in ``surface``; ``surface`` as given is replaced."""
 
-    point: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, world
-    markers: list[list[float]] = field(default_factory=list)  # 3 x 3, m, world
-    marker_noise: float = 0.0  # m, >= 0
+    point: list[float] = declared(
+        factory=lambda: [0.0, 0.0, 0.0], unit="m", size=3, doc="the panel's frame, world"
+    )
+    markers: list[list[float]] = declared(
+        factory=list, unit="m", size=3,
+        doc="3 points on the panel, world: the law's plane passes through them as measured",
+    )  # fmt: skip
+    marker_noise: float = declared(
+        0.0, unit="m", ge=0.0, le=0.05, doc="each marker coordinate's measurement noise"
+    )
 
 
 @dataclass
 class NominalConfig:
     """``f = -D xdot - K (x - target)``; D and K are full d x d matrices."""
 
-    #: D and K: the damping (1/s) and stiffness (1/s^2) matrices, d x d, world frame (with
-    #: form: paper, the derived ones).
-    D: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
-    K: list[list[float]] = field(default_factory=lambda: [[1.0, 0.0], [0.0, 1.0]])
-    target: list[float] = field(default_factory=lambda: [0.0, 0.0])  # m: x^t, the DS's target
-    time_scale: float = 1.0  # c: f = -c D xdot - c^2 K (x - target), all speeds times c
-    #: "matrices": D and K as written. "paper": Section IV's DS (``nominal.PAPER_D``,
-    #: ``PAPER_K``, in ``nominal.paper_frame`` of the surface normal, the start and the target),
-    #: time-scaled at load so that its path from ``initial_position`` down to the transition
-    #: region peaks at ``peak_speed`` (m/s) or ``peak_acceleration`` (m/s^2), whichever binds
-    #: (``nominal.fitted_time_scale``); D and K are then the derived ones, which is what
-    #: ``scenario.yaml`` records (``time_scale`` still multiplies them). 3-D scenarios only.
-    form: str = "matrices"
-    peak_speed: float | None = None  # m/s: with form: paper, the path's peak tool speed
-    peak_acceleration: float | None = None  # m/s^2: with form: paper, its peak acceleration
+    D: list[list[float]] = declared(
+        factory=lambda: [[1.0, 0.0], [0.0, 1.0]], unit="1/s", rules=(_square_of_dim("D"),),
+        doc="the damping matrix, d x d, world frame (with form: paper, the derived one)",
+    )  # fmt: skip
+    K: list[list[float]] = declared(
+        factory=lambda: [[1.0, 0.0], [0.0, 1.0]], unit="1/s^2", rules=(_square_of_dim("K"),),
+        doc="the stiffness matrix, d x d, world frame (with form: paper, the derived one)",
+    )  # fmt: skip
+    target: list[float] = declared(
+        factory=lambda: [0.0, 0.0], unit="m", rules=(_of_dim("target"),),
+        doc="x^t, the DS's target",
+    )  # fmt: skip
+    time_scale: float = declared(
+        1.0, gt=0.0, le=100.0,
+        doc="c: f = -c D xdot - c^2 K (x - target), all speeds times c",
+    )  # fmt: skip
+    form: str = declared(
+        "matrices", choices=("matrices", "paper"),
+        rules=(Rule(lambda b, root: b.form != "paper" or _dim(root) == 3,
+                    "'matrices' for a 2-D scenario (the paper's DS is 3-D)"),),
+        doc='"matrices": D and K as written. "paper": Section IV\'s DS (nominal.PAPER_D, '
+        "PAPER_K, in nominal.paper_frame of the surface normal, the start and the target), "
+        "time-scaled at load so that its path from initial_position down to the transition "
+        "region peaks at peak_speed or peak_acceleration, whichever binds "
+        "(nominal.fitted_time_scale); D and K are then the derived ones, which is what "
+        "scenario.yaml records (time_scale still multiplies them). 3-D scenarios only",
+    )  # fmt: skip
+    peak_speed: float | None = declared(
+        None, unit="m/s", gt=0.0,
+        rules=(Rule(lambda b, root: b.form != "paper" or b.peak_speed is not None,
+                    "a number > 0 with nominal.form = 'paper'", reads=("form",)),),
+        doc="with form: paper, the path's peak tool speed",
+    )  # fmt: skip
+    peak_acceleration: float | None = declared(
+        None, unit="m/s^2", gt=0.0,
+        rules=(Rule(lambda b, root: b.form != "paper" or b.peak_acceleration is not None,
+                    "a number > 0 with nominal.form = 'paper'", reads=("form",)),),
+        doc="with form: paper, the path's peak acceleration",
+    )  # fmt: skip
 
 
 @dataclass
@@ -157,14 +227,30 @@ class ContactConfig:
     written (a field left out is then 0).
     """
 
-    preset: str = "elastic"  # a name of CONTACT_PRESETS ("elastic", "damped") or "custom"
-    hydroelastic_modulus: float = 1e7  # Pa, of the compliant tool tip
-    #: s/m, used by the "lagged" and "similar" approximations; None: the preset's
-    hunt_crossley_dissipation: float | None = None
-    relaxation_time: float | None = None  # s, used by the "sap" approximation; None: the preset's
-    friction: float = 0.2  # static = dynamic Coulomb coefficient
-    margin: float = 0.0  # m, hydroelastic margin
-    resolution_hint: float = 0.01  # m, compliant tip mesh resolution
+    preset: str = declared(
+        "elastic", choices=lambda: (*CONTACT_PRESETS, "custom"),
+        doc='a name of CONTACT_PRESETS ("elastic", "damped") or "custom"',
+    )  # fmt: skip
+    hydroelastic_modulus: float = declared(
+        1e7,
+        unit="Pa",
+        ge=1e4,
+        le=1e12,
+        doc="of the compliant tool tip (from a soft foam's to a steel's)",
+    )
+    hunt_crossley_dissipation: float | None = declared(
+        None, unit="s/m", ge=0.0, le=1e4,
+        doc='used by the "lagged" and "similar" approximations; null: the preset\'s',
+    )  # fmt: skip
+    relaxation_time: float | None = declared(
+        None, unit="s", ge=0.0, le=10.0,
+        doc='used by the "sap" approximation; null: the preset\'s',
+    )  # fmt: skip
+    friction: float = declared(0.2, ge=0.0, le=10.0, doc="static = dynamic Coulomb coefficient")
+    margin: float = declared(0.0, unit="m", ge=0.0, le=0.01, doc="hydroelastic margin")
+    resolution_hint: float = declared(
+        0.01, unit="m", gt=1e-4, le=0.1, doc="the compliant tip's mesh resolution"
+    )
 
 
 def default_plant_config() -> MultibodyPlantConfig:
@@ -185,13 +271,88 @@ def default_plant_config() -> MultibodyPlantConfig:
     )
 
 
+#: The most plant steps one run may take (``duration / plant.time_step``): a run longer than that
+#: is refused before it starts, with the number. A run simulates about as fast as real time at a
+#: 1 ms step (``drake-contact bench station``), so this is a few tens of minutes of one core, and
+#: ten times the longest shipped scenario's steps.
+MAX_PLANT_STEPS = 500_000
+
+#: Drake's ``MultibodyPlantConfig`` fields, declared here (Drake states no ranges): what the
+#: stations support. Every field of Drake's struct must have one (a test says so).
+PLANT_DECLARATIONS = declare_struct(
+    MultibodyPlantConfig,
+    time_step=Declaration(
+        unit="s",
+        gt=0.0,
+        le=0.005,
+        doc="the discrete plant's step: > 0 (the stations' plants are discrete), at most the "
+        "controller's period",
+    ),  # fmt: skip
+    use_sampled_output_ports=Declaration(doc="Drake's: see default_plant_config"),
+    penetration_allowance=Declaration(unit="m", gt=0.0, le=0.1, doc="Drake's (point contact)"),
+    stiction_tolerance=Declaration(unit="m/s", gt=0.0, le=1.0, doc="Drake's (TAMSI, lagged)"),
+    contact_model=Declaration(
+        choices=("hydroelastic_with_fallback", "hydroelastic", "point"),
+        doc="the tool tip is compliant hydroelastic",
+    ),  # fmt: skip
+    discrete_contact_approximation=Declaration(
+        choices=("sap", "lagged", "similar"),
+        doc="the approximations the stations support (TAMSI has no hydroelastic margin)",
+    ),  # fmt: skip
+    sap_near_rigid_threshold=Declaration(ge=0.0, le=1.0, doc="Drake's (SAP)"),
+    contact_surface_representation=Declaration(choices=("polygon", "triangle"), doc="Drake's"),
+    adjacent_bodies_collision_filters=Declaration(doc="Drake's"),
+)
+
+#: Drake's ``SimulatorConfig`` fields, declared here. The stations' Diagrams are discrete, so the
+#: integrator's fields do not change a run; they are still checked before Drake sees them.
+SIMULATOR_DECLARATIONS = declare_struct(
+    SimulatorConfig,
+    integration_scheme=Declaration(
+        choices=lambda: tuple(_integration_schemes()), doc="Drake's integrator"
+    ),
+    max_step_size=Declaration(unit="s", gt=0.0, le=1.0, doc="Drake's"),
+    accuracy=Declaration(gt=0.0, le=1.0, doc="Drake's"),
+    use_error_control=Declaration(doc="Drake's"),
+    start_time=Declaration(
+        unit="s",
+        ge=0.0,
+        le=0.0,
+        doc="0: a run starts at t = 0 s (its logs and duration count from there)",
+    ),  # fmt: skip
+    target_realtime_rate=Declaration(ge=0.0, doc="Drake's: 0 runs as fast as it can"),
+    publish_every_time_step=Declaration(doc="Drake's"),
+)
+
+
+def _integration_schemes():
+    from pydrake.systems.analysis import GetIntegrationSchemes
+
+    return GetIntegrationSchemes()
+
+
 @dataclass
 class ControllerConfig:
     """The controller's rate and its joint velocity servo."""
 
-    period: float = 0.005  # s, the DS and servo rate (200 Hz as on the paper's robot)
-    #: rad/s: the velocity servo's bandwidth; joint damping Kd = 2 M_jj servo_bandwidth (Kp = 0).
-    servo_bandwidth: float = 100.0
+    period: float = declared(
+        0.005, unit="s", gt=0.0, le=0.1,
+        rules=(Rule(lambda b, root: _whole(b.period / root.plant.time_step) >= 1,
+                    lambda b, root, at: "a whole multiple of plant.time_step = "
+                    f"{root.plant.time_step}"),),
+        doc="the DS and servo rate (200 Hz as on the paper's robot)",
+    )  # fmt: skip
+    servo_bandwidth: float = declared(
+        100.0, unit="rad/s", gt=0.0, le=1e4,
+        doc="the velocity servo's bandwidth; joint damping Kd = 2 M_jj servo_bandwidth (Kp = 0)",
+    )  # fmt: skip
+
+
+def _whole(ratio: float) -> int:
+    """``ratio`` as a whole number, or 0 when it is not one (to 1e-9)."""
+    if not abs(ratio - round(ratio)) <= 1e-9:
+        return 0
+    return int(round(ratio))
 
 
 @dataclass
@@ -200,13 +361,39 @@ class SurfaceMotionConfig:
     ``translation * s(t)`` and its rotation ``tilt_deg * s(t)`` about ``tilt_axis`` through the
     surface point, with ``s = (1 - cos(2 pi frequency (t - start))) / 2`` (0 before ``start``)."""
 
-    translation: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # m, peak, world
-    tilt_deg: float = 0.0  # deg, peak
-    tilt_axis: list[float] = field(default_factory=lambda: [1.0, 0.0, 0.0])  # world (3-D; 2-D: z)
-    frequency: float = 0.1  # Hz: the peak comes at t = start + 1 / (2 frequency)
-    start: float = 0.0  # s: when the motion begins
+    translation: list[float] = declared(
+        factory=lambda: [0.0, 0.0, 0.0], unit="m", size=3, ge=-1.0, le=1.0, doc="peak, world"
+    )
+    tilt_deg: float = declared(0.0, unit="deg", ge=-45.0, le=45.0, doc="peak")
+    tilt_axis: list[float] = declared(
+        factory=lambda: [1.0, 0.0, 0.0], size=3,
+        rules=(Rule(lambda b, root: any(x != 0.0 for x in b.tilt_axis), "a non-zero vector"),),
+        doc="world (3-D; 2-D: z)",
+    )  # fmt: skip
+    frequency: float = declared(
+        0.1, unit="Hz", gt=0.0, le=100.0, doc="the peak comes at t = start + 1 / (2 frequency)"
+    )
+    start: float = declared(0.0, unit="s", ge=0.0, doc="when the motion begins")
     #: campaigns: draw the translation's direction uniformly (same magnitude)
-    random_direction: bool = False
+    random_direction: bool = declared(
+        False, doc="campaigns: draw the translation's direction uniformly (same magnitude)"
+    )
+
+
+def _within_duration(name: str) -> Rule:
+    return Rule(lambda b, root: getattr(b, name) < root.duration,
+                lambda b, root, at: f"< duration = {root.duration} s (the run's length)")  # fmt: skip
+
+
+def _whole_periods(name: str) -> Rule:
+    """A delay of whole controller periods (0 included; null: the field's default)."""
+
+    def test(b, root):
+        value = getattr(b, name)
+        return value is None or value == 0.0 or _whole(value / root.controller.period) > 0
+
+    return Rule(test, lambda b, root, at: "a whole multiple of controller.period = "
+                f"{root.controller.period}")  # fmt: skip
 
 
 @dataclass
@@ -215,24 +402,53 @@ class SensingConfig:
     and the tool's contact force (a wrist F/T sensor's: sampled every controller period, delayed,
     noisy; ``drake_contact.systems.ForceSensor``)."""
 
-    delay: float = 0.0  # s, rounded to whole controller periods
-    position_noise: float = 0.0  # m, per axis, per sample
-    angle_noise_deg: float = 0.0  # deg, per sample
-    use_velocity: bool = True  # the law acts on the velocity relative to the surface
-    force_noise: float = 0.0  # N, per axis, per sample (Gaussian)
-    #: s, a whole number of controller periods; None: one period (a command computed from a
-    #: reading is a tick late on every robot), written as that number at load.
-    force_delay: float | None = None
+    delay: float = declared(
+        0.0, unit="s", ge=0.0, rules=(_within_duration("delay"),),
+        doc="rounded to whole controller periods",
+    )  # fmt: skip
+    position_noise: float = declared(0.0, unit="m", ge=0.0, le=0.1, doc="per axis, per sample")
+    angle_noise_deg: float = declared(0.0, unit="deg", ge=0.0, le=45.0, doc="per sample")
+    use_velocity: bool = declared(True, doc="the law acts on the velocity relative to the surface")
+    force_noise: float = declared(
+        0.0, unit="N", ge=0.0, le=100.0, doc="per axis, per sample (Gaussian)"
+    )
+    force_delay: float | None = declared(
+        None, unit="s", ge=0.0,
+        rules=(
+            Rule(lambda b, root: b.force_delay is None or b.force_delay < root.duration,
+                 lambda b, root, at: f"< duration = {root.duration} s (the run's length)"),
+            _whole_periods("force_delay"),
+        ),
+        doc="a whole number of controller periods; null: one period (a command computed from a "
+        "reading is a tick late on every robot), written as that number at load",
+    )  # fmt: skip
+
+
+def _low_high(name: str) -> Rule:
+    def test(b, root):
+        value = getattr(b, name)
+        return value is None or value[0] <= value[1]
+
+    return Rule(test, "[low, high], low <= high")
 
 
 @dataclass
 class ForceDesignContact:
-    """One box of contacts the tool may have; a field left None is the scenario's own."""
+    """One box of contacts the tool may have; a field left null is the scenario's own."""
 
-    #: Pa, [low, high]: the tool tip's hydroelastic modulus (press curves of the station's tool).
-    modulus: list[float] | None = None
-    dissipation: list[float] | None = None  # s/m, [low, high]: Hunt-Crossley ("lagged", "similar")
-    relaxation_time: list[float] | None = None  # s, [low, high]: SAP's linear dissipation
+    modulus: list[float] | None = declared(
+        None, unit="Pa", size=2, ge=1e4, le=1e12, rules=(_low_high("modulus"),),
+        doc="[low, high]: the tool tip's hydroelastic modulus (press curves of the station's "
+        "tool; as contact.hydroelastic_modulus)",
+    )  # fmt: skip
+    dissipation: list[float] | None = declared(
+        None, unit="s/m", size=2, ge=0.0, le=1e4, rules=(_low_high("dissipation"),),
+        doc='[low, high]: Hunt-Crossley dissipation ("lagged", "similar")',
+    )  # fmt: skip
+    relaxation_time: list[float] | None = declared(
+        None, unit="s", size=2, ge=0.0, le=10.0, rules=(_low_high("relaxation_time"),),
+        doc="[low, high]: SAP's linear dissipation",
+    )  # fmt: skip
 
 
 @dataclass
@@ -240,28 +456,60 @@ class ForceDesignConfig:
     """What the force row is designed for (``law.force_design``): the contacts the tool may have
     and the sensor that reads them. With this block the row's gains, filter, detection level,
     release level, lift speed and departure lead are derived at load, and a different value
-    written beside it in ``modulation`` is refused; a field left None takes the scenario's own
+    written beside it in ``modulation`` is refused; a field left null takes the scenario's own
     (``contact``, ``sensing``), so an empty block designs for exactly what is simulated."""
 
-    #: The contacts, their union: each a box of modulus, dissipation and relaxation time
-    #: (None: one box, the scenario's own contact).
-    contacts: list[ForceDesignContact] | None = None
-    force_noise: float | None = None  # N, per axis, per reading
-    force_delay: float | None = None  # s, the latest reading (whole controller periods)
-    peak_ratio: float = 1.5  # the touch's force peak allowed, over contact_force
-    stiffness_margin: float = 2.0  # stable up to this times the stiffest contact
-    delay_margin_ticks: int = 1  # ... and with this many more ticks of delay
+    contacts: list[ForceDesignContact] | None = declared(
+        None,
+        doc="the contacts, their union: each a box of modulus, dissipation and relaxation time "
+        "(null: one box, the scenario's own contact)",
+    )  # fmt: skip
+    force_noise: float | None = declared(
+        None, unit="N", ge=0.0, le=100.0,
+        doc="the sensor's noise, per axis, per reading (null: sensing.force_noise)",
+    )  # fmt: skip
+    force_delay: float | None = declared(
+        None, unit="s", ge=0.0, le=1.0, rules=(_whole_periods("force_delay"),),
+        doc="the latest reading, whole controller periods (null: sensing.force_delay)",
+    )  # fmt: skip
+    peak_ratio: float = declared(
+        1.5, gt=1.0, le=100.0,
+        doc="the touch's force peak allowed, over contact_force (> 1: the held force itself "
+        "is 1)",
+    )  # fmt: skip
+    stiffness_margin: float = declared(
+        2.0, ge=1.0, le=100.0, doc="stable up to this times the stiffest contact"
+    )
+    delay_margin_ticks: int = declared(
+        1, ge=0, le=100, doc="... and with this many more controller ticks of delay"
+    )
 
 
 @dataclass
 class PushConfig:
     """A push on the end effector: ``force`` (N, world) on the tool during [start, start + duration)."""
 
-    force: list[float] = field(default_factory=lambda: [0.0, 0.0, 0.0])  # N, world: on the tool
-    start: float = 0.0  # s: when the push begins
-    duration: float = 0.0  # s: how long it lasts
-    #: campaigns: draw the force's direction uniformly (same magnitude)
-    random_direction: bool = False
+    force: list[float] = declared(
+        factory=lambda: [0.0, 0.0, 0.0], unit="N", size=3, ge=-500.0, le=500.0,
+        doc="world: on the tool",
+    )  # fmt: skip
+    start: float = declared(
+        0.0, unit="s", ge=0.0,
+        rules=(Rule(lambda b, root: b.start < root.duration,
+                    lambda b, root, at: f"< duration = {root.duration} s (the push begins within "
+                    "the run)"),),
+        doc="when the push begins (within the run)",
+    )  # fmt: skip
+    duration: float = declared(
+        0.0, unit="s", ge=0.0,
+        rules=(Rule(lambda b, root: b.start + b.duration <= root.duration,
+                    lambda b, root, at: f"<= {root.duration - b.start:g} s: the push ends within "
+                    f"the run (push.start + push.duration <= duration = {root.duration} s)"),),
+        doc="how long it lasts (it ends within the run)",
+    )  # fmt: skip
+    random_direction: bool = declared(
+        False, doc="campaigns: draw the force's direction uniformly (same magnitude)"
+    )
 
 
 @dataclass
@@ -269,13 +517,29 @@ class EndingConfig:
     """When a run stops before ``duration`` (its upper bound): once its task has ended
     (``run.ending``). The metrics measure the task up to that instant either way."""
 
-    enabled: bool = True  # false: simulate the whole duration (the same metrics, longer logs)
-    check_ticks: int = 10  # controller ticks between two checks of the end
-    #: m: a departed (or baseline) tool's predicted free path must stay this far above the true
-    #: surface: room for the arm's lag behind the ideal DS and for the path's sampling at the ticks
-    clearance: float = 5e-3
-    rest_speed: float = 1e-3  # m/s: below it, at every plant step, the tool is at rest
-    rest_time: float = 0.5  # s: how long the tool rests, phase and contact unchanged
+    enabled: bool = declared(
+        True, doc="false: simulate the whole duration (the same metrics, longer logs)"
+    )
+    check_ticks: int = declared(
+        10, ge=1, le=100_000, doc="controller ticks between two checks of the end"
+    )
+    clearance: float = declared(
+        5e-3, unit="m", gt=0.0, le=1.0,
+        doc="a departed (or baseline) tool's predicted free path must stay this far above the "
+        "true surface: room for the arm's lag behind the ideal DS and for the path's sampling "
+        "at the ticks",
+    )  # fmt: skip
+    rest_speed: float = declared(
+        1e-3, unit="m/s", gt=0.0, le=1.0,
+        doc="below it, at every plant step, the tool is at rest",
+    )  # fmt: skip
+    rest_time: float = declared(
+        0.5, unit="s", gt=0.0, doc="how long the tool rests, phase and contact unchanged"
+    )
+
+
+def _steps(root) -> float:
+    return root.duration / root.plant.time_step
 
 
 @dataclass
@@ -346,55 +610,121 @@ class HardwareConfig:
 
 @dataclass
 class Scenario:
-    name: str = "custom"  # the scenario's name: its output folder (out/NAME) and its tables' label
-    station: str = "planar"  # a registered station: "planar", "iiwa", "ur5e", ...
-    description: str = ""  # what the scenario does, in a paragraph
-    modulation: ModulationConfig = field(default_factory=ModulationConfig)
-    surface: SurfaceConfig = field(default_factory=SurfaceConfig)
-    nominal: NominalConfig = field(default_factory=NominalConfig)
-    #: Drake's own plant config, applied as is (``AddMultibodyPlant``); see
-    #: ``default_plant_config`` for what the stations simulate.
-    plant: MultibodyPlantConfig = field(default_factory=default_plant_config)
-    #: Drake's own simulator config (``ApplySimulatorConfig`` wherever a run's Simulator is made).
-    #: The stations' Diagrams have no continuous state, so its integrator fields do not matter.
-    simulator: SimulatorConfig = field(default_factory=SimulatorConfig)
-    gravity: list[float] = field(default_factory=lambda: [0.0, -9.81, 0.0])  # m/s^2, world frame
-    contact: ContactConfig = field(default_factory=ContactConfig)
-    controller: ControllerConfig = field(default_factory=ControllerConfig)
-    initial_position: list[float] = field(default_factory=lambda: [0.0, 0.3])  # m: the tool's start
-    initial_velocity: list[float] | None = None  # m/s: the start's velocity (None: at rest)
-    #: m: campaigns draw initial positions uniformly in initial_position +- this (per axis).
-    initial_position_range: list[float] | None = None
-    #: campaigns: "box" draws starts uniformly in the box; "feasible" redraws a start until the
-    #: whole task is feasible from it (``studies.reach.draw_start``; a station that supports reach, on a plane).
-    initial_position_draw: str = "box"
-    #: m: where the true surface is, along the normal, from the plane the law believes in
-    #: (Proposition 4's eta; 0 = known surface). The law always uses ``surface``.
-    surface_offset: float = 0.0
-    #: m: campaigns draw surface_offset uniformly in [low, high].
-    surface_offset_range: list[float] | None = None
-    #: m: x^c, where to touch (on the surface the law believes in; world frame, as x^l and x^s).
-    contact_point: list[float] | None = None
-    leave_point: list[float] | None = None  # m: x^l, where to leave (Scenario 1)
-    stop_point: list[float] | None = None  # m: x^s, where to stop (Scenario 2; x^l or x^s)
-    surface_motion: SurfaceMotionConfig | None = None
-    sensing: SensingConfig = field(default_factory=SensingConfig)
-    #: The contacts and sensor the force row is designed for (derives its gains; None: the
-    #: gains as written in ``modulation``).
-    force_design: ForceDesignConfig | None = None
-    push: PushConfig | None = None
-    #: Set-up 2: a bumpy fender is the true surface, the law's is the plane through its markers.
-    fender: FenderConfig | None = None
-    #: deg: rotates the whole task (surface, task points, start, nominal DS) about the surface
-    #: point: about z for the planar station, about the world x axis for the iiwa. Gravity stays.
-    #: Applied at load; the resolved scenario holds the rotated values and tilt_deg = 0.
-    tilt_deg: float = 0.0
-    duration: float = 8.0  # s: the longest the run simulates (``ending`` may stop it sooner)
-    ending: EndingConfig = field(default_factory=EndingConfig)
-    seed: int = 0  # the random streams' seed (sensor and marker noise; a trial has its own)
-    #: The row of the paper's tables this task reproduces (a key of ``scenario.paper.PAPER``): its
-    #: values are the paper column beside ours. None when the paper has no such task.
-    paper: str | None = None
+    name: str = declared(
+        "custom",
+        rules=(Rule(_is_identifier, "an identifier (letters, digits and _, not starting with a "
+                    "digit): it names the output folder out/NAME"),),
+        doc="the scenario's name: its output folder (out/NAME) and its tables' label",
+    )  # fmt: skip
+    station: str = declared(
+        "planar", choices=lambda: tuple(_registry().station_names()),
+        doc='a registered station: "planar", "iiwa", "ur5e", ...',
+    )  # fmt: skip
+    description: str = declared("", doc="what the scenario does, in a paragraph")
+    modulation: ModulationConfig = declared(factory=ModulationConfig, doc="the law's parameters")
+    surface: SurfaceConfig = declared(factory=SurfaceConfig, doc="the surface the law believes in")
+    nominal: NominalConfig = declared(factory=NominalConfig, doc="the nominal DS")
+    plant: MultibodyPlantConfig = declared(
+        factory=default_plant_config,
+        doc="Drake's own plant config, applied as is (AddMultibodyPlant); see "
+        "default_plant_config for what the stations simulate",
+    )  # fmt: skip
+    simulator: SimulatorConfig = declared(
+        factory=SimulatorConfig,
+        doc="Drake's own simulator config (ApplySimulatorConfig wherever a run's Simulator is "
+        "made). The stations' Diagrams have no continuous state, so its integrator fields do not "
+        "matter",
+    )  # fmt: skip
+    gravity: list[float] = declared(
+        factory=lambda: [0.0, -9.81, 0.0], unit="m/s^2", size=3, ge=-30.0, le=30.0,
+        doc="world frame; each component within 3 g (the arms hold their own weight there)",
+    )  # fmt: skip
+    contact: ContactConfig = declared(factory=ContactConfig, doc="the tool tip's contact")
+    controller: ControllerConfig = declared(factory=ControllerConfig, doc="its rate and servo")
+    initial_position: list[float] = declared(
+        factory=lambda: [0.0, 0.3], unit="m", rules=(_of_dim("initial_position"),),
+        doc="the tool's start",
+    )  # fmt: skip
+    initial_velocity: list[float] | None = declared(
+        None, unit="m/s", ge=-10.0, le=10.0, rules=(_of_dim("initial_velocity"),),
+        doc="the start's velocity (null: at rest)",
+    )  # fmt: skip
+    initial_position_range: list[float] | None = declared(
+        None, unit="m", ge=0.0, le=10.0, rules=(_of_dim("initial_position_range"),),
+        doc="campaigns draw initial positions uniformly in initial_position +- this (per axis)",
+    )  # fmt: skip
+    initial_position_draw: str = declared(
+        "box", choices=("box", "feasible"),
+        doc='campaigns: "box" draws starts uniformly in the box; "feasible" redraws a start '
+        "until the whole task is feasible from it (studies.reach.draw_start; a station that "
+        "supports reach, on a plane)",
+    )  # fmt: skip
+    surface_offset: float = declared(
+        0.0, unit="m", ge=-10.0, le=10.0,
+        doc="where the true surface is, along the normal, from the plane the law believes in "
+        "(Proposition 4's eta; 0 = known surface). The law always uses surface",
+    )  # fmt: skip
+    surface_offset_range: list[float] | None = declared(
+        None, unit="m", size=2, ge=-10.0, le=10.0,
+        rules=(Rule(lambda b, root: b.surface_offset_range is None
+                    or b.surface_offset_range[0] <= b.surface_offset_range[1],
+                    "[low, high], low <= high"),),
+        doc="campaigns draw surface_offset uniformly in [low, high]",
+    )  # fmt: skip
+    contact_point: list[float] | None = declared(
+        None, unit="m", rules=(_of_dim("contact_point"),),
+        doc="x^c, where to touch (on the surface the law believes in; world frame, as x^l and "
+        "x^s)",
+    )  # fmt: skip
+    leave_point: list[float] | None = declared(
+        None, unit="m", rules=(_of_dim("leave_point"),), doc="x^l, where to leave (Scenario 1)"
+    )
+    stop_point: list[float] | None = declared(
+        None, unit="m", rules=(_of_dim("stop_point"),),
+        doc="x^s, where to stop (Scenario 2; x^l or x^s)",
+    )  # fmt: skip
+    surface_motion: SurfaceMotionConfig | None = declared(
+        None, doc="the surface carried by a moving body"
+    )
+    sensing: SensingConfig = declared(factory=SensingConfig, doc="what the controller measures")
+    force_design: ForceDesignConfig | None = declared(
+        None,
+        derives=tuple(f"modulation.{name}" for name in FORCE_DESIGN_FIELDS),
+        doc="the contacts and sensor the force row is designed for: its gains, filter, "
+        "detection and release levels, lift speed and departure lead are derived from them at "
+        "load (null: the gains as written in modulation)",
+    )  # fmt: skip
+    push: PushConfig | None = declared(None, doc="a push on the tool")
+    fender: FenderConfig | None = declared(
+        None,
+        doc="set-up 2: a bumpy fender is the true surface, the law's is the plane through its "
+        "markers",
+    )  # fmt: skip
+    tilt_deg: float = declared(
+        0.0, unit="deg", ge=-90.0, le=90.0,
+        doc="rotates the whole task (surface, task points, start, nominal DS) about the surface "
+        "point: about z for the planar station, about the world x axis for the iiwa. Gravity "
+        "stays. Applied at load; the resolved scenario holds the rotated values and "
+        "tilt_deg = 0",
+    )  # fmt: skip
+    duration: float = declared(
+        8.0, unit="s", gt=0.0,
+        rules=(Rule(lambda b, root: _steps(root) <= MAX_PLANT_STEPS,
+                    lambda b, root, at: f"at most {MAX_PLANT_STEPS} plant steps (MAX_PLANT_STEPS): "
+                    f"duration / plant.time_step = {_steps(root):.4g} steps"),),
+        doc="the longest the run simulates (ending may stop it sooner); at most MAX_PLANT_STEPS "
+        "plant steps",
+    )  # fmt: skip
+    ending: EndingConfig = declared(factory=EndingConfig, doc="when a run ends before duration")
+    seed: int = declared(
+        0, ge=0, le=2**32 - 1,
+        doc="the random streams' seed (sensor and marker noise; a trial has its own)",
+    )  # fmt: skip
+    paper: str | None = declared(
+        None, choices=lambda: tuple(_paper()),
+        doc="the row of the paper's tables this task reproduces (a key of scenario.paper.PAPER): "
+        "its values are the paper column beside ours. null when the paper has no such task",
+    )  # fmt: skip
     #: Drake's LCM buses, ``{name: DrakeLcmParams}`` (``ApplyLcmBusConfig``), for the hardware
     #: commands; the default bus is LCM's default URL.
     lcm_buses: dict[str, DrakeLcmParams] = field(
@@ -412,6 +742,12 @@ class Scenario:
         if other.__class__ is not self.__class__:
             return NotImplemented
         return yaml_dump_typed(self) == yaml_dump_typed(other)
+
+
+def _paper():
+    from drake_contact.scenario.paper import PAPER
+
+    return PAPER
 
 
 #: Named sets of contact properties. "elastic" lets an unmodulated impact bounce; "damped" is the

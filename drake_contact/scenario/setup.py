@@ -14,7 +14,7 @@ from drake_contact.law import ContactTransitionLaw
 from drake_contact.law.nominal import LinearSecondOrderDS
 from drake_contact.scenario.derive import derive_parameters, underived_force_row
 from drake_contact.scenario.schema import Scenario
-from drake_contact.scenario.validate import checked_parts
+from drake_contact.scenario.validate import check_declared, checked_parts
 
 
 @dataclass(frozen=True, eq=False)
@@ -105,6 +105,7 @@ def resolve(scenario: Scenario) -> Setup:
         raise TypeError(
             f"scenario = a {type(scenario).__name__} is invalid: allowed a Scenario (a Setup is resolved)"
         )
+    check_declared(scenario)  # every field, before any derivation
     resolved = copy.deepcopy(derived(scenario))
     law, true, nominal = checked_parts(resolved)
     return Setup(

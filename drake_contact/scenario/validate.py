@@ -1,5 +1,11 @@
-"""Every check a scenario must pass before anything is simulated: one pass over the derived scenario
-(``resolve`` runs it after ``derive_parameters``), each failure a ValueError naming the field."""
+"""Every check a scenario must pass before anything is simulated, each failure a ValueError naming
+the field the user wrote. Two passes: ``check_declared``, before any derivation, checks every field
+of every block against its declaration (``drake_contact.declared``: type, range, allowed
+combinations; Drake's own plant and simulator fields included, before Drake sees them), and
+``checked_parts``, on the derived scenario, what needs the parts built (task points on the
+surface, a start above it, a fender's markers on its panel)."""
+
+import typing
 
 import numpy as np
 from pydrake.multibody.plant import MultibodyPlantConfig
@@ -7,9 +13,14 @@ from pydrake.systems.analysis import SimulatorConfig
 
 from drake_contact import checks as _v
 from drake_contact import registry
+from drake_contact.declared import block_type, check_block, fields_of, kind_of
 from drake_contact.scenario.build import make_law, make_nominal, surface_is_flat, true_surface
-from drake_contact.scenario.paper import PAPER
-from drake_contact.scenario.schema import ContactConfig, EndingConfig, Scenario
+from drake_contact.scenario.schema import (
+    ContactConfig,
+    EndingConfig,
+    ModulationConfig,
+    Scenario,
+)
 
 #: m: how far a task point (contact_point, leave_point, stop_point) may lie from the surface the
 #: law believes in. They are where the tool is while in contact, so on that surface; in contact the
@@ -20,24 +31,96 @@ from drake_contact.scenario.schema import ContactConfig, EndingConfig, Scenario
 TASK_POINT_TOLERANCE = 1e-3
 
 
+def _blocks(scenario_cls=Scenario):
+    """``(dotted key, block class)`` of every block of the schema, from the top."""
+    out, pending = [], [("", scenario_cls)]
+    while pending:
+        key, cls = pending.pop(0)
+        out.append((key, cls))
+        for f in fields_of(cls):
+            if kind_of(f.type) == "block":
+                block = typing.get_args(f.type) or (f.type,)
+                pending.append((f"{key}{f.name}.", next(b for b in block if b is not type(None))))
+    return out
+
+
+def derived_fields(scenario) -> dict[str, frozenset[str]]:
+    """``{block key: the fields of that block derived at load}`` from the fields set in
+    ``scenario`` (a ``Scenario`` or its mapping): each declared ``derives`` of a field that is not
+    null, a name of the field's own block or a dotted one from the top (``force_design``
+    derives ``modulation.force_gain``, ...)."""
+    out: dict[str, set[str]] = {}
+    raw = isinstance(scenario, dict)
+    for key, cls in _blocks():
+        block = _block_at(scenario, key, raw)
+        if block is None or (raw and not isinstance(block, dict)):
+            continue
+        for f in fields_of(cls):
+            if not f.declaration.derives:
+                continue
+            value = block.get(f.name) if raw else getattr(block, f.name)
+            if value is None:
+                continue
+            for name in f.declaration.derives:
+                where, _, field = (name if "." in name else key + name).rpartition(".")
+                out.setdefault(where + "." if where else "", set()).add(field)
+    return {k: frozenset(v) for k, v in out.items()}
+
+
+def _block_at(scenario, key: str, raw: bool):
+    block = scenario
+    for part in key.rstrip(".").split(".") if key else ():
+        if raw and not isinstance(block, dict):
+            return None  # a block written as something else: check_declared names it
+        block = block.get(part) if raw else getattr(block, part)
+        if block is None:
+            return None
+    return block
+
+
+def check_declared(scenario) -> None:
+    """Every declared field of ``scenario`` (a ``Scenario``, or the mapping of its fields a YAML
+    file gave) and of its blocks, then their rules: before any derivation, so a message names the
+    field as the user wrote it. A mapping's values are checked (not its rules: the typed scenario
+    is checked again, whole). Rules that read a field the scenario derives (Proposition 1's rho
+    and omega from normal_limits, the force row from force_design) are checked after the
+    derivation, by the law's own parameters."""
+    raw = isinstance(scenario, dict)
+    derived = derived_fields(scenario)
+    for key, cls in _blocks():
+        block = _block_at(scenario, key, raw)
+        if block is None or (raw and not isinstance(block, dict)):
+            continue
+        check_block(cls, block, key, root=scenario, derived=derived.get(key, frozenset()),
+                    rules=not raw)  # fmt: skip
+        for f in fields_of(cls):  # a list of blocks (force_design.contacts): each is checked
+            items = block.get(f.name) if raw else getattr(block, f.name)
+            if kind_of(f.type) == "blocks" and items is not None:
+                for i, item in enumerate(items):
+                    check_block(block_type(f.type), item, f"{key}{f.name}[{i}].", root=scenario,
+                                rules=not raw)  # fmt: skip
+
+
 def validate_scenario(scenario: Scenario) -> None:
-    """Every check that can fail, run before any simulation starts (``resolve`` runs them once,
-    on the derived scenario)."""
-    checked_parts(scenario)
+    """Every check that can fail, run before any simulation starts (``resolve`` runs them:
+    ``check_declared`` before the derivation, ``checked_parts`` after it)."""
+    from drake_contact.scenario.setup import derived  # setup imports this module
+
+    check_declared(scenario)
+    checked_parts(derived(scenario))
 
 
 def checked_parts(scenario: Scenario):
-    """``validate_scenario``'s checks, in order; returns the parts they built to check them:
-    ``(law, true surface, nominal)`` (``resolve`` keeps them in the ``Setup``)."""
-    _v.choice("station", scenario.station, registry.station_names())
-    _v.choice("modulation.baseline", scenario.modulation.baseline, registry.baseline_names())
+    """The checks of a derived scenario that need its parts built (``check_declared`` has checked
+    every field before the derivation); returns the parts they built: ``(law, true surface,
+    nominal)`` (``resolve`` keeps them in the ``Setup``)."""
+    check_declared(scenario)  # the derived values too (a derivation cannot leave a range)
     fender = scenario.fender
     panel = None
     if fender is not None:
         panel = validate_fender(scenario)
     law = make_law(scenario)
     true = panel if panel is not None else true_surface(scenario, law.surface)
-    d = law.dim
     # A fender's task points are on the panel the tool touches, not on the law's plane.
     on = law.surface if fender is None else true
     for name in ("contact_point", "leave_point", "stop_point"):
@@ -51,43 +134,11 @@ def checked_parts(scenario: Scenario):
                     f"a point on the surface, within {TASK_POINT_TOLERANCE * 1e3:g} mm "
                     f"(it is {off * 1e3:.4g} mm off; the tool reaches it in contact)",
                 )
-    station_dim = registry.station(scenario.station).dim
-    if d != station_dim:
-        _v.fail(
-            "surface.normal",
-            scenario.surface.normal,
-            f"{station_dim} numbers for the {scenario.station} station",
-        )
     nominal = make_nominal(scenario)
-    if nominal.target.shape[0] != d:
-        _v.fail("nominal.target", scenario.nominal.target, f"a vector of {d} numbers")
-    _v.vector("initial_position", scenario.initial_position, d)
-    if scenario.initial_velocity is not None:
-        _v.vector("initial_velocity", scenario.initial_velocity, d)
-    if scenario.initial_position_range is not None:
-        spread = _v.vector("initial_position_range", scenario.initial_position_range, d)
-        if np.any(spread < 0):
-            _v.fail("initial_position_range", spread, "half-widths >= 0")
-    _v.choice("initial_position_draw", scenario.initial_position_draw, ("box", "feasible"))
-    _v.finite_scalar("surface_offset", scenario.surface_offset)
     motion = scenario.surface_motion
-    if motion is not None:
-        _v.vector("surface_motion.translation", motion.translation, 3)
-        _v.finite_scalar("surface_motion.tilt_deg", motion.tilt_deg)
-        axis = _v.vector("surface_motion.tilt_axis", motion.tilt_axis, 3)
-        if not np.linalg.norm(axis) > 0:
-            _v.fail("surface_motion.tilt_axis", motion.tilt_axis, "a non-zero vector")
-        _v.positive("surface_motion.frequency", motion.frequency)
-        _v.nonnegative("surface_motion.start", motion.start)
-        if not surface_is_flat(scenario.surface):
-            _v.fail("surface_motion", "set", "none for a curved surface (planes only)")
+    if motion is not None and not surface_is_flat(scenario.surface):
+        _v.fail("surface_motion", "set", "none for a curved surface (planes only)")
     sensing = scenario.sensing
-    _v.nonnegative("sensing.delay", sensing.delay)
-    _v.nonnegative("sensing.position_noise", sensing.position_noise)
-    _v.nonnegative("sensing.angle_noise_deg", sensing.angle_noise_deg)
-    _v.nonnegative("sensing.force_noise", sensing.force_noise)
-    if sensing.force_delay is not None:
-        _v.nonnegative("sensing.force_delay", sensing.force_delay)
     m = scenario.modulation
     noise = sensing.force_noise
     if m.force_filter_bandwidth is not None:
@@ -102,16 +153,6 @@ def checked_parts(scenario: Scenario):
             f">= 5 sigma of the (filtered) sensed force = {5.0 * noise} N with contact_detection = "
             f"{m.contact_detection!r}",
         )
-    if scenario.push is not None:
-        _v.vector("push.force", scenario.push.force, 3)
-        _v.nonnegative("push.start", scenario.push.start)
-        _v.nonnegative("push.duration", scenario.push.duration)
-    if scenario.surface_offset_range is not None:
-        lo, hi = _v.vector("surface_offset_range", scenario.surface_offset_range, 2)
-        if not lo <= hi:
-            _v.fail(
-                "surface_offset_range", scenario.surface_offset_range, "[low, high], low <= high"
-            )
     start = np.array(scenario.initial_position, float)
     height = float(law.surface.distance(start))
     if not height > 0.0:
@@ -133,46 +174,12 @@ def checked_parts(scenario: Scenario):
                 f"[low, high] with high < {height:.4g} m, the start's height above the believed "
                 "surface",
             )
-    _v.positive("duration", scenario.duration)
-    validate_ending(scenario.ending)
-    if scenario.paper is not None:
-        _v.choice("paper", scenario.paper, tuple(PAPER))
-    if scenario.seed < 0:
-        _v.fail("seed", scenario.seed, ">= 0")
-    validate_plant(scenario.plant, contact=scenario.contact, gravity=scenario.gravity)
-    validate_simulator(scenario.simulator)
-    p = scenario.plant
-    geometry = scenario.surface.collision_geometry
-    _v.choice("surface.collision_geometry", geometry, ("box", "halfspace"))
-    if geometry == "halfspace" and not surface_is_flat(scenario.surface):
-        _v.fail("surface.collision_geometry", geometry, "'box' for a curved surface")
-    k = scenario.controller
-    period = _v.positive("controller.period", k.period)
-    ratio = period / p.time_step
-    if abs(ratio - round(ratio)) > 1e-9 or round(ratio) < 1:
-        _v.fail(
-            "controller.period", k.period, f"a whole multiple of plant.time_step = {p.time_step}"
-        )
-    _v.positive("controller.servo_bandwidth", k.servo_bandwidth)
-    ticks = sensing.force_delay / period
-    if abs(ticks - round(ticks)) > 1e-9:
-        _v.fail(
-            "sensing.force_delay",
-            sensing.force_delay,
-            f"a whole multiple of controller.period = {period}",
-        )
     validate_hardware(scenario)
     return law, true, nominal
 
 
 def validate_ending(ending: EndingConfig) -> None:
-    if isinstance(ending.check_ticks, bool) or not isinstance(ending.check_ticks, int):
-        _v.fail("ending.check_ticks", ending.check_ticks, "a whole number of ticks >= 1")
-    if ending.check_ticks < 1:
-        _v.fail("ending.check_ticks", ending.check_ticks, "a whole number of ticks >= 1")
-    _v.positive("ending.clearance", ending.clearance)
-    _v.positive("ending.rest_speed", ending.rest_speed)
-    _v.positive("ending.rest_time", ending.rest_time)
+    check_block(EndingConfig, ending, "ending.")
 
 
 def validate_fender(scenario: Scenario):
@@ -211,50 +218,27 @@ def validate_fender(scenario: Scenario):
     return panel
 
 
-#: ``MultibodyPlantConfig.discrete_contact_approximation``s the stations support (TAMSI has no
-#: hydroelastic margin; "" would be TAMSI).
-DISCRETE_CONTACT_APPROXIMATIONS = ("sap", "lagged", "similar")
-#: ``MultibodyPlantConfig.contact_model``s: the tool tip is compliant hydroelastic.
-CONTACT_MODELS = ("hydroelastic_with_fallback", "hydroelastic", "point")
-
-
 def validate_plant(
     plant: MultibodyPlantConfig,
     *,
     contact: ContactConfig | None = None,
     gravity=(0.0, 0.0, -9.81),
 ) -> None:
-    """The plant's, contact's and gravity's checks (also used by runs that have no scenario)."""
-    _v.positive("plant.time_step", plant.time_step)
-    _v.choice(
-        "plant.discrete_contact_approximation",
-        plant.discrete_contact_approximation,
-        DISCRETE_CONTACT_APPROXIMATIONS,
-    )
-    _v.choice("plant.contact_model", plant.contact_model, CONTACT_MODELS)
-    if not isinstance(plant.use_sampled_output_ports, bool):
-        _v.fail("plant.use_sampled_output_ports", plant.use_sampled_output_ports, "true or false")
-    _v.vector("gravity", gravity, 3)
+    """The plant's, contact's and gravity's declared checks (also for runs without a scenario)."""
+    check_block(MultibodyPlantConfig, plant, "plant.")
+    check_block(Scenario, {"gravity": list(gravity)}, "", rules=False)
     if contact is not None:
         validate_contact(contact)
 
 
 def validate_contact(contact: ContactConfig) -> None:
-    """The values of a contact block whose preset is applied (``derive.resolve_contact``)."""
-    c = contact
-    _v.positive("contact.hydroelastic_modulus", c.hydroelastic_modulus)
-    _v.nonnegative("contact.hunt_crossley_dissipation", c.hunt_crossley_dissipation)
-    _v.nonnegative("contact.relaxation_time", c.relaxation_time)
-    _v.nonnegative("contact.friction", c.friction)
-    _v.nonnegative("contact.margin", c.margin)
-    _v.positive("contact.resolution_hint", c.resolution_hint)
+    """The values of a contact block (``ContactConfig``'s declarations)."""
+    check_block(ContactConfig, contact, "contact.")
 
 
 def validate_simulator(config: SimulatorConfig) -> None:
-    """The run starts at t = 0 (its logs and ``duration`` count from there)."""
-    if config.start_time != 0.0:
-        _v.fail("simulator.start_time", config.start_time, "0 (a run starts at t = 0 s)")
-    _v.nonnegative("simulator.target_realtime_rate", config.target_realtime_rate)
+    """Drake's simulator config against its declarations (``SIMULATOR_DECLARATIONS``)."""
+    check_block(SimulatorConfig, config, "simulator.")
 
 
 def validate_hardware(scenario: Scenario) -> None:

@@ -320,6 +320,11 @@ def SolveToolNormalIK(plant, arm: ArmModel, p_WT, normal, q_seed=None) -> np.nda
     return SolveToolIK(plant, tip, p_WT, R_WE, q_seed)
 
 
+class UnreachableStartError(ValueError):
+    """The arm cannot put its tool at ``initial_position`` normal to the surface (a campaign's
+    trial draws another start when its run refuses one: ``studies.trials.run_trial``)."""
+
+
 def start_normal(setup) -> np.ndarray:
     """The surface's outward normal at ``initial_position``: the plane's normal, or the local
     normal of a curved surface there (the one the tool starts along)."""
@@ -350,11 +355,14 @@ def SetArmInitialState(station: Station, context, setup) -> None:
     R_WE = turned_to_normal(controller.R_WE_nominal, normal)
     q0 = SolveToolIK(control, tip, scenario.initial_position, R_WE, controller.nominal_posture)
     if q0 is None:
-        _v.fail(
-            "initial_position",
-            scenario.initial_position,
-            "a point the arm reaches with the tool normal to the surface",
-        )
+        try:
+            _v.fail(
+                "initial_position",
+                scenario.initial_position,
+                "a point the arm reaches with the tool normal to the surface",
+            )
+        except ValueError as error:
+            raise UnreachableStartError(str(error)) from None
     v0 = np.zeros(control.num_velocities())
     if scenario.initial_velocity is not None:
         control_context = control.CreateDefaultContext()

@@ -26,7 +26,6 @@ request; a larger ``trials`` extends it (trial i's draws depend on the seed and 
 from __future__ import annotations
 
 import json
-import os
 import signal
 import sys
 from pathlib import Path
@@ -36,17 +35,18 @@ from pydrake.common.yaml import yaml_load_typed
 from drake_contact import __version__, registry
 from drake_contact import checks as _v
 from drake_contact.metrics.records import TrialDraw, TrialRecord, keys, read_records, scan_records
+from drake_contact.outputs.files import append_line, claim_folder, write_json, write_text
 from drake_contact.scenario import Scenario, Setup, dump_scenario, scenario_to_dict
 from drake_contact.studies.dask_runs import connect, run_dask
 from drake_contact.studies.pool import run_local
 from drake_contact.studies.trials import TrialSpec, run_trial, trial_specs
 
+#: The largest campaign seed (as a scenario's ``seed``: 32 bits).
+MAX_SEED = 2**32 - 1
+
 
 def _append(path: Path, record: dict) -> None:
-    with open(path, "a") as f:
-        f.write(json.dumps(record) + "\n")
-        f.flush()
-        os.fsync(f.fileno())
+    append_line(path, json.dumps(record))
 
 
 def _set_aside(path: Path, records, corrupt) -> None:
@@ -61,9 +61,7 @@ def _set_aside(path: Path, records, corrupt) -> None:
                 "again",
                 file=sys.stderr,
             )
-    temporary = path.with_suffix(".jsonl.tmp")
-    temporary.write_text("".join(json.dumps(r) + "\n" for _, r in records))
-    os.replace(temporary, path)
+    write_text(path, "".join(json.dumps(r) + "\n" for _, r in records))
 
 
 class _TerminatedError(Exception):
@@ -85,22 +83,28 @@ def RunCampaign(
     dask_address: str | None = None,
     progress: bool = True,
     overrides: tuple[str, ...] | list[str] = (),
+    overwrite: bool = False,
 ) -> list[TrialRecord]:
     """Runs (or completes) a campaign; returns every record of ``trials.jsonl`` in trial order.
 
     ``overrides`` (the ``--set`` texts the scenario was loaded with) are recorded in
-    ``campaign.json`` so that a resume with others is refused by name."""
-    if not isinstance(seed, int) or seed < 0:
-        _v.fail("seed", seed, "a whole number >= 0")
-    if not isinstance(trials, int) or trials < 1:
+    ``campaign.json`` so that a resume with others is refused by name. ``output_dir`` must be
+    empty, or hold this campaign (``resume``) or a campaign to replace (``overwrite``):
+    ``outputs.files.claim_folder``."""
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        _v.fail("seed", seed, f"a whole number >= 0, <= {MAX_SEED}")
+    if isinstance(trials, bool) or not isinstance(trials, int) or trials < 1:
         _v.fail("trials", trials, "a whole number >= 1")
-    if not isinstance(workers, int) or workers < 1:
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         _v.fail("workers", workers, "a whole number >= 1")
     if baseline is not None:
         _v.choice("baseline", baseline, registry.baseline_names())
     specs = trial_specs(setup, trials, seed, baseline)
     about = {"seed": seed, "baseline": baseline, "overrides": list(overrides), "trials": trials}
-    return RunTrials(setup, specs, output_dir, about, workers, resume, dask_address, progress)
+    return RunTrials(
+        setup, specs, output_dir, about, workers, resume, dask_address, progress,
+        overwrite=overwrite,
+    )  # fmt: skip
 
 
 def RunTrials(
@@ -112,6 +116,9 @@ def RunTrials(
     resume: bool = False,
     dask_address: str | None = None,
     progress: bool = True,
+    *,
+    kind: str = "campaign",
+    overwrite: bool = False,
 ) -> list[TrialRecord]:
     """Runs the specs not yet in ``output_dir/trials.jsonl``; returns all its records, in order.
 
@@ -120,9 +127,13 @@ def RunTrials(
     version added) is written to ``campaign.json``; every check runs before anything is written.
     """
     scenario = setup.scenario
-    if not isinstance(workers, int) or workers < 1:
+    if isinstance(workers, bool) or not isinstance(workers, int) or workers < 1:
         _v.fail("workers", workers, "a whole number >= 1")
     about = {"scenario": scenario.name, **about, "version": __version__}
+    output_dir = Path(output_dir)
+    claim_folder(
+        output_dir, kind, name="output_dir", resume=resume, overwrite=overwrite, create=False
+    )
     path = output_dir / "trials.jsonl"
     records, corrupt = [], []
     if path.exists():
@@ -134,11 +145,12 @@ def RunTrials(
     done = {(r["trial"], r["case"]) for _, r in records}
     todo = [s for s in specs if s.key not in done]
     client = connect(dask_address) if todo else None
-    output_dir.mkdir(parents=True, exist_ok=True)
+    claim_folder(output_dir, kind, name="output_dir", resume=resume, overwrite=overwrite,
+                 scenario=scenario.name)  # fmt: skip
     if corrupt or (path.exists() and not path.read_text().endswith("\n")):
         _set_aside(path, records, corrupt)
     dump_scenario(scenario, output_dir / "scenario.yaml")
-    (output_dir / "campaign.json").write_text(json.dumps(about, indent=2) + "\n")
+    write_json(output_dir / "campaign.json", about)
     if todo:
         _execute(todo, path, workers, client, progress, total=len(specs))
     records = read_records(path)
@@ -189,7 +201,10 @@ def _check_draws(path: Path, records, specs) -> None:
         spec = by_key.get((record["trial"], record["case"]))
         if spec is None:
             continue
-        draws = {"seed": list(spec.seed)} | {k: getattr(spec, k) for k in keys(TrialDraw)}
+        drawn = [k for k in keys(TrialDraw) if hasattr(spec, k)]
+        if record.get("start_redraws"):  # the run refused the drawn start: another was drawn
+            drawn.remove("initial_position")
+        draws = {"seed": list(spec.seed)} | {k: getattr(spec, k) for k in drawn}
         for field, drawn in (draws | {"overrides": list(spec.overrides)}).items():
             if record.get(field) != drawn:
                 _v.fail(

@@ -4,6 +4,7 @@ through its executor (``run_dask``), the scheduler running again a trial whose w
 from __future__ import annotations
 
 import concurrent.futures as cf
+import itertools
 
 from drake_contact import checks as _v
 from drake_contact.studies.pool import trial_name
@@ -11,6 +12,10 @@ from drake_contact.studies.trials import failed_record
 
 #: s: how long a Dask scheduler has to answer before the campaign is refused (it starts nothing)
 DASK_CONNECT_TIMEOUT = 5.0
+
+#: Trials in flight per Dask worker (``run_dask``): enough to keep each busy, few enough that
+#: a campaign of any size holds a bounded number of specs and results at once.
+DASK_WINDOW_PER_WORKER = 4
 
 
 def connect(dask_address: str | None):
@@ -50,12 +55,22 @@ def run_dask(specs, client, trial, sink, say) -> None:
     from distributed import KilledWorker
 
     executor = client.get_executor()
-    futures = {executor.submit(trial, spec): spec for spec in specs}
+    # A bounded window of trials in flight, topped up as they finish: the scheduler and this
+    # process hold a window's specs and results, not the campaign's.
+    window = DASK_WINDOW_PER_WORKER * max(1, len(client.scheduler_info().get("workers", {})))
+    queue = iter(specs)
+    futures = {}
+    for spec in itertools.islice(queue, window):
+        futures[executor.submit(trial, spec)] = spec
     deaths: dict[tuple, int] = {}
     pending = set(futures)
     try:
         while pending:
             done, pending = cf.wait(pending, return_when=cf.FIRST_COMPLETED)
+            for spec in itertools.islice(queue, len(done)):
+                future = executor.submit(trial, spec)
+                futures[future] = spec
+                pending.add(future)
             for future in done:
                 spec = futures.pop(future)
                 try:

@@ -4,7 +4,6 @@ forces``; ``forces.json`` and ``table.md``)."""
 
 from __future__ import annotations
 
-import json
 from dataclasses import asdict, dataclass
 from pathlib import Path
 
@@ -34,8 +33,9 @@ class HeldRun:
     peak_normal_force: float | None  # N, the largest from the touch to the departure switch
 
 
-def sweep_forces(scenarios, forces, *, overrides=()) -> list[HeldRun]:
-    """Runs every scenario of ``scenarios`` at every preload of ``forces`` (N, > 0)."""
+def sweep_forces(scenarios, forces, *, overrides=(), before=None) -> list[HeldRun]:
+    """Runs every scenario of ``scenarios`` at every preload of ``forces`` (N, > 0); ``before()``
+    is called once every set-up is checked, before the first run (the CLI claims its folder)."""
     from drake_contact.run import RunScenario
     from drake_contact.scenario import load_setup
 
@@ -46,6 +46,8 @@ def sweep_forces(scenarios, forces, *, overrides=()) -> list[HeldRun]:
         for name in scenarios
         for force in forces
     ]
+    if before is not None:
+        before()
     runs = []
     for setup in setups:
         result = RunScenario(setup)
@@ -109,5 +111,7 @@ def forces_markdown(runs: list[HeldRun]) -> str:
 
 def write_forces(runs: list[HeldRun], out: Path) -> None:
     out.mkdir(parents=True, exist_ok=True)
-    (out / "forces.json").write_text(json.dumps([asdict(r) for r in runs], indent=2) + "\n")
-    (out / "table.md").write_text(forces_markdown(runs))
+    from drake_contact.outputs.files import write_json, write_text
+
+    write_json(out / "forces.json", [asdict(r) for r in runs])
+    write_text(out / "table.md", forces_markdown(runs))

@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -22,9 +21,10 @@ from pydrake.common.yaml import yaml_dump_typed
 from drake_contact import checks as _v
 from drake_contact import registry
 from drake_contact.metrics.records import map_metrics
+from drake_contact.outputs.files import write_json
 from drake_contact.scenario import ContactConfig, Scenario, Setup
 from drake_contact.studies.campaign import RunTrials
-from drake_contact.studies.trials import TrialSpec, draw_trial
+from drake_contact.studies.trials import TrialSpec, draw_trial, trial_setup
 
 #: The metrics averaged per cell and case (derived from ``metrics.records.RunMetrics``).
 MAP_METRICS = map_metrics()
@@ -100,17 +100,37 @@ def RunStabilityMap(
     resume: bool = False,
     dask_address: str | None = None,
     progress: bool = True,
+    overwrite: bool = False,
 ) -> dict:
     """Runs the map's trials and writes ``map.json``; returns its ``StabilityMap``."""
     _v.choice("baseline", baseline, registry.baseline_names())
     if not isinstance(trials_per_cell, int) or trials_per_cell < 1:
         _v.fail("trials_per_cell", trials_per_cell, "a whole number >= 1")
     specs = map_specs(setup, grid, baseline, trials_per_cell, seed)
+    check_cells(grid, specs, trials_per_cell)
     about = {"map": vars(grid), "baseline": baseline, "trials_per_cell": trials_per_cell}
-    records = RunTrials(setup, specs, output_dir, about, workers, resume, dask_address, progress)
+    records = RunTrials(
+        setup, specs, output_dir, about, workers, resume, dask_address, progress,
+        kind="map", overwrite=overwrite,
+    )  # fmt: skip
     result = summarize_map(setup, grid, records, baseline, trials_per_cell)
-    (output_dir / "map.json").write_text(json.dumps(result.as_json(), indent=2) + "\n")
+    write_json(output_dir / "map.json", result.as_json())
     return result
+
+
+def check_cells(grid: MapGrid, specs, trials_per_cell: int) -> None:
+    """Resolves every cell's first trial before the first simulation, so a cell the scenario
+    cannot run is refused, named by its grid values, instead of recorded failed."""
+    first = {}
+    for spec in specs:
+        first.setdefault(spec.index // trials_per_cell, spec)
+    for cell, (d, delta, c) in enumerate(grid.cells()):
+        try:
+            trial_setup(first[cell])
+        except ValueError as error:
+            raise ValueError(
+                f"map cell (dissipation={d:g}, delta={delta:g}, time_scale={c:g}): {error}"
+            ) from None
 
 
 @dataclass(frozen=True)

@@ -284,10 +284,12 @@ def draw_start(
     checker: TaskChecker | None = None,
     max_draws: int = MAX_DRAWS,
     surface_offset: float = 0.0,
+    stream: tuple[int, ...] = (),
 ) -> tuple[list[float], int]:
     """Trial ``index``'s start: uniform in the start box, redrawn until the whole task is feasible
     from it (the exact check, not the map) on the true surface, ``surface_offset`` (eta, m) along
-    the normal from the believed one. A function of (seed, index) and eta alone.
+    the normal from the believed one. A function of (seed, index) and eta alone (and ``stream``:
+    another stream of the trial's seed, for a start its run refused, ``trials.redrawn``).
 
     Returns ``(start, draws)``. The first draw is the one ``trials.draw_trial`` makes from the
     same generator, so a box the arm fully reaches gives the plain draw's starts. Raises
@@ -295,7 +297,7 @@ def draw_start(
     """
     centre, half = box_of(setup)
     checker = checker or TaskChecker(setup)
-    rng = np.random.default_rng([seed, index])
+    rng = np.random.default_rng([seed, index, *stream])
     for k in range(1, int(max_draws) + 1):
         start = centre + rng.uniform(-1.0, 1.0, 3) * half
         if checker.check_on_true_surface(start, surface_offset).feasible:

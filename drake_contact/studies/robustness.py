@@ -26,8 +26,8 @@ from drake_contact import checks as _v
 from drake_contact import registry
 from drake_contact.scenario import Setup
 from drake_contact.scenario.derive import underived_force_row
-from drake_contact.scenario.load import trial_setup
-from drake_contact.studies.campaign import RunTrials
+from drake_contact.scenario.load import checked_overrides, trial_setup
+from drake_contact.studies.campaign import MAX_SEED, RunTrials
 from drake_contact.studies.trials import TrialSpec
 
 #: The held force within this fraction of contact_force at every plant step.
@@ -105,6 +105,51 @@ def cell_overrides(cell: dict) -> tuple[str, ...]:
     )
 
 
+#: The scenario fields each axis of the grid sets (``cell_overrides``), checked per value
+#: against their declarations before anything runs.
+AXIS_FIELDS = {
+    "modulus": ("contact.hydroelastic_modulus",),
+    "dissipation": ("contact.hunt_crossley_dissipation", "contact.relaxation_time"),
+    "solver": ("plant.discrete_contact_approximation",),
+    "force_noise": ("sensing.force_noise",),
+    "force_delay": ("sensing.force_delay",),
+    "forces": ("modulation.contact_force",),
+}
+
+
+def check_axes(scenario, grid: RobustnessGrid) -> None:
+    """Every value of every axis, set alone on ``scenario``, against the declaration of each field
+    it sets (a delay of whole controller periods, a modulus within the contact's range, ...): a
+    ValueError naming the axis (``robustness.force_delay``) and the field, before any cell is
+    resolved or run. What the force row's design refuses is a cell's result (``refusal``)."""
+    pairs = grid.sensor_pairs()
+    values = {
+        "modulus": grid.modulus, "dissipation": grid.dissipation, "solver": grid.solver,
+        "force_noise": sorted({n for n, _ in pairs}), "force_delay": sorted({t for _, t in pairs}),
+        "forces": grid.forces,
+    }  # fmt: skip
+    for axis, axis_values in values.items():
+        for value in axis_values:
+            cell = dict(force=1.0, modulus=1e7, dissipation=0.0, solver="lagged", noise=0.0,
+                        delay=0.0)  # fmt: skip
+            cell[_CELL_KEYS[axis]] = value
+            overrides = [
+                o for o in cell_overrides(cell) if o.split("=")[0] in AXIS_FIELDS[axis]
+            ]
+            if axis in ("modulus", "dissipation"):
+                overrides.insert(0, "contact.preset=custom")
+            try:
+                checked_overrides(scenario, overrides)
+            except ValueError as error:
+                _v.fail(f"robustness.{axis}", value, f"a value its field takes ({error})")
+
+
+_CELL_KEYS = {
+    "modulus": "modulus", "dissipation": "dissipation", "solver": "solver",
+    "force_noise": "noise", "force_delay": "delay", "forces": "force",
+}  # fmt: skip
+
+
 def refusal(scenario_yaml: str, cell: dict) -> str | None:
     """Why the cell's scenario (the campaign's, with the cell's fields, as its trial resolves it)
     cannot run (the design's or the scenario's refusal), or None."""
@@ -125,9 +170,17 @@ def RunRobustness(
     resume: bool = False,
     dask_address: str | None = None,
     progress: bool = True,
+    overwrite: bool = False,
 ) -> dict:
-    """Checks every cell, runs those that resolve and returns the summary (``summarize``)."""
+    """Checks every cell, runs those that resolve and returns the summary (``summarize``).
+    ``output_dir`` must be empty, or hold this grid (``resume``) or a grid to replace
+    (``overwrite``): ``outputs.files.claim_folder``."""
     scenario = setup.scenario
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        _v.fail("seed", seed, f"a whole number >= 0, <= {MAX_SEED}")
+    if not isinstance(grid, RobustnessGrid):
+        raise TypeError(f"grid = {grid!r} is invalid: allowed a RobustnessGrid")
+    check_axes(scenario, grid)
     # Each cell's force row is derived again for its own preload, contact and sensor.
     text = yaml_dump_typed(underived_force_row(scenario))
     cells = grid.cells()
@@ -141,7 +194,10 @@ def RunRobustness(
         if why is None
     ]
     about = {"robustness": asdict(grid), "seed": seed}
-    records = RunTrials(setup, specs, output_dir, about, workers, resume, dask_address, progress)
+    records = RunTrials(
+        setup, specs, output_dir, about, workers, resume, dask_address, progress,
+        kind="robustness", overwrite=overwrite,
+    )  # fmt: skip
     return summarize(setup, cells, refused, records)
 
 

@@ -3,17 +3,18 @@ the ``Setup`` it runs (the edge where a trial's scenario is resolved) and its re
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 import traceback
 from dataclasses import dataclass
 
 import numpy as np
-from pydrake.common.yaml import yaml_dump_typed
+from pydrake.common.yaml import yaml_dump_typed, yaml_load_typed
 
 from drake_contact import registry
 from drake_contact.metrics import signals
 from drake_contact.metrics.records import TrialDraw, TrialRecord
-from drake_contact.scenario import Setup, load
+from drake_contact.scenario import Scenario, Setup, load
 
 
 @dataclass(frozen=True)
@@ -26,6 +27,8 @@ class TrialSpec:
     scenario_yaml: str  # the campaign's scenario; the trial applies its draws to it
     #: dotted ``KEY=VALUE`` overrides of this trial (a stability map's cell), applied first
     overrides: tuple[str, ...] = ()
+    #: whether its record keeps a trace of its signals (a large campaign keeps a sample's)
+    trace: bool = True
 
     @property
     def key(self) -> tuple[int, str]:
@@ -81,6 +84,12 @@ def trial_seed(seed: int, index: int) -> int:
     return int(sequence.generate_state(1)[0])
 
 
+#: A campaign's trials whose records keep their traces (the plots' every-trial traces): the
+#: first ones, so a campaign of any size keeps a bounded sample (a full-length trace is tens of
+#: KB, the rest of a record a few).
+TRACE_SAMPLE = 200
+
+
 def trial_specs(setup: Setup, trials: int, seed: int, baseline: str | None) -> list[TrialSpec]:
     """The specs of ``trials`` trials of ``setup`` (each paired with ``baseline`` when given)."""
     scenario = setup.scenario
@@ -93,10 +102,29 @@ def trial_specs(setup: Setup, trials: int, seed: int, baseline: str | None) -> l
 
         checker = TaskChecker(setup)
     for index in range(trials):
+        if checker is not None and scenario.fender is not None:
+            # the trial measures the markers with its own seed: its start is checked on the plane
+            # its law will believe in, as its run checks it
+            checker = _own_checker(setup, text, seed, index)
         position, offset, overrides = draw_trial(setup, seed, index, checker)
         for case in cases:
-            specs.append(TrialSpec(index, case, [seed, index], position, offset, text, overrides))
+            specs.append(
+                TrialSpec(index, case, [seed, index], position, offset, text, overrides,
+                          trace=index < TRACE_SAMPLE)
+            )  # fmt: skip
     return specs
+
+
+def _own_checker(setup: Setup, text: str, seed: int, index: int):
+    """The ``TaskChecker`` of trial ``index``'s own set-up (its seed's fender plane), at the box's
+    centre."""
+    from drake_contact.studies.reach import TaskChecker
+
+    centre = list(setup.scenario.initial_position)
+    spec = TrialSpec(
+        index, registry.LAW, [seed, index], centre, setup.scenario.surface_offset, text
+    )
+    return TaskChecker(trial_setup(spec))
 
 
 def trial_setup(spec: TrialSpec) -> Setup:
@@ -118,26 +146,63 @@ def trial_setup(spec: TrialSpec) -> Setup:
     )
 
 
+#: How many other starts a trial draws when its run refuses the one drawn (``run_trial``).
+MAX_START_REDRAWS = 20
+
+
+def redrawn(spec: TrialSpec, k: int) -> TrialSpec:
+    """Trial ``spec`` with its ``k``-th other start (k >= 1): uniform in the campaign's start box
+    (its feasible part, checked on the trial's own surface, with ``initial_position_draw:
+    feasible``), from the trial's own seed stream ``[seed, index, k]``: a function of (seed,
+    index, k) alone, as every draw."""
+    centre = yaml_load_typed(schema=Scenario, data=spec.scenario_yaml).initial_position
+    box = trial_setup(dataclasses.replace(spec, initial_position=list(centre)))
+    scenario = box.scenario
+    seed, index = spec.seed
+    if scenario.initial_position_draw == "feasible":
+        from drake_contact.studies.reach import draw_start
+
+        position, _ = draw_start(box, seed, index, surface_offset=spec.surface_offset, stream=(k,))
+    else:
+        rng = np.random.default_rng([seed, index, k])
+        spread = np.asarray(scenario.initial_position_range or np.zeros(len(centre)), float)
+        position = np.asarray(centre, float) + rng.uniform(-1.0, 1.0, len(centre)) * spread
+    return dataclasses.replace(spec, initial_position=[float(x) for x in position])
+
+
 def run_trial(spec: TrialSpec) -> dict:
     """One trial, in a worker. Returns its record (``metrics.records.TrialRecord.as_json``); never raises
-    (a failure is a record too)."""
+    (a failure is a record too). A start the run refuses (the arm cannot put its tool there
+    normal to the surface: ``stations.arm.UnreachableStartError``) is not a result of the law: the
+    trial draws another (``redrawn``) and records how many it drew (``start_redraws``)."""
     from drake_contact.run import RunScenario
+    from drake_contact.stations.arm import UnreachableStartError
 
-    record = _record(spec)
+    redraws = 0
     try:
-        result = RunScenario(trial_setup(spec))
+        while True:
+            try:
+                result = RunScenario(trial_setup(spec))
+                break
+            except UnreachableStartError:
+                if redraws >= MAX_START_REDRAWS:
+                    raise
+                redraws += 1
+                spec = redrawn(spec, redraws)
     except Exception as error:  # noqa: BLE001 - a failed trial is data, not a crash
-        return record(
+        return _record(spec, redraws)(
             status="failed",
             error=f"{type(error).__name__}: {error}",
             traceback=traceback.format_exc(limit=5),
         ).as_json()
-    logs = result.logs
-    trace = {name: getattr(logs, signal).tolist() for signal, name in signals.trace_names().items()}
-    return record(status="ok", metrics=result.metrics, trace=trace).as_json()
+    trace = None
+    if spec.trace:
+        logs = result.logs
+        trace = {n: getattr(logs, signal).tolist() for signal, n in signals.trace_names().items()}
+    return _record(spec, redraws)(status="ok", metrics=result.metrics, trace=trace).as_json()
 
 
-def _record(spec: TrialSpec):
+def _record(spec: TrialSpec, redraws: int = 0):
     """``TrialRecord`` with trial ``spec``'s fields filled in."""
     return functools.partial(
         TrialRecord,
@@ -145,7 +210,11 @@ def _record(spec: TrialSpec):
         case=spec.case,
         overrides=list(spec.overrides),
         seed=spec.seed,
-        draw=TrialDraw(initial_position=spec.initial_position, surface_offset=spec.surface_offset),
+        draw=TrialDraw(
+            initial_position=spec.initial_position,
+            surface_offset=spec.surface_offset,
+            start_redraws=redraws,
+        ),
     )
 
 
