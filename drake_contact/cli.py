@@ -320,15 +320,28 @@ def _design(args) -> int:
 
     press_curve = registry.station(scenario.station).press_curve
     req = force_design_request(underived_force_row(scenario), press_curve)
-    for line in design_force_row(req).lines(req):
-        print(line)
+    border = None
     if args.border:
         from drake_contact.law.force_design import border_markdown, design_border
 
-        delays = _floats("border-delays", args.border_delays)
-        noises = _floats("border-noises", args.border_noises)
+        axes = {}
+        for flag, text in (
+            ("border-delays", args.border_delays),
+            ("border-noises", args.border_noises),
+        ):
+            axes[flag] = _floats(flag, text)
+            if not axes[flag]:
+                raise CliError(f"--{flag} = {text!r} is invalid: allowed one or more numbers")
+        try:
+            border = design_border(req, axes["border-delays"], axes["border-noises"])
+        except ValueError as error:
+            flags = {"border.delays": "--border-delays", "border.noises": "--border-noises"}
+            raise CliError(_as_flags(str(error), flags)) from None
+    for line in design_force_row(req).lines(req):
+        print(line)
+    if border is not None:
         print()
-        print(border_markdown(design_border(req, delays, noises), req), end="")
+        print(border_markdown(border, req), end="")
     return 0
 
 

@@ -9,7 +9,7 @@ import math
 import pytest
 
 from drake_contact import cli
-from drake_contact.declared import _optional, fields_of, kind_of
+from drake_contact.declared import _optional, block_type, fields_of, kind_of
 from drake_contact.scenario import load_setup
 from drake_contact.scenario.validate import _blocks
 
@@ -31,6 +31,8 @@ def _yaml(value) -> str:
         return repr(value)
     if isinstance(value, list):
         return "[" + ", ".join(_yaml(v) for v in value) + "]"
+    if isinstance(value, dict):
+        return "{" + ", ".join(f"{k}: {_yaml(v)}" for k, v in value.items()) + "}"
     return str(value)
 
 
@@ -71,19 +73,28 @@ def bad_values(f) -> list:
         return ["abc", [1.0, 2.0], [[math.nan, 0.0], [0.0, 1.0]], *null]
     if kind in ("block", "mapping"):
         return [5, "abc", [1.0]]
+    if kind == "blocks":
+        return [5, "abc", [1.0], {"modulus": [1e7, 1e8]}]
     return []
 
 
 def cases():
+    """``(the --set key, its bad value, the name the message must start with)``: every field of
+    every block, and every field of a list of blocks' items (set as a list of one item)."""
     out = []
     for prefix, cls in _blocks():
         for f in fields_of(cls):
             if f.name == "description":  # any text is a description
                 continue
+            key = prefix + f.name
             for value in bad_values(f):
-                out.append(
-                    pytest.param(prefix + f.name, value, id=f"{prefix}{f.name}={_yaml(value)}")
-                )
+                out.append(pytest.param(key, value, key, id=f"{key}={_yaml(value)}"))
+            if kind_of(f.type) == "blocks":
+                for g in fields_of(block_type(f.type)):
+                    for value in bad_values(g):
+                        item = [{g.name: value}]
+                        name = f"{key}[0].{g.name}"
+                        out.append(pytest.param(key, item, name, id=f"{name}={_yaml(value)}"))
     return out
 
 
@@ -91,28 +102,31 @@ CASES = cases()
 
 
 def test_every_declared_field_has_cases():
-    keys = {c.values[0] for c in CASES}
+    names = {c.values[2] for c in CASES}
     for prefix, cls in _blocks():
         for f in fields_of(cls):
-            assert f.name == "description" or prefix + f.name in keys
+            assert f.name == "description" or prefix + f.name in names
+            if kind_of(f.type) == "blocks":
+                for g in fields_of(block_type(f.type)):
+                    assert f"{prefix}{f.name}[0].{g.name}" in names
 
 
-@pytest.mark.parametrize("key, value", CASES)
-def test_load_setup_refuses_naming_the_field(key, value):
+@pytest.mark.parametrize("key, value, name", CASES)
+def test_load_setup_refuses_naming_the_field(key, value, name):
     with pytest.raises(ValueError) as info:
         load_setup(BASE, overrides=[f"{key}={_yaml(value)}"])
     message = str(info.value)
-    assert message.startswith(f"--set {key} = "), message
+    assert message.startswith(f"--set {name} = "), message
     assert "\n" not in message
 
 
-@pytest.mark.parametrize("key, value", CASES)
-def test_cli_refuses_in_one_line_naming_the_field(key, value, tmp_path, capsys):
+@pytest.mark.parametrize("key, value, name", CASES)
+def test_cli_refuses_in_one_line_naming_the_field(key, value, name, tmp_path, capsys):
     out = tmp_path / "out"
     code = cli.main(["run", BASE, "--set", f"{key}={_yaml(value)}", "--output-dir", str(out)])
     err = capsys.readouterr().err
     assert code == 2
     lines = err.strip().splitlines()
     assert len(lines) == 1, err
-    assert lines[0].startswith(f"drake-contact: error: --set {key} = "), lines[0]
+    assert lines[0].startswith(f"drake-contact: error: --set {name} = "), lines[0]
     assert not out.exists()  # refused before anything was written

@@ -54,7 +54,7 @@ def DesignForceRow(
         contact_force=params.contact_force,
         period=period,
         contact=ContactRange(curves, tuple(dissipation), tuple(relaxation_time)),
-        sensor=SensorModel(force_noise, force_delay),
+        sensor=SensorModel(force_noise, force_delay, "force_noise", "force_delay"),
         arm=arm,
         delta=params.delta,
         latch="force" if params.contact_detection == "force" else "position",

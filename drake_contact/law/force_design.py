@@ -25,7 +25,7 @@ import bisect
 import dataclasses
 import functools
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -114,10 +114,14 @@ class SensorModel:
 
     noise: float = 0.0
     delay: float = 0.0
+    #: Where the noise and the delay were written (a scenario's ``sensing`` or ``force_design``):
+    #: what a refusal names. Not part of the model (designs of equal sensors are equal).
+    noise_name: str = field(default="sensing.force_noise", compare=False)
+    delay_name: str = field(default="sensing.force_delay", compare=False)
 
     def __post_init__(self):
-        _v.nonnegative("sensing.force_noise", self.noise)
-        _v.nonnegative("sensing.force_delay", self.delay)
+        _v.nonnegative(self.noise_name, self.noise)
+        _v.nonnegative(self.delay_name, self.delay)
 
     def ticks(self, period: float) -> int:
         return int(round(self.delay / period))
@@ -496,6 +500,12 @@ def unload_time(
 # -- the design ------------------------------------------------------------------------------------
 
 
+#: The most controller ticks of delay a force row's loop is checked at (its sensor's delay and
+#: the design's margin): the loop's matrix grows with them, and a design at this many takes
+#: seconds; a longer delay is refused, with the number.
+MAX_DELAY_TICKS = 40
+
+
 @dataclass(frozen=True)
 class DesignRequest:
     """What ``design_force_row`` is asked for (one hashable record, so designs are cached)."""
@@ -515,6 +525,29 @@ class DesignRequest:
 
     def __post_init__(self):
         object.__setattr__(self, "contact", as_ranges(self.contact))
+        h = _v.positive("controller.period", self.period)
+        margin = self.delay_margin_ticks
+        if isinstance(margin, bool) or not isinstance(margin, int | np.integer) or margin < 0:
+            _v.fail("force_design.delay_margin_ticks", margin, "a whole number >= 0")
+        if margin > MAX_DELAY_TICKS:
+            _v.fail(
+                "force_design.delay_margin_ticks", margin,
+                f"<= {MAX_DELAY_TICKS} (MAX_DELAY_TICKS: the most ticks of delay a loop is "
+                "checked at)",
+            )  # fmt: skip
+        ticks = self.sensor.delay / h
+        if abs(ticks - round(ticks)) > 1e-6 * max(1.0, ticks):
+            _v.fail(
+                self.sensor.delay_name, self.sensor.delay,
+                f"a whole multiple of controller.period = {h:g} s",
+            )  # fmt: skip
+        if round(ticks) + margin > MAX_DELAY_TICKS:
+            _v.fail(
+                self.sensor.delay_name, self.sensor.delay,
+                f"<= {(MAX_DELAY_TICKS - margin) * h:g} s: a force row's loop is checked at "
+                f"most {MAX_DELAY_TICKS} ticks late (MAX_DELAY_TICKS), this delay's and "
+                f"delay_margin_ticks = {margin} more",
+            )  # fmt: skip
 
 
 #: The velocity feedback c a design tries, as a fraction of 1/h (1: the commanded normal velocity
@@ -617,13 +650,13 @@ def _design(req: DesignRequest) -> ForceRowDesign:
             for g in gains
         ):
             _v.fail(
-                "sensing.force_noise",
+                req.sensor.noise_name,
                 req.sensor.noise,
                 f"a noise no filter brings below {MAX_DETECTION_FRACTION:g} contact_force / "
                 f"{DETECTION_SIGMAS:g} = {MAX_DETECTION_FRACTION * F_d / DETECTION_SIGMAS:.4g} N",
             )
         _v.fail(
-            "sensing.force_delay",
+            req.sensor.delay_name,
             req.sensor.delay,
             f"a delay the row holds with its margins on this range (no gain, filter or velocity "
             f"feedback is stable at {nd} + {req.delay_margin_ticks} tick(s) on slopes up to "
@@ -731,7 +764,8 @@ def design_border(req: DesignRequest, delays, noises) -> list[dict]:
     out = []
     for delay in delays:
         for noise in noises:
-            r = dataclasses.replace(req, sensor=SensorModel(float(noise), float(delay)))
+            sensor = SensorModel(float(noise), float(delay), "border.noises", "border.delays")
+            r = dataclasses.replace(req, sensor=sensor)
             cell = {"delay": float(delay), "noise": float(noise)}
             try:
                 d = design_force_row(r)

@@ -174,7 +174,7 @@ def force_design_request(scenario: Scenario, press_curve):
         contact_force=F_d,
         period=_v.positive("controller.period", scenario.controller.period),
         contact=ranges,
-        sensor=SensorModel(_v.nonnegative(noise_name, noise), _v.nonnegative(delay_name, delay)),
+        sensor=SensorModel(noise, delay, noise_name, delay_name),
         delta=m.delta,
         latch=latch,
         peak_ratio=_v.positive("force_design.peak_ratio", design.peak_ratio),

@@ -10,6 +10,7 @@ from pydrake.multibody.plant import MultibodyPlantConfig
 from pydrake.systems.analysis import SimulatorConfig
 
 from drake_contact.declared import Declaration, Rule, block_with, declare_struct, declared
+from drake_contact.law.force_design import MAX_DELAY_TICKS
 from drake_contact.law.params import ModulationParams
 
 
@@ -481,8 +482,10 @@ class ForceDesignConfig:
         2.0, ge=1.0, le=100.0, doc="stable up to this times the stiffest contact"
     )
     delay_margin_ticks: int = declared(
-        1, ge=0, le=100, doc="... and with this many more controller ticks of delay"
-    )
+        1, ge=0, le=MAX_DELAY_TICKS,
+        doc="... and with this many more controller ticks of delay (the loop is checked at "
+        "most MAX_DELAY_TICKS late)",
+    )  # fmt: skip
 
 
 @dataclass

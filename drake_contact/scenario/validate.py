@@ -18,7 +18,6 @@ from drake_contact.scenario.build import make_law, make_nominal, surface_is_flat
 from drake_contact.scenario.schema import (
     ContactConfig,
     EndingConfig,
-    ModulationConfig,
     Scenario,
 )
 
@@ -140,13 +139,22 @@ def checked_parts(scenario: Scenario):
         _v.fail("surface_motion", "set", "none for a curved surface (planes only)")
     sensing = scenario.sensing
     m = scenario.modulation
-    noise = sensing.force_noise
+    gain = 1.0
     if m.force_filter_bandwidth is not None:
         from drake_contact.law.force_filter import ForceFilter
 
-        noise *= ForceFilter(m.force_filter_bandwidth, scenario.controller.period).noise_gain
+        gain = ForceFilter(m.force_filter_bandwidth, scenario.controller.period).noise_gain
+    noise = sensing.force_noise * gain
     if m.contact_detection != "position" and m.contact_detection_force < 5.0 * noise:
         # Below 5 sigma the sensor's noise alone latches a contact in the air (p ~ 3e-7 a tick).
+        if scenario.force_design is not None:  # the level is the design's: the noise is written
+            _v.fail(
+                "sensing.force_noise",
+                sensing.force_noise,
+                f"<= {m.contact_detection_force / (5.0 * gain):.4g} N: 5 sigma of the (filtered) "
+                f"sensed force below contact_detection_force = {m.contact_detection_force:.4g} N, "
+                "the level force_design derived (for its force_noise)",
+            )
         _v.fail(
             "modulation.contact_detection_force",
             m.contact_detection_force,

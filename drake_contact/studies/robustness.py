@@ -133,9 +133,7 @@ def check_axes(scenario, grid: RobustnessGrid) -> None:
             cell = dict(force=1.0, modulus=1e7, dissipation=0.0, solver="lagged", noise=0.0,
                         delay=0.0)  # fmt: skip
             cell[_CELL_KEYS[axis]] = value
-            overrides = [
-                o for o in cell_overrides(cell) if o.split("=")[0] in AXIS_FIELDS[axis]
-            ]
+            overrides = [o for o in cell_overrides(cell) if o.split("=")[0] in AXIS_FIELDS[axis]]
             if axis in ("modulus", "dissipation"):
                 overrides.insert(0, "contact.preset=custom")
             try:
