@@ -7,6 +7,7 @@ import dataclasses
 
 import numpy as np
 
+from drake_contact import checks as _v
 from drake_contact.law import ModulationParams
 from drake_contact.law.force_design import (
     ArmAdmittance,
@@ -44,7 +45,16 @@ def DesignForceRow(
     from drake_contact.scenario import ContactConfig
     from drake_contact.stations.plant import SpherePressCurve
 
-    lo, hi = np.broadcast_to(np.asarray(modulus, dtype=float), (2,))
+    if not isinstance(params, ModulationParams):
+        raise TypeError(f"params = {params!r} is invalid: allowed a ModulationParams")
+    _v.positive("period", period)
+    _v.positive("tip_radius", tip_radius)
+    moduli_given = np.atleast_1d(_v.vector("modulus", np.atleast_1d(modulus)))
+    if moduli_given.shape[0] not in (1, 2):
+        _v.fail("modulus", modulus, "one value or [low, high] (Pa)")
+    lo, hi = np.broadcast_to(moduli_given, (2,))
+    if not 0.0 < lo <= hi:
+        _v.fail("modulus", modulus, "[low, high] Pa, 0 < low <= high (or one value > 0)")
     moduli = np.geomspace(lo, hi, PRESS_CURVES) if hi > lo else [lo]
     curves = tuple(
         SpherePressCurve(tip_radius, ContactConfig(preset="custom", hydroelastic_modulus=float(E)))

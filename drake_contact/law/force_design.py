@@ -526,12 +526,16 @@ class DesignRequest:
     def __post_init__(self):
         object.__setattr__(self, "contact", as_ranges(self.contact))
         h = _v.positive("controller.period", self.period)
+        if not _v.finite_scalar("peak_ratio", self.peak_ratio) > 1.0:
+            _v.fail("peak_ratio", self.peak_ratio, "> 1 (the held force itself is 1)")
+        if not _v.finite_scalar("stiffness_margin", self.stiffness_margin) >= 1.0:
+            _v.fail("stiffness_margin", self.stiffness_margin, ">= 1")
         margin = self.delay_margin_ticks
         if isinstance(margin, bool) or not isinstance(margin, int | np.integer) or margin < 0:
-            _v.fail("force_design.delay_margin_ticks", margin, "a whole number >= 0")
+            _v.fail("delay_margin_ticks", margin, "a whole number >= 0")
         if margin > MAX_DELAY_TICKS:
             _v.fail(
-                "force_design.delay_margin_ticks", margin,
+                "delay_margin_ticks", margin,
                 f"<= {MAX_DELAY_TICKS} (MAX_DELAY_TICKS: the most ticks of delay a loop is "
                 "checked at)",
             )  # fmt: skip
@@ -681,6 +685,17 @@ def _design(req: DesignRequest) -> ForceRowDesign:
         lo, hi = (mid, hi) if touch_ok(mid) else (lo, mid)
     touch_limit = lo
     peak_at = worst_touch(row, h, contact, nd, approach, latch=req.latch, arm=req.arm)
+    if peak_at > req.peak_ratio * F_d and req.latch == "force":
+        by_position = worst_touch(row, h, contact, nd, approach, latch="position", arm=req.arm)
+        if by_position <= req.peak_ratio * F_d:  # the force latch is what the touch cannot take
+            _v.fail(
+                "modulation.contact_detection",
+                "force",
+                f"'position' or 'either' at delta = {req.delta:g} m/s: latched by force, a "
+                f"touch at {approach:g} m/s peaks at {peak_at / F_d:.3g} x contact_force on the "
+                f"stiffest contact of the design (the reading {nd} tick(s) late; the bound is "
+                f"{req.peak_ratio:g} x; or delta >= {-touch_limit:.4g} m/s)",
+            )
     if peak_at > req.peak_ratio * F_d:
         _v.fail(
             "modulation.delta",

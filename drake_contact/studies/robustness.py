@@ -140,6 +140,30 @@ def check_axes(scenario, grid: RobustnessGrid) -> None:
                 checked_overrides(scenario, overrides)
             except ValueError as error:
                 _v.fail(f"robustness.{axis}", value, f"a value its field takes ({error})")
+            if axis == "force_delay":
+                _check_design_delay(scenario, value)
+
+
+def _check_design_delay(scenario, delay: float) -> None:
+    """A sensor delay that the cells' force row is designed (or checked, by hand) for stays
+    within the loop's tick budget (``law.force_design.MAX_DELAY_TICKS``)."""
+    from drake_contact.law.force_design import MAX_DELAY_TICKS
+
+    design = scenario.force_design
+    if scenario.modulation.contact_force <= 0.0 and design is None:
+        return
+    if design is not None and design.force_delay is not None:
+        return  # designed for its own delay: the cell's is only simulated
+    margin = 1 if design is None else design.delay_margin_ticks
+    period = scenario.controller.period
+    if round(delay / period) + margin > MAX_DELAY_TICKS:
+        _v.fail(
+            "robustness.force_delay",
+            delay,
+            f"<= {(MAX_DELAY_TICKS - margin) * period:g} s: the cells' force row is designed for "
+            f"the sensor's delay, and a loop is checked at most {MAX_DELAY_TICKS} ticks late "
+            "(MAX_DELAY_TICKS)",
+        )
 
 
 _CELL_KEYS = {
