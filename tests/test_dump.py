@@ -44,3 +44,12 @@ def test_a_dump_reruns_to_identical_metrics(name, tmp_path):
     again = RunScenario(load_setup(name, path))
     a, b = dataclasses.asdict(first.metrics), dataclasses.asdict(again.metrics)
     assert {k: a[k] for k in reproduced()} == {k: b[k] for k in reproduced()}
+
+
+def test_a_list_of_blocks_dumps_its_nulls():
+    # force_design.contacts: each item's fields written, nulls included, and read back
+    overrides = ["force_design.contacts=[{modulus: [1.0e7, 1.0e8]}, {dissipation: [0.0, 5.0]}]"]
+    scenario = load_setup("leave", overrides=overrides).scenario
+    text = scenario_yaml(scenario)
+    assert text.count("relaxation_time: null") == 2
+    assert load_setup("leave", overrides=overrides).scenario == scenario

@@ -37,6 +37,10 @@ def test_a_foreign_folder_is_refused_untouched(tmp_path, capsys):
         ["run", "planar", "--output-dir", str(foreign), "--overwrite"],
         ["assess", "planar", "--trials", "1", "--output-dir", str(foreign), "--resume"],
         ["map", "planar", "--output-dir", str(foreign)],
+        ["robustness", "planar", "--forces", "1", "--output-dir", str(foreign)],
+        ["robustness", "planar", "--output-dir", str(foreign), "--resume"],
+        ["hardware", "sim", "leave", "--output-dir", str(foreign)],
+        ["hardware", "control", "leave", "--output-dir", str(foreign), "--overwrite"],
     ):
         _refused(argv, capsys, "--output-dir", "not drake-contact results")
         assert _snapshot(foreign) == before
@@ -56,6 +60,21 @@ def test_resume_needs_a_campaign(tmp_path, capsys):
         capsys, "a campaign to resume",
     )  # fmt: skip
     assert not (tmp_path / "none").exists()
+    _refused(
+        ["robustness", "planar", "--output-dir", str(tmp_path / "none"), "--resume"],
+        capsys, "a robustness to resume",
+    )  # fmt: skip
+
+
+def test_a_campaign_is_not_a_robustness_grid(tmp_path, capsys):
+    out = tmp_path / "campaign"
+    files.claim_folder(out, "campaign", scenario="planar")
+    files.write_json(out / "campaign.json", {"scenario": "planar"})
+    before = _snapshot(out)
+    for extra in ([], ["--overwrite"], ["--resume"]):
+        argv = ["robustness", "planar", "--output-dir", str(out), *extra]
+        _refused(argv, capsys, "--output-dir", "a campaign's results")
+        assert _snapshot(out) == before
 
 
 def test_a_finished_run_is_replaced_only_when_told(tmp_path):

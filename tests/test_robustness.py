@@ -82,3 +82,24 @@ def test_design_prints_the_row_and_its_margins(capsys):
     assert "at the margins (2 x the stiffest slope, 1 more tick(s) of delay)" in text
     # A scenario without a design says so in one line.
     assert main(["design", "leave", "--set", "force_design=null"]) == 2
+
+
+@pytest.mark.parametrize(
+    "flag, value, words",
+    [
+        ("--delay", "0.003", "sensing.force_delay = 0.003 is invalid: allowed a whole multiple"),
+        ("--delay", "0.5", "MAX_DELAY_TICKS"),
+        ("--modulus", "1e3", "contact.hydroelastic_modulus = 1000.0 is invalid"),
+        ("--seed", "-1", "allowed a whole number >= 0"),
+    ],
+)
+def test_an_axis_value_its_field_refuses_is_named_by_its_flag_before_anything(
+    flag, value, words, tmp_path, capsys
+):
+    out = tmp_path / "rob"
+    argv = ["robustness", "planar", "--modulus", "1e7", "--dissipation", "0", "--forces", "1",
+            f"{flag}={value}", "--output-dir", str(out)]  # fmt: skip
+    assert main(argv) == 2
+    (line,) = capsys.readouterr().err.strip().splitlines()
+    assert line.startswith(f"drake-contact: error: {flag} = ") and words in line, line
+    assert not out.exists()

@@ -214,3 +214,23 @@ def test_rho_or_omega_written_beside_normal_limits_is_refused():
     )
     free = load_setup("leave", overrides=["modulation.normal_limits=null", "modulation.omega=5.0"])
     assert free.scenario.modulation.omega == 5.0
+
+
+@pytest.mark.parametrize(
+    "name, overrides, message",
+    [
+        # the design's refusals name where the sensor's value was written
+        ("leave", ["force_design.force_noise=50"], r"^force_design.force_noise = 50.0 is invalid"),
+        ("planar", ["sensing.force_noise=50"], r"^sensing.force_noise = 50.0 is invalid"),
+        # a loop is checked at most MAX_DELAY_TICKS late: a longer delay is refused at once
+        ("uncertain", ["sensing.force_delay=0.5"], r"^sensing.force_delay = 0.5 .*MAX_DELAY_TICKS"),
+        ("leave", ["force_design.force_delay=0.5"], r"^force_design.force_delay = 0.5 .*40 ticks"),
+        # a level the design derived is not the user's: the noise above it is named
+        ("leave", ["sensing.force_noise=5"], r"^sensing.force_noise = 5.0 .*force_design derived"),
+    ],
+)
+def test_the_force_design_names_what_was_written(name, overrides, message):
+    from drake_contact.scenario import load_setup
+
+    with pytest.raises(ValueError, match=message):
+        load_setup(name, overrides=overrides)

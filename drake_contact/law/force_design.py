@@ -685,17 +685,6 @@ def _design(req: DesignRequest) -> ForceRowDesign:
         lo, hi = (mid, hi) if touch_ok(mid) else (lo, mid)
     touch_limit = lo
     peak_at = worst_touch(row, h, contact, nd, approach, latch=req.latch, arm=req.arm)
-    if peak_at > req.peak_ratio * F_d and req.latch == "force":
-        by_position = worst_touch(row, h, contact, nd, approach, latch="position", arm=req.arm)
-        if by_position <= req.peak_ratio * F_d:  # the force latch is what the touch cannot take
-            _v.fail(
-                "modulation.contact_detection",
-                "force",
-                f"'position' or 'either' at delta = {req.delta:g} m/s: latched by force, a "
-                f"touch at {approach:g} m/s peaks at {peak_at / F_d:.3g} x contact_force on the "
-                f"stiffest contact of the design (the reading {nd} tick(s) late; the bound is "
-                f"{req.peak_ratio:g} x; or delta >= {-touch_limit:.4g} m/s)",
-            )
     if peak_at > req.peak_ratio * F_d:
         _v.fail(
             "modulation.delta",
