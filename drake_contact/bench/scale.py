@@ -3,7 +3,7 @@ measuring the main process's memory as the trials come in (sampled from ``/proc`
 ``SAMPLE_PERIOD`` s) and the time its report takes to build once they are in (the assessment,
 the plots and ``report.html``, from the records in memory). Memory that stays flat as trials
 finish is the campaign's streaming at work: records go to ``trials.jsonl`` as they come, a
-bounded window of trials is in flight (``studies.campaign.DASK_WINDOW_PER_WORKER``) and only the
+bounded window of trials is in flight (``studies.dask_runs.DASK_WINDOW_PER_WORKER``) and only the
 first ``studies.trials.TRACE_SAMPLE`` trials keep their traces."""
 
 from __future__ import annotations
