@@ -49,12 +49,11 @@ def DesignForceRow(
         raise TypeError(f"params = {params!r} is invalid: allowed a ModulationParams")
     _v.positive("period", period)
     _v.positive("tip_radius", tip_radius)
-    moduli_given = np.atleast_1d(_v.vector("modulus", np.atleast_1d(modulus)))
-    if moduli_given.shape[0] not in (1, 2):
-        _v.fail("modulus", modulus, "one value or [low, high] (Pa)")
-    lo, hi = np.broadcast_to(moduli_given, (2,))
-    if not 0.0 < lo <= hi:
-        _v.fail("modulus", modulus, "[low, high] Pa, 0 < low <= high (or one value > 0)")
+    lo, hi = _range("modulus", modulus, "Pa", positive=True)
+    dissipation = _range("dissipation", dissipation, "s/m")
+    relaxation_time = _range("relaxation_time", relaxation_time, "s")
+    if arm is not None and not isinstance(arm, ArmAdmittance):
+        raise TypeError(f"arm = {arm!r} is invalid: allowed an ArmAdmittance or None")
     moduli = np.geomspace(lo, hi, PRESS_CURVES) if hi > lo else [lo]
     curves = tuple(
         SpherePressCurve(tip_radius, ContactConfig(preset="custom", hydroelastic_modulus=float(E)))
@@ -63,7 +62,7 @@ def DesignForceRow(
     request = DesignRequest(
         contact_force=params.contact_force,
         period=period,
-        contact=ContactRange(curves, tuple(dissipation), tuple(relaxation_time)),
+        contact=ContactRange(curves, dissipation, relaxation_time),
         sensor=SensorModel(force_noise, force_delay, "force_noise", "force_delay"),
         arm=arm,
         delta=params.delta,
@@ -72,3 +71,23 @@ def DesignForceRow(
     )
     design = design_force_row(request)
     return design.apply(dataclasses.replace(params)), design
+
+
+def _range(name: str, value, unit: str, positive: bool = False) -> tuple[float, float]:
+    """``value`` as ``(low, high)``: one finite number (low = high) or ``[low, high]``, low <= high,
+    low > 0 (``positive``) or >= 0; else a ValueError naming ``name``."""
+    if isinstance(value, str | bytes | dict | bool | np.bool_):
+        _v.fail(name, value, f"one value or [low, high] ({unit})")
+    try:
+        given = np.atleast_1d(np.asarray(value, dtype=float))
+    except (TypeError, ValueError):
+        _v.fail(name, value, f"one value or [low, high] ({unit})")
+    if given.ndim != 1 or given.shape[0] not in (1, 2):
+        _v.fail(name, value, f"one value or [low, high] ({unit})")
+    if not np.all(np.isfinite(given)):
+        _v.fail(name, value, "finite entries (no NaN or inf)")
+    lo, hi = np.broadcast_to(given, (2,))
+    if not (lo > 0.0 if positive else lo >= 0.0) or not lo <= hi:
+        bound = "0 < low" if positive else "0 <= low"
+        _v.fail(name, value, f"[low, high] {unit}, {bound} <= high (or one value)")
+    return float(lo), float(hi)

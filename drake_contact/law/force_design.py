@@ -95,7 +95,10 @@ class ContactRange:
 
 def as_ranges(contact) -> tuple:
     """A ``ContactRange`` or several (the contacts a tool may have are their union) as a tuple."""
-    ranges = (contact,) if isinstance(contact, ContactRange) else tuple(contact)
+    if isinstance(contact, ContactRange):
+        ranges = (contact,)
+    else:
+        ranges = tuple(contact) if isinstance(contact, list | tuple) else ()
     if not ranges or not all(isinstance(c, ContactRange) for c in ranges):
         _v.fail("contact", contact, "a ContactRange or a sequence of them")
     return ranges
