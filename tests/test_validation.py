@@ -234,3 +234,96 @@ def test_the_force_design_names_what_was_written(name, overrides, message):
 
     with pytest.raises(ValueError, match=message):
         load_setup(name, overrides=overrides)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"params": {"contact_force": 0.5}}, "params"),
+        ({"period": 0.0}, "period"),
+        ({"period": float("nan")}, "period"),
+        ({"tip_radius": -0.01}, "tip_radius"),
+        ({"modulus": [1e7, 1e8, 1e9]}, "modulus"),
+        ({"modulus": [1e8, 1e7]}, "modulus"),
+        ({"modulus": -1.0}, "modulus"),
+        ({"modulus": "soft"}, "modulus"),
+        ({"modulus": float("inf")}, "modulus"),
+        ({"dissipation": [5.0, 1.0]}, "dissipation"),
+        ({"dissipation": "lagged"}, "dissipation"),
+        ({"relaxation_time": [0.0, float("nan")]}, "relaxation_time"),
+        ({"force_noise": -1.0}, "force_noise"),
+        ({"force_delay": 0.003}, "force_delay"),
+        ({"peak_ratio": 1.0}, "peak_ratio"),
+        ({"arm": "iiwa"}, "arm"),
+    ],
+)
+def test_design_force_row_names_its_argument(kwargs, name):
+    from drake_contact.controllers import DesignForceRow
+
+    call = {"params": ModulationParams(contact_force=0.5), "period": 0.005, "tip_radius": 0.01}
+    call.update({"modulus": [1e7, 1e8]}, **kwargs)
+    with pytest.raises((TypeError, ValueError), match=rf"^{name} = .* is invalid: allowed "):
+        DesignForceRow(call.pop("params"), **call)
+
+
+def test_design_force_row_takes_one_modulus_as_a_range_of_one():
+    # "one value or [low, high]": one modulus designs for exactly that tip.
+    from drake_contact.controllers import DesignForceRow
+
+    params = ModulationParams(contact_force=0.5)
+    one = DesignForceRow(params, period=0.005, tip_radius=0.01, modulus=1e8, dissipation=5.0)
+    same = DesignForceRow(
+        params, period=0.005, tip_radius=0.01, modulus=[1e8, 1e8], dissipation=[5.0, 5.0]
+    )
+    assert one[0] == same[0]
+
+
+@pytest.mark.parametrize(
+    "field, value",
+    [("peak_ratio", 1.0), ("peak_ratio", float("nan")), ("stiffness_margin", 0.5),
+     ("delay_margin_ticks", 41), ("delay_margin_ticks", 1.0), ("delay_margin_ticks", True)],
+)  # fmt: skip
+def test_a_design_request_names_its_field(field, value):
+    from drake_contact.law import PressCurve
+    from drake_contact.law.force_design import (
+        MAX_DELAY_TICKS,
+        ContactRange,
+        DesignRequest,
+        SensorModel,
+    )
+
+    CONTACT = ContactRange((PressCurve((0.0, 1e-3), (0.0, 10.0)),), (0.0, 0.0))
+
+    assert MAX_DELAY_TICKS == 40  # the budget the cases above step over
+    with pytest.raises(ValueError, match=rf"^{field} = .* is invalid"):
+        DesignRequest(
+            contact_force=0.5, period=0.005, contact=CONTACT, sensor=SensorModel(0.0, 0.0),
+            **{field: value},
+        )  # fmt: skip
+
+
+@pytest.mark.parametrize("contact", [None, [], "soft", [1.0e7]])
+def test_a_design_request_names_its_contact(contact):
+    from drake_contact.law.force_design import DesignRequest, SensorModel
+
+    with pytest.raises(ValueError, match=r"^contact = .* is invalid: allowed a ContactRange"):
+        DesignRequest(contact_force=0.5, period=0.005, contact=contact, sensor=SensorModel(0, 0))
+
+
+@pytest.mark.parametrize(
+    "overrides, message",
+    [
+        # the controller reads the sensor once a tick: a slower sensor is refused with the period
+        (["hardware.force_period=0.016"], r"^hardware.force_period = 0.016 .*<= controller.period"),
+        (["hardware.robot_start=[0.5, 0.0]"], r"^hardware.robot_start = .*a list of 3 finite"),
+        (["hardware.safety.torque_fraction=1.0"], r"^--set hardware.safety.torque_fraction = "),
+    ],
+)
+def test_the_hardware_block_is_declared(overrides, message):
+    from drake_contact.scenario import load_setup
+
+    with pytest.raises(ValueError, match=message):
+        load_setup("leave", overrides=overrides)
+    # the sensor's period follows the controller's: both set together are taken
+    both = ["controller.period=0.01", "hardware.force_period=0.01", "force_design=null"]
+    assert load_setup("planar", overrides=both).scenario.hardware.force_period == 0.01

@@ -550,27 +550,43 @@ class SafetyConfig:
     """The controller side's rules on a robot (``drake-contact hardware control``): what it sends,
     and when it stops sending (``hardware.safety``; each rule has a fault-injection test)."""
 
-    #: s, > 0: nothing is sent before the first status, nor within this long after it: the real
-    #: driver aborts on a command within its ``--start_command_guard`` (0.25 s by default).
-    start_guard: float = 0.5
-    #: m, > 0: the measured tool tip farther than this from ``initial_position`` (or its axis
-    #: farther than start_angle_tolerance_deg from the start's): the start is refused.
-    start_tolerance: float = 0.005
-    start_angle_tolerance_deg: float = 3.0  # deg, > 0
-    #: true: a start off the scenario's is first approached, in joint space at no more than
-    #: approach_speed (rad/s) on any joint, instead of refused.
-    approach: bool = False
-    approach_speed: float = 0.1  # rad/s, > 0
-    #: (0, 1]: each tick's commanded joint step stays within this fraction of the joint velocity
-    #: limits times the period (from the last command sent).
-    joint_velocity_fraction: float = 1.0
-    #: N m, > 0: the driver's external-torque stop (``--ext_trq_limit``), scaled per joint by
-    #: ``hardware.safety.EXT_TORQUE_SCALE``; the commanded torque stays within torque_fraction of it.
-    ext_torque_limit: float = 60.0
-    torque_fraction: float = 0.5  # (0, 1)
-    #: > 0: no fresh status (missing, or with a time not after the last one's) for more than this
-    #: many periods: the controller holds the last measured position, stops the task and says so.
-    status_timeout_periods: int = 5
+    start_guard: float = declared(
+        0.5, unit="s", gt=0.0,
+        doc="nothing is sent before the first status, nor within this long after it: the real "
+        "driver aborts on a command within its --start_command_guard (0.25 s by default)",
+    )  # fmt: skip
+    start_tolerance: float = declared(
+        0.005, unit="m", gt=0.0,
+        doc="the measured tool tip farther than this from initial_position (or its axis farther "
+        "than start_angle_tolerance_deg from the start's): the start is refused",
+    )  # fmt: skip
+    start_angle_tolerance_deg: float = declared(
+        3.0, unit="deg", gt=0.0, le=180.0, doc="see start_tolerance"
+    )
+    approach: bool = declared(
+        False,
+        doc="true: a start off the scenario's is first approached, in joint space at no more "
+        "than approach_speed on any joint, instead of refused",
+    )  # fmt: skip
+    approach_speed: float = declared(0.1, unit="rad/s", gt=0.0, doc="see approach")
+    joint_velocity_fraction: float = declared(
+        1.0, gt=0.0, le=1.0,
+        doc="each tick's commanded joint step stays within this fraction of the joint velocity "
+        "limits times the period (from the last command sent)",
+    )  # fmt: skip
+    ext_torque_limit: float = declared(
+        60.0, unit="N m", gt=0.0,
+        doc="the driver's external-torque stop (--ext_trq_limit), scaled per joint by "
+        "hardware.safety.EXT_TORQUE_SCALE; the commanded torque stays within torque_fraction "
+        "of it",
+    )  # fmt: skip
+    torque_fraction: float = declared(0.5, gt=0.0, lt=1.0, doc="see ext_torque_limit")
+    status_timeout_periods: int = declared(
+        5, gt=0,
+        doc="no fresh status (missing, or with a time not after the last one's) for more than "
+        "this many periods: the controller holds the last measured position, stops the task "
+        "and says so",
+    )  # fmt: skip
 
 
 @dataclass
@@ -594,21 +610,38 @@ class HardwareConfig:
     ``model_drivers``) for ``drake-contact hardware sim`` (the robot side) and ``hardware
     control`` (the controller side)."""
 
-    #: The wrist F/T sensor's channel (``lcmt_force_torque``: the contact force on the tool in
-    #: the tool mount's frame, N), on the arm driver's bus.
-    force_channel: str = "FT_SENSOR"
-    force_period: float = 0.001  # s, > 0: the simulated F/T sensor's publishing period
-    #: Where the controller's measured wrist force comes from: "channel" (the F/T channel) or
-    #: "torque_external" (``pinv(J^T) tau_ext`` of the status's external joint torques).
-    force: str = "channel"
-    #: N, >= 0, or None: the analysis counts a contact where the measured normal force exceeds
-    #: this (None: 1e-12 N without force noise, else 5 sensing.force_noise).
-    contact_force_floor: float | None = None
-    realtime_rate: float = 1.0  # > 0: the robot side's pace (1: real time)
-    #: m, or None: where the simulated robot's tool tip starts (None: initial_position), held
-    #: normal to the surface: a start the controller must refuse or approach.
-    robot_start: list[float] | None = None
-    safety: SafetyConfig = field(default_factory=SafetyConfig)
+    force_channel: str = declared(
+        "FT_SENSOR",
+        doc="the wrist F/T sensor's channel (lcmt_force_torque: the contact force on the tool in "
+        "the tool mount's frame, N), on the arm driver's bus",
+    )  # fmt: skip
+    force_period: float = declared(
+        0.001, unit="s", gt=0.0,
+        rules=(Rule(lambda b, root: b.force_period <= root.controller.period,
+                    lambda b, root, at: f"<= controller.period = {root.controller.period:g} s "
+                    "(the controller reads a fresh force every tick)"),),
+        doc="the simulated F/T sensor's publishing period, at most the controller's",
+    )  # fmt: skip
+    force: str = declared(
+        "channel", choices=("channel", "torque_external"),
+        doc='where the controller\'s measured wrist force comes from: "channel" (the F/T '
+        'channel) or "torque_external" (pinv(J^T) tau_ext of the status\'s external joint '
+        "torques)",
+    )  # fmt: skip
+    contact_force_floor: float | None = declared(
+        None, unit="N", ge=0.0,
+        doc="the analysis counts a contact where the measured normal force exceeds this (null: "
+        "1e-12 N without force noise, else 5 sensing.force_noise)",
+    )  # fmt: skip
+    realtime_rate: float = declared(1.0, gt=0.0, doc="the robot side's pace (1: real time)")
+    robot_start: list[float] | None = declared(
+        None, unit="m", rules=(_of_dim("robot_start"),),
+        doc="where the simulated robot's tool tip starts (null: initial_position), held normal "
+        "to the surface: a start the controller must refuse or approach",
+    )  # fmt: skip
+    safety: SafetyConfig = declared(
+        factory=SafetyConfig, doc="the controller side's rules on a robot"
+    )
 
 
 @dataclass

@@ -250,32 +250,11 @@ def validate_simulator(config: SimulatorConfig) -> None:
 
 
 def validate_hardware(scenario: Scenario) -> None:
-    """The hardware path's blocks (``lcm_buses``, ``model_drivers``, ``hardware``), each failure
-    naming its field: checked with the rest of the scenario, before anything runs."""
+    """The hardware path's driver blocks (``lcm_buses``, ``model_drivers``: Drake's, checked
+    here), each failure naming its field: checked with the rest of the scenario, before anything
+    runs. The ``hardware`` block's fields are declared (``schema.HardwareConfig``)."""
     from drake_contact.scenario.schema import StationServoDriver
 
-    hw = scenario.hardware
-    _v.choice("hardware.force", hw.force, ("channel", "torque_external"))
-    _v.positive("hardware.force_period", hw.force_period)
-    _v.positive("hardware.realtime_rate", hw.realtime_rate)
-    if hw.contact_force_floor is not None:
-        _v.nonnegative("hardware.contact_force_floor", hw.contact_force_floor)
-    if hw.robot_start is not None:
-        _v.vector("hardware.robot_start", hw.robot_start, len(scenario.initial_position))
-    s = hw.safety
-    _v.positive("hardware.safety.start_guard", s.start_guard)
-    _v.positive("hardware.safety.start_tolerance", s.start_tolerance)
-    _v.positive("hardware.safety.start_angle_tolerance_deg", s.start_angle_tolerance_deg)
-    _v.positive("hardware.safety.approach_speed", s.approach_speed)
-    if not 0.0 < s.joint_velocity_fraction <= 1.0:
-        _v.fail("hardware.safety.joint_velocity_fraction", s.joint_velocity_fraction, "(0, 1]")
-    _v.positive("hardware.safety.ext_torque_limit", s.ext_torque_limit)
-    if not 0.0 < s.torque_fraction < 1.0:
-        _v.fail("hardware.safety.torque_fraction", s.torque_fraction, "(0, 1)")
-    if not (isinstance(s.status_timeout_periods, int) and s.status_timeout_periods > 0):
-        _v.fail(
-            "hardware.safety.status_timeout_periods", s.status_timeout_periods, "an integer > 0"
-        )
     if not scenario.lcm_buses:
         _v.fail("lcm_buses", scenario.lcm_buses, "at least one bus")
     period = scenario.controller.period
