@@ -35,9 +35,11 @@ def test_every_shipped_dump_loads_back_to_itself(name, tmp_path):
                 assert f"{key.split('.')[-1]}: null" in text
 
 
-@pytest.mark.parametrize("name", ["planar", "leave", "fender"])
+@pytest.mark.slow
+@pytest.mark.parametrize("name", scenario_names())
 def test_a_dump_reruns_to_identical_metrics(name, tmp_path):
-    overrides = [*NULLED[name], "duration=1.5", "ending.enabled=false"]
+    nulled = NULLED.get(name, ["modulation.slide_speed=null"])
+    overrides = [*nulled, "duration=1.5", "ending.enabled=false"]
     first = RunScenario(load_setup(name, overrides=overrides))
     path = tmp_path / "scenario.yaml"
     path.write_text(scenario_yaml(first.setup.scenario))
