@@ -9,6 +9,7 @@ import pytest
 from drake import lcmt_iiwa_command
 
 from drake_contact.hardware.lockstep import RunLockstep, lockstep_truth
+from drake_contact.hardware.robot import robot_start_posture
 from drake_contact.hardware.safety import EXT_TORQUE_SCALE, StartRefusedError
 from drake_contact.scenario import load_setup
 
@@ -130,6 +131,23 @@ def test_an_asked_approach_moves_to_the_start_within_its_speed():
     assert steps <= 0.2 * run.loop.h + 1e-12
     distance, _ = run.loop._tool_offset(log.rows[0]["q"])
     assert distance <= setup.scenario.hardware.safety.start_tolerance
+
+
+def test_an_approach_faster_than_the_joints_is_sent_within_their_limits():
+    # approach_speed is the user's bound; the joints' velocity limits still bound every step
+    setup = _short(
+        "hardware.robot_start=[0.45, -0.33, 0.6]", "hardware.safety.approach=true",
+        "hardware.safety.approach_speed=1000.0", "duration=0.05",
+    )  # fmt: skip
+    run = RunLockstep(setup)
+    log = run.loop.log
+    assert log.approach_steps > 0 and log.rows
+    sent = np.array([c.joint_position for _, c in _commands(run)])[: log.approach_steps]
+    v_limit = setup.station.make_control_plant().GetVelocityUpperLimits()
+    bound = setup.scenario.hardware.safety.joint_velocity_fraction * v_limit * run.loop.h
+    # from the posture the robot starts at rest in (measured there within 1e-6 rad)
+    q = np.vstack([robot_start_posture(setup), sent])
+    assert np.all(np.abs(np.diff(q, axis=0)) <= bound + 1e-6)
 
 
 def _inject(change):

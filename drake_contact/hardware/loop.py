@@ -205,6 +205,8 @@ class ControllerLoop:
                 self._start_task()
                 return
         q = approach_step(self._q_sent, self._q_start, self.safety.approach_speed, self.h)
+        # An approach faster than the joints' limits is still sent within them, as a task step is.
+        q = self._limits.apply(q, np.zeros_like(q), self._q_sent).q
         self._send(q, np.zeros_like(q))
         self._q_sent = q
         self.log.approach_steps += 1
