@@ -36,8 +36,8 @@ CASES = [
     ("uncertain", False, ("surface_offset=-0.1", "duration=25")),
     ("uncertain", True, ("surface_offset=-0.1", "duration=25")),
     # Its slow touch (delta) and wipe end at about 23 s: a second more.
-    ("fender", False, ("duration=24",)),
-    ("fender", True, ("duration=24",)),
+    ("fender", False, ("duration=25.5",)),
+    ("fender", True, ("duration=25.5",)),
 ]
 
 

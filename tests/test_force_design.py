@@ -33,8 +33,9 @@ def hertz(scale: float, exponent: float = 1.5, step: float = 1e-5, max_force: fl
     return PressCurve(tuple(depths), tuple(scale * depths**exponent))
 
 
-# F = a e^2.5 through the real tip's 0.5 N depths at 1e7 and 1e9 Pa (385 and 79 um).
-SOFT, STIFF = hertz(1.7e8, 2.5), hertz(9.0e9, 2.5)
+# F = a e^3, the shape of the real tip's press curve (`stations.plant.SpherePressCurve`), through
+# its 0.5 N depths at 1e7 and 1e9 Pa.
+SOFT, STIFF = hertz(8.43e9, 3.0), hertz(8.43e11, 3.0)
 
 
 def linear(k: float):

@@ -22,7 +22,7 @@ PHYSICS = {
     "leave": ["duration=8.6"],
     "stop": ["duration=10.2"],
     "uncertain": ["surface_offset=0.1", "duration=10.1"],
-    "fender": ["duration=23.5"],
+    "fender": ["duration=25"],
 }
 
 

@@ -37,8 +37,8 @@ modulation:
   # speed the design keeps within peak_ratio contact_force (`drake-contact design fender` prints
   # the fastest such touch), also on the stiffest, most damped tool of the robustness grid, the
   # slowest (`... --set contact.hydroelastic_modulus=1e9 --set contact.preset=damped`).
-  delta: -0.0008
-  v: 0.0008
+  delta: -0.0007
+  v: 0.0007
   # Beyond the paper: CONTACT latches on the sensed force, i.e. on the real panel, which lies a
   # few mm above the markers' plane where the tool meets it (the position latch would not fire
   # there). Not "either": below the plane toward the start the position latch would fire in the air.

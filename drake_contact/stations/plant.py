@@ -164,9 +164,10 @@ def _press_curve(radius, modulus, hint, margin, max_force):
     from drake_contact.law import PressCurve
 
     builder = DiagramBuilder()
-    config = MultibodyPlantConfig(
-        time_step=1e-3, contact_model="hydroelastic_with_fallback", use_sampled_output_ports=False
-    )
+    # Continuous: the contact results are the pressure field's integral at the pose. A discrete
+    # plant's would be one step's impulse on the free tip, which moves out during the step and
+    # so reads a stiff contact softer than it holds a tool at rest.
+    config = MultibodyPlantConfig(time_step=0.0, contact_model="hydroelastic_with_fallback")
     plant, scene_graph = AddMultibodyPlant(config, builder)
     tip = plant.AddRigidBody("tip", SpatialInertia.SolidSphereWithMass(0.1, radius))
     plant.RegisterCollisionGeometry(
