@@ -21,19 +21,38 @@ within ``peak_ratio`` ``F_d``; ``check_force_row`` verifies given gains the same
 
 from __future__ import annotations
 
-import bisect
 import dataclasses
 import functools
-import math
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 import numpy as np
 
 from drake_contact import checks as _v
-from drake_contact.law.force_filter import INTEGRAL_BAND, ForceFilter
-from drake_contact.law.nominal import expm
+from drake_contact.law.force_loop import (
+    LoopCheck,
+    cached_filter,
+    check_force_row,
+    closed_loop_matrix,
+    loop_radius,
+    spectral_radius,
+)
+from drake_contact.law.force_models import (
+    ArmAdmittance,
+    ContactRange,
+    SensorModel,
+    as_ranges,
+    stiffness_span,
+)
+from drake_contact.law.force_transients import touch_peak, unload_time, worst_touch
 from drake_contact.law.params import ModulationParams
-from drake_contact.law.theory import PressCurve
+
+# The design's parts, importable from here as before the split.
+__all__ = [
+    "ArmAdmittance", "ContactRange", "DesignRequest", "ForceRowDesign", "LoopCheck",
+    "SensorModel", "as_ranges", "border_markdown", "check_force_row", "closed_loop_matrix",
+    "design_border", "design_force_row", "loop_radius", "spectral_radius", "stiffness_span",
+    "touch_peak", "unload_time", "worst_touch",
+]  # fmt: skip
 
 #: Filter bandwidths (rad/s) a design tries, widest first (None: the reading unfiltered).
 FILTER_BANDWIDTHS = (None, 400.0, 300.0, 200.0, 150.0, 100.0, 70.0, 50.0, 35.0)
@@ -46,102 +65,6 @@ MIN_DETECTION_FRACTION = 0.1
 MAX_DETECTION_FRACTION = 0.5
 #: The unloading at the departure takes about this many ticks on the deepest contact of the range.
 UNLOAD_TICKS = 4
-#: Substeps of a tick in the touch and unload simulations.
-SUBSTEPS = 20
-
-
-@dataclass(frozen=True)
-class ContactRange:
-    """The contacts a tool may have: its press curves (at least one; the stiffest and the softest
-    bound the range), the Hunt-Crossley dissipation ``[low, high]`` (s/m: ``F = F_e (1 + d de/dt)``,
-    Drake's "lagged" and "similar") and the relaxation time ``[low, high]`` (s: a linear damping
-    ``k tau`` on the contact's slope k, Drake's "sap")."""
-
-    press_curves: tuple
-    dissipation: tuple = (0.0, 0.0)
-    relaxation: tuple = (0.0, 0.0)
-
-    def __post_init__(self):
-        curves = tuple(self.press_curves)
-        if not curves or not all(isinstance(c, PressCurve) for c in curves):
-            _v.fail("press_curves", self.press_curves, "one or more law.PressCurve")
-        d = tuple(float(x) for x in self.dissipation)
-        if len(d) != 2 or not all(math.isfinite(x) and x >= 0.0 for x in d) or d[0] > d[1]:
-            _v.fail("dissipation", self.dissipation, "[low, high] s/m, 0 <= low <= high")
-        r = tuple(float(x) for x in self.relaxation)
-        if len(r) != 2 or not all(math.isfinite(x) and x >= 0.0 for x in r) or r[0] > r[1]:
-            _v.fail("relaxation", self.relaxation, "[low, high] s, 0 <= low <= high")
-        object.__setattr__(self, "press_curves", curves)
-        object.__setattr__(self, "dissipation", d)
-        object.__setattr__(self, "relaxation", r)
-
-    def dampings(self, force: float, k: float) -> list[float]:
-        """N s/m: the contact damping about the held force at slope k, at the ends of both
-        ranges (Hunt-Crossley's ``d F_d``, SAP's ``k tau``)."""
-        values = {d * force for d in self.dissipation} | {k * t for t in self.relaxation}
-        return sorted(values)
-
-    def stiffness(self, force: float) -> tuple[float, float]:
-        """``(k_low, k_high)`` (N/m): the softest and stiffest slope at ``force`` (N)."""
-        ks = [c.stiffness(force) for c in self.press_curves]
-        return min(ks), max(ks)
-
-    def stiffest(self, force: float) -> PressCurve:
-        return max(self.press_curves, key=lambda c: c.stiffness(force))
-
-    def softest(self, force: float) -> PressCurve:
-        return min(self.press_curves, key=lambda c: c.stiffness(force))
-
-
-def as_ranges(contact) -> tuple:
-    """A ``ContactRange`` or several (the contacts a tool may have are their union) as a tuple."""
-    if isinstance(contact, ContactRange):
-        ranges = (contact,)
-    else:
-        ranges = tuple(contact) if isinstance(contact, list | tuple) else ()
-    if not ranges or not all(isinstance(c, ContactRange) for c in ranges):
-        _v.fail("contact", contact, "a ContactRange or a sequence of them")
-    return ranges
-
-
-def stiffness_span(ranges, force: float) -> tuple[float, float]:
-    """``(k_low, k_high)`` over every range of ``ranges`` at ``force``."""
-    spans = [c.stiffness(force) for c in ranges]
-    return min(lo for lo, _ in spans), max(hi for _, hi in spans)
-
-
-@dataclass(frozen=True)
-class SensorModel:
-    """A wrist force sensor read every controller period: ``delay`` s late (whole periods),
-    Gaussian ``noise`` N per axis."""
-
-    noise: float = 0.0
-    delay: float = 0.0
-    #: Where the noise and the delay were written (a scenario's ``sensing`` or ``force_design``):
-    #: what a refusal names. Not part of the model (designs of equal sensors are equal).
-    noise_name: str = field(default="sensing.force_noise", compare=False)
-    delay_name: str = field(default="sensing.force_delay", compare=False)
-
-    def __post_init__(self):
-        _v.nonnegative(self.noise_name, self.noise)
-        _v.nonnegative(self.delay_name, self.delay)
-
-    def ticks(self, period: float) -> int:
-        return int(round(self.delay / period))
-
-
-@dataclass(frozen=True)
-class ArmAdmittance:
-    """The arm at the tool along the normal: ``mass`` (kg) and the servo's ``damping`` (N s/m)
-    through which a force the feed-forward has not cancelled moves it (``None`` anywhere: an
-    acceleration source)."""
-
-    mass: float
-    damping: float
-
-    def __post_init__(self):
-        _v.positive("arm mass", self.mass)
-        _v.positive("arm damping", self.damping)
 
 
 @dataclass(frozen=True)
@@ -232,272 +155,6 @@ class ForceRowDesign:
             lift_speed=self.lift_speed,
             departure_lead=self.departure_lead,
         )
-
-
-# -- the loop, linearised about the held force -----------------------------------------------------
-
-
-@functools.lru_cache(maxsize=4096)
-def _arm_map(h: float, k: float, cd: float, arm: ArmAdmittance | None) -> np.ndarray:
-    """``[z', v'] = Phi [z, v, a, dF_ff]`` over one tick: the tool's normal displacement from its
-    equilibrium (out positive) under a held commanded acceleration ``a`` and a held feed-forward
-    force change, against a contact of slope ``k`` and damping ``cd``."""
-    M = np.zeros((5, 5))  # [z, v, r (the velocity reference), a, dF_ff]
-    M[0, 1] = 1.0
-    if arm is None:
-        M[1, 3] = 1.0
-    else:
-        m, b = arm.mass, arm.damping
-        M[1, :] = [-k / m, -(b + cd) / m, b / m, 1.0, -1.0 / m]
-    M[2, 3] = 1.0
-    T = np.zeros((5, 4))
-    T[0, 0] = T[1, 1] = T[2, 1] = T[3, 2] = T[4, 3] = 1.0  # the reference starts at v
-    return (expm(M * h) @ T)[:2]
-
-
-def closed_loop_matrix(
-    params: ModulationParams,
-    period: float,
-    stiffness: float,
-    damping: float,
-    delay_ticks: int,
-    arm: ArmAdmittance | None = None,
-) -> np.ndarray:
-    """The force row's closed loop over one tick, linearised about ``F_d``: the map of
-    ``[z, v, readings..., F_f, dF_f, I]`` (the filter state, the last raw reading without a
-    filter; I the integral of the force's error)
-    from one tick to the next, on a contact of slope ``stiffness`` (N/m) and Hunt-Crossley
-    damping ``damping`` (N s/m: ``d F_d``), the sensor ``delay_ticks`` late."""
-    h, k, cd, nd = float(period), float(stiffness), float(damping), int(delay_ticks)
-    p = params
-    # [z, v, readings, filter (2), the force error's integral: only when it acts (else its state
-    # is a pure integrator outside the loop, an eigenvalue 1 of no consequence)]
-    integrates = p.force_integral_gain > 0.0
-    washes = p.force_washout_time is not None
-    n = 2 + nd + 2 + int(integrates) + int(washes)
-    eye = np.eye(n)
-    ez, ev = eye[0], eye[1]
-    sample = -k * ez - cd * ev  # the force sampled at the tick (a deviation from F_d)
-    reading = sample if nd == 0 else eye[2 + nd - 1]
-    if p.force_filter_bandwidth is None:
-        f, rate = reading, (reading - eye[2 + nd]) / h
-        filt_rows = (reading, reading)  # the state keeps the last reading (and it again)
-    else:
-        flt = _filter(p.force_filter_bandwidth, h)
-        s0, s1 = eye[2 + nd], eye[3 + nd]
-        f = flt.Phi[0, 0] * s0 + flt.Phi[0, 1] * s1 + flt.Gamma[0] * reading
-        rate = flt.Phi[1, 0] * s0 + flt.Phi[1, 1] * s1 + flt.Gamma[1] * reading
-        filt_rows = (f, rate)
-    integral = eye[4 + nd] if integrates else np.zeros(n)
-    surface = eye[n - 1] if washes else np.zeros(n)
-    a = (
-        p.force_gain * (f + p.force_rate_time * rate)
-        + p.force_integral_gain * integral
-        - p.force_damping * (ev - surface)
-    )
-    Phi = _arm_map(h, k, cd, arm)
-    A = np.zeros((n, n))
-    A[0] = Phi[0, 0] * ez + Phi[0, 1] * ev + Phi[0, 2] * a + Phi[0, 3] * f
-    A[1] = Phi[1, 0] * ez + Phi[1, 1] * ev + Phi[1, 2] * a + Phi[1, 3] * f
-    if nd:
-        A[2] = sample
-        for j in range(1, nd):
-            A[2 + j] = eye[2 + j - 1]
-    A[2 + nd], A[3 + nd] = filt_rows
-    # The row's own state moves after the tick's command, as the law's does.
-    if integrates:
-        A[4 + nd] = integral + h * f
-    if washes:
-        A[n - 1] = surface + (-math.expm1(-h / p.force_washout_time)) * (ev - surface)
-    return A
-
-
-@functools.lru_cache(maxsize=64)
-def _filter(bandwidth: float, period: float) -> ForceFilter:
-    return ForceFilter(bandwidth, period)
-
-
-def spectral_radius(A) -> float:
-    return float(np.max(np.abs(np.linalg.eigvals(A))))
-
-
-def _stiffness_points(k_lo: float, k_hi: float, n: int = 5) -> np.ndarray:
-    return np.geomspace(k_lo, k_hi, n) if k_hi > k_lo else np.array([k_hi])
-
-
-def loop_radius(
-    params, period, contact, contact_force, delay_ticks, arm=None, stiffness_margin=1.0
-) -> float:
-    """The largest closed-loop eigenvalue modulus over every range of ``contact`` (a
-    ``ContactRange`` or several): its slopes at ``contact_force`` up to ``stiffness_margin`` times
-    its stiffest, the ends of its dissipation and relaxation ranges, every delay from 0 to
-    ``delay_ticks`` (with and without ``arm``)."""
-    worst = 0.0
-    arms = (None,) if arm is None else (None, arm)
-    for c in as_ranges(contact):
-        k_lo, k_hi = c.stiffness(contact_force)
-        for k in _stiffness_points(k_lo, stiffness_margin * k_hi):
-            for cd in c.dampings(contact_force, k):
-                for nd in range(int(delay_ticks) + 1):
-                    for a in arms:
-                        A = closed_loop_matrix(params, period, k, cd, nd, a)
-                        worst = max(worst, spectral_radius(A))
-    return worst
-
-
-def worst_touch(params, period, contact, delay_ticks, speed, *, latch, arm=None) -> float:
-    """``touch_peak``'s largest over the ranges of ``contact``: each one's stiffest and softest
-    press curves (the stiffest overshoots at the touch, the softest loads slowest) at the top of
-    its dissipation and relaxation ranges."""
-    F = params.contact_force
-    return max(
-        touch_peak(
-            params,
-            period,
-            curve,
-            c.dissipation[1],
-            delay_ticks,
-            speed,
-            relaxation=c.relaxation[1],
-            latch=latch,
-            arm=arm,
-        )  # fmt: skip
-        for c in as_ranges(contact)
-        for curve in (c.stiffest(F), c.softest(F))
-    )
-
-
-# -- the touch and the departure, with the press curve -------------------------------------------
-
-
-@functools.lru_cache(maxsize=64)
-def _force_of_depth(press: PressCurve):
-    """``press.force`` as a plain-float function (``np.interp`` costs microseconds a call)."""
-    depths, forces = list(map(float, press.depths)), list(map(float, press.forces))
-    last = len(depths) - 1
-
-    def force(e: float) -> float:
-        if e <= 0.0:
-            return 0.0
-        i = bisect.bisect_right(depths, e)
-        if i > last:
-            return forces[last]
-        d0, d1 = depths[i - 1], depths[i]
-        return forces[i - 1] + (forces[i] - forces[i - 1]) * (e - d0) / (d1 - d0)
-
-    return force
-
-
-@functools.lru_cache(maxsize=64)
-def _slope_of_depth(press: PressCurve):
-    """The press curve's slope dF/de (N/m) at a depth, segment by segment, as a plain function."""
-    depths, forces = list(map(float, press.depths)), list(map(float, press.forces))
-    last = len(depths) - 1
-
-    def slope(e: float) -> float:
-        i = min(max(bisect.bisect_right(depths, e), 1), last)
-        return (forces[i] - forces[i - 1]) / (depths[i] - depths[i - 1])
-
-    return slope
-
-
-def touch_peak(
-    params: ModulationParams,
-    period: float,
-    press: PressCurve,
-    dissipation: float,
-    delay_ticks: int,
-    approach_speed: float,
-    *,
-    relaxation: float = 0.0,
-    latch: str = "force",
-    arm: ArmAdmittance | None = None,
-    duration: float = 0.8,
-) -> float:
-    """The largest contact force (N) when the tool reaches the surface at ``approach_speed``
-    (m/s) and the row takes over at the latch: ``"force"`` (the filtered reading reaches
-    ``contact_detection_force``) or ``"position"`` (the first tick at or below the surface).
-
-    The tool follows the commanded acceleration (or ``arm``'s admittance to the force not fed
-    forward), the force is ``press.force(e) (1 + d de/dt) + tau k(e) de/dt`` (Hunt-Crossley's
-    ``dissipation`` d, SAP's ``relaxation`` tau on the slope k), sampled at the ticks, read
-    ``delay_ticks`` late and filtered as the law does."""
-    p = params
-    h = float(period)
-    flt = None if p.force_filter_bandwidth is None else _filter(p.force_filter_bandwidth, h)
-    press_force, press_slope = _force_of_depth(press), _slope_of_depth(press)
-    dt = h / SUBSTEPS
-    z, v = approach_speed * h * 1.5, -float(approach_speed)  # above the surface, approaching
-    state, buffer, F, peak = (0.0, 0.0), [0.0] * (delay_ticks + 1), 0.0, 0.0
-    latched, last, integral, surface, held = False, 0.0, 0.0, 0.0, False
-    washout = 0.0 if p.force_washout_time is None else -math.expm1(-h / p.force_washout_time)
-    for _ in range(int(round(duration / h))):
-        buffer = [F, *buffer[:-1]]
-        reading = buffer[delay_ticks]
-        if flt is None:
-            f, rate, last = reading, (reading - last) / h, reading
-        else:
-            state = flt.step(state, reading)
-            f, rate = state
-        if not latched:
-            latched = f >= p.contact_detection_force if latch == "force" else z <= 0.0
-        if latched:
-            loaded = f >= p.contact_detection_force
-            bias = p.force_integral_gain * integral + p.force_damping * surface if loaded else 0.0
-            a = (
-                p.force_gain * (f - p.contact_force + p.force_rate_time * rate)
-                + bias
-                - p.force_damping * v
-            )
-            F_ff = f
-            held = held or abs(f - p.contact_force) <= INTEGRAL_BAND * p.contact_force
-            if held and f >= p.contact_detection_force:
-                integral += h * (f - p.contact_force)
-                surface += washout * (v - surface)
-        else:
-            a, F_ff = (-approach_speed - v) / h, 0.0
-        r = v
-        for _ in range(SUBSTEPS):
-            e = -z
-            if e > 0.0:
-                damping = press_force(e) * dissipation + relaxation * press_slope(e)
-                F = max(0.0, press_force(e) - damping * v)
-            else:
-                F = 0.0
-            if arm is None:
-                dv = a
-            else:
-                dv = a + (arm.damping * (r - v) + F - F_ff) / arm.mass
-            v += dv * dt
-            z += v * dt
-            r += a * dt
-            peak = max(peak, F)
-    return peak
-
-
-def unload_time(
-    params: ModulationParams,
-    period: float,
-    press: PressCurve,
-    delay_ticks: int,
-    duration: float = 1.0,
-) -> float:
-    """How long (s) after the switch to DEPARTED a tool held at ``contact_force`` on ``press``
-    lifts off: the departure lifts it at ``lift_speed`` while its (late, filtered) reading says it
-    is loaded. The ``departure_lead`` that makes it lift off physically at x^l."""
-    p = params
-    h = float(period)
-    lift = _v.positive("modulation.lift_speed", p.lift_speed)
-    dt = h / SUBSTEPS
-    z, v = -press.depth(p.contact_force), 0.0
-    for i in range(int(round(duration / h))):
-        a = p.force_damping * (lift - v)
-        for j in range(SUBSTEPS):
-            v += a * dt
-            z += v * dt
-            if z >= 0.0:
-                return (i * SUBSTEPS + j + 1) * dt
-    return math.inf
 
 
 # -- the design ------------------------------------------------------------------------------------
@@ -605,7 +262,7 @@ def _fastest_row(req, fraction, nd, k_hi, approach):
     for bandwidth in FILTER_BANDWIDTHS:
         if bandwidth is not None and bandwidth * h > 2.0:
             continue
-        gain = 1.0 if bandwidth is None else _filter(bandwidth, h).noise_gain
+        gain = 1.0 if bandwidth is None else cached_filter(bandwidth, h).noise_gain
         level = max(DETECTION_SIGMAS * gain * req.sensor.noise, MIN_DETECTION_FRACTION * F_d)
         if level > MAX_DETECTION_FRACTION * F_d:
             continue  # the noise is too large for this filter: a narrower one may do
@@ -632,6 +289,47 @@ def _fastest_row(req, fraction, nd, k_hi, approach):
     return best
 
 
+def _refuse_sensor(req: DesignRequest, nd: int, k_hi: float) -> None:
+    """Raises the ValueError of a sensor no row holds: its noise (no filter brings the detection
+    within the bound) or else its delay."""
+    h, F_d = req.period, req.contact_force
+    quiet = [b for b in FILTER_BANDWIDTHS if b is None or b * h <= 2.0]
+    gains = [1.0 if b is None else cached_filter(b, h).noise_gain for b in quiet]
+    if all(
+        max(DETECTION_SIGMAS * g * req.sensor.noise, MIN_DETECTION_FRACTION * F_d)
+        > MAX_DETECTION_FRACTION * F_d
+        for g in gains
+    ):
+        _v.fail(
+            req.sensor.noise_name,
+            req.sensor.noise,
+            f"a noise no filter brings below {MAX_DETECTION_FRACTION:g} contact_force / "
+            f"{DETECTION_SIGMAS:g} = {MAX_DETECTION_FRACTION * F_d / DETECTION_SIGMAS:.4g} N",
+        )
+    _v.fail(
+        req.sensor.delay_name,
+        req.sensor.delay,
+        f"a delay the row holds with its margins on this range (no gain, filter or velocity "
+        f"feedback is stable at {nd} + {req.delay_margin_ticks} tick(s) on slopes up to "
+        f"{req.stiffness_margin:g} x {k_hi:.4g} N/m with this dissipation)",
+    )
+
+
+def _touch_speed_limit(req: DesignRequest, row: ModulationParams, nd: int) -> float:
+    """The fastest touch at the force latch whose peak stays within the bound (on the stiffest
+    contact, the most dissipative, the latest sensor), by bisection on the approach speed (m/s)."""
+
+    def touch_ok(speed):
+        peak = worst_touch(row, req.period, req.contact, nd, speed, latch="force", arm=req.arm)
+        return peak <= req.peak_ratio * req.contact_force
+
+    lo, hi = 0.0, 0.1
+    for _ in range(14):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if touch_ok(mid) else (lo, mid)
+    return lo
+
+
 @functools.lru_cache(maxsize=256)
 def _design(req: DesignRequest) -> ForceRowDesign:
     F_d = _v.positive("modulation.contact_force", req.contact_force)
@@ -649,44 +347,14 @@ def _design(req: DesignRequest) -> ForceRowDesign:
         if best is not None:
             break
     if best is None:
-        quiet = [b for b in FILTER_BANDWIDTHS if b is None or b * h <= 2.0]
-        gains = [1.0 if b is None else _filter(b, h).noise_gain for b in quiet]
-        if all(
-            max(DETECTION_SIGMAS * g * req.sensor.noise, MIN_DETECTION_FRACTION * F_d)
-            > MAX_DETECTION_FRACTION * F_d
-            for g in gains
-        ):
-            _v.fail(
-                req.sensor.noise_name,
-                req.sensor.noise,
-                f"a noise no filter brings below {MAX_DETECTION_FRACTION:g} contact_force / "
-                f"{DETECTION_SIGMAS:g} = {MAX_DETECTION_FRACTION * F_d / DETECTION_SIGMAS:.4g} N",
-            )
-        _v.fail(
-            req.sensor.delay_name,
-            req.sensor.delay,
-            f"a delay the row holds with its margins on this range (no gain, filter or velocity "
-            f"feedback is stable at {nd} + {req.delay_margin_ticks} tick(s) on slopes up to "
-            f"{req.stiffness_margin:g} x {k_hi:.4g} N/m with this dissipation)",
-        )
+        _refuse_sensor(req, nd, k_hi)
     rate, bandwidth, level, fraction = best
-    noise_gain = 1.0 if bandwidth is None else _filter(bandwidth, h).noise_gain
+    noise_gain = 1.0 if bandwidth is None else cached_filter(bandwidth, h).noise_gain
     release = DETECTION_SIGMAS * noise_gain * req.sensor.noise
     row = _row(req, rate, k_hi, bandwidth, level, fraction)
     unloaded = rate * F_d / k_hi
 
-    # The fastest touch at the force latch whose peak stays within the bound (on the stiffest
-    # contact, the most dissipative, the latest sensor), by bisection on the approach speed.
-    def touch_ok(speed):
-        return worst_touch(row, h, contact, nd, speed, latch="force", arm=req.arm) <= (
-            req.peak_ratio * F_d
-        )
-
-    lo, hi = 0.0, 0.1
-    for _ in range(14):
-        mid = 0.5 * (lo + hi)
-        lo, hi = (mid, hi) if touch_ok(mid) else (lo, mid)
-    touch_limit = lo
+    touch_limit = _touch_speed_limit(req, row, nd)
     peak_at = worst_touch(row, h, contact, nd, approach, latch=req.latch, arm=req.arm)
     if peak_at > req.peak_ratio * F_d:
         _v.fail(
@@ -723,44 +391,6 @@ def _design(req: DesignRequest) -> ForceRowDesign:
         touch_speed_limit=touch_limit,
         unloaded_speed=unloaded,
         touch_peak_ratio=peak_at / F_d,
-    )
-
-
-@dataclass(frozen=True)
-class LoopCheck:
-    """``check_force_row``'s verdict: the largest closed-loop eigenvalue modulus a tick over the
-    range (``spectral_radius``) and at its margins (``margin_spectral_radius``)."""
-
-    spectral_radius: float
-    margin_spectral_radius: float
-
-    @property
-    def stable(self) -> bool:
-        return self.spectral_radius < 1.0
-
-    @property
-    def holds_margins(self) -> bool:
-        return self.margin_spectral_radius < 1.0
-
-
-def check_force_row(
-    params: ModulationParams,
-    period: float,
-    contact,
-    sensor: SensorModel,
-    *,
-    arm: ArmAdmittance | None = None,
-    stiffness_margin: float = 2.0,
-    delay_margin_ticks: int = 1,
-) -> LoopCheck:
-    """The loop of ``params``' force row (gains chosen by hand, or a design's) over ``contact``
-    and ``sensor``: stable, and stable at the margins."""
-    F_d = _v.positive("modulation.contact_force", params.contact_force)
-    h = _v.positive("controller.period", period)
-    nd = sensor.ticks(h)
-    return LoopCheck(
-        loop_radius(params, h, contact, F_d, nd, arm),
-        loop_radius(params, h, contact, F_d, nd + delay_margin_ticks, arm, stiffness_margin),
     )
 
 

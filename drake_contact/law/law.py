@@ -472,13 +472,24 @@ class ContactTransitionLaw:
         Wn = np.einsum("ni,ni->n", W, q1)
         a = F + s[:, None] * (h[:, None] * q1 + W - Wn[:, None] * q1 - F)
 
-        # M = Q Lambda Q^T, with f_j = f^T q_j / f^T f (Eq 4) and f_j = 0 where f vanishes.
+        M, Lam = self._modulation(F, Q, h, W, s)
+
+        out = LawEvaluation(a, M, Lam, gamma, xn, vn, s, x_star, w.copy(), holds)
+        if single:
+            out = LawEvaluation(*(np.asarray(getattr(out, k))[0] for k in out.__dataclass_fields__))
+        return out
+
+    def _modulation(self, F, Q, h, W, s):
+        """``(M, Lambda)`` at N states: M = Q Lambda Q^T, with f_j = f^T q_j / f^T f (Eq 4) and
+        f_j = 0 where f vanishes; the normal row ``h``, the tangential targets ``W`` and the fade
+        ``s`` as ``evaluate`` computed them."""
+        p, d = self.params, self.dim
         c = np.einsum("ni,nij->nj", F, Q)
         ff = np.einsum("ni,ni->n", F, F)
         f_zero = ff < F_ZERO * F_ZERO
         fj = c / np.where(f_zero, 1.0, ff)[:, None]
         fj[f_zero] = 0.0
-        Lam = np.zeros((X.shape[0], d, d))
+        Lam = np.zeros((F.shape[0], d, d))
         Lam[:, 0, :] = h[:, None] * fj
         if p.tangential == "attractor":
             g = np.einsum("ni,nij->nj", W, Q[:, :, 1:])
@@ -488,11 +499,7 @@ class ContactTransitionLaw:
         eye = np.eye(d)
         Lam = eye + s[:, None, None] * (Lam - eye)
         M = Q @ Lam @ np.swapaxes(Q, 1, 2)
-
-        out = LawEvaluation(a, M, Lam, gamma, xn, vn, s, x_star, w.copy(), holds)
-        if single:
-            out = LawEvaluation(*(np.asarray(getattr(out, k))[0] for k in out.__dataclass_fields__))
-        return out
+        return M, Lam
 
     def step(
         self,
