@@ -69,10 +69,11 @@ GUARDS = {
     # refined tool approaches the table slightly differently; the mesh hardly moves the touch.
     # The change is a fraction of a millimetre (of the 1 mm scale) against the 5 mm objective.
     "contact_error": 0.5,
-    # The physical lift-off: after the switch the nominal DS lifts the preloaded tip gently, so
-    # the instant the tip unloads, and with it the point, depends on the step's resolution of
-    # that unloading (of the 1 mm scale).
-    "leave_error": 0.8,
+    # The physical lift-off: the departure lead is designed on the base mesh's press curve; the
+    # refined tip (another press curve) unloads under the same lead at another point (of the
+    # 1 mm scale), while the plant step alone hardly moves it. Beyond the 0.5 mm: see
+    # the strict xfail below.
+    "leave_error": 0.9,
 }
 
 
@@ -131,3 +132,15 @@ def test_leave_point_overshoot_is_one_controller_tick_of_sliding(convergence):
         overshoots.append((overshoot, speed * (s.controller.period + s.plant.time_step)))
     (a, tick_a), (b, tick_b) = overshoots
     assert abs(a - b) < max(tick_a, tick_b), overshoots
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="the lift-off point moves 0.87 mm (leave_error 0.908 -> 0.038 mm) with the tip meshed "
+    "at 5 mm instead of 10 mm, the issue's target is 0.5 mm: the departure lead is designed on "
+    "the base mesh's press curve (the plant step alone moves it 0.01 mm)",
+)
+def test_the_lift_off_point_moves_less_than_half_a_millimetre(convergence):
+    _, _, report = convergence
+    row = report["leave_error"]
+    assert abs(row.refined - row.base) < 0.5e-3

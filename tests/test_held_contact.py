@@ -21,11 +21,11 @@ FORCE_BAND = 0.2
 
 CASES = {
     # (scenario, contact_force, overrides): the runs end after the lift-off, or the stop's latch.
-    "leave-5N": ("leave", 5.0, ["duration=8"]),
+    "leave-5N": ("leave", 5.0, ["duration=8.6"]),
     "stop-5N": ("stop", 5.0, ["duration=10.5"]),
     "fender-0.5N": ("fender", 0.5, ["duration=25"]),
     "fender-5N": ("fender", 5.0, ["duration=25"]),
-    "ur5e-5N": ("ur5e_leave", 5.0, ["duration=9.5"]),
+    "ur5e-5N": ("ur5e_leave", 5.0, ["duration=10.2"]),
 }
 
 
