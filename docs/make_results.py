@@ -62,7 +62,7 @@ class Result:
 
     name: str  # the folder docs/results/<name>/
     page: str  # the page docs/results/<page>.md
-    argv: tuple[str, ...]  # drake-contact's arguments; --output-dir is added
+    argv: tuple[str, ...]  # drake-contact's arguments; --output-dir is added when it keeps files
     keep: tuple[str, ...]  # files (or globs) of the output folder
     stdout: bool = False  # keep the printed output as output.txt
     cost: str = "seconds"  # "seconds", "minutes" or "hours" (on this 2-core machine)
@@ -297,7 +297,9 @@ def generate(result: Result, root: Path = RESULTS_DIR) -> float:
     """Runs the result's command and keeps its files; returns the wall time (s)."""
     with tempfile.TemporaryDirectory(prefix=f"make_results_{result.name}_") as tmp:
         out = Path(tmp) / "out"
-        argv = [sys.executable, "-m", "drake_contact.cli", *result.argv, "--output-dir", str(out)]
+        argv = [sys.executable, "-m", "drake_contact.cli", *result.argv]
+        if result.keep:  # a printed-only result (``design``) writes no folder
+            argv += ["--output-dir", str(out)]
         print(f"[{result.name}] {command_line(result)}", flush=True)
         start = time.perf_counter()
         done = subprocess.run(argv, capture_output=True, text=True)
