@@ -181,7 +181,7 @@ RESULTS: list[Result] = [
     ),
     # Benchmarks (speed on this machine; the load average is in bench.json).
     benchmark("bench_law", ("law",), "minutes"),
-    benchmark("bench_station", ("station", "--repeats", "3"), "minutes"),
+    benchmark("bench_station", ("station", "--repeats", "5"), "minutes"),
     benchmark("bench_campaign", ("campaign",), "hours"),
 ]
 

@@ -10,11 +10,12 @@ from drake_contact.metrics.records import TrialRecord
 from drake_contact.scenario import load_setup
 
 
-def record(trial, case, sim_time=None):
+def record(trial, case, sim_time=None, wall_time=None):
     base = {"trial": trial, "case": case, "overrides": [], "seed": [0, trial]}
     if sim_time is None:
         return TrialRecord.from_json(base | {"status": "failed", "error": "WorkerDied: x"})
-    return TrialRecord.from_json(base | {"status": "ok", "sim_time": sim_time, "trace": {}})
+    ok = {"status": "ok", "sim_time": sim_time, "wall_time": wall_time, "trace": {}}
+    return TrialRecord.from_json(base | ok)
 
 
 def test_the_ratio_is_wall_times_workers_times_rtf_c_over_the_runs_durations():
@@ -34,6 +35,33 @@ def test_the_figures_count_every_run_and_the_simulated_seconds_of_the_ok_ones():
     assert f["ratio"] == pytest.approx(10.0 * 2 * 3.0 / 25.5)
     assert f["simulated_s"] == 14.5 and f["ok_runs_duration_s"] == 17.0
     assert f["saved_by_early_ending_s"] == 2.5
+
+
+def test_the_workers_time_outside_simulation_is_what_their_runs_did_not_simulate():
+    # Two ok runs simulated 3 s and 5 s of wall time; a failed run simulated nothing.
+    records = [record(0, "modulated", 8.5, 3.0), record(0, "identity", 6.0, 5.0), record(1, "x")]
+    f = bench_campaign.outside_simulation(
+        records, workers_cpu_s=10.0, workers=2, campaign_wall_s=8.0
+    )
+    assert f["simulation_wall_s"] == 8.0
+    assert f["outside_simulation_of_cpu"] == pytest.approx(1.0 - 8.0 / 10.0)
+    assert f["outside_simulation_of_given"] == pytest.approx(1.0 - 8.0 / 16.0)
+    assert (
+        bench_campaign.outside_simulation(records, 0.0, 2, 8.0)["outside_simulation_of_cpu"] is None
+    )
+
+
+def test_bench_stations_ratio_is_the_median_of_each_rounds_own_ratio():
+    from drake_contact.bench.station import pair_ratios
+
+    # The machine twice as slow in round 2 for both (b) and (c): that round's ratio is unmoved,
+    # while the ratio of the bests pairs (b) of round 1 with (c) of round 3.
+    r = pair_ratios([1.2, 2.4, 1.5], [1.0, 2.0, 0.9])
+    assert r["b_over_c_pairs"] == pytest.approx([1.2, 1.2, 1.5 / 0.9])
+    assert r["b_over_c_median"] == pytest.approx(1.2)
+    assert r["b_over_c_pair_spread"] == pytest.approx((1.5 / 0.9) / 1.2 - 1.0)
+    with pytest.raises(ValueError, match="2 \\(b\\) and 1 \\(c\\)"):
+        pair_ratios([1.0, 1.0], [1.0])
 
 
 @pytest.fixture()
@@ -75,11 +103,13 @@ def test_bench_campaign_writes_and_prints_the_ratio_beside_the_wall_time(
     assert fake_timing == [scenario, scenario]  # the yardstick before and after the campaign
     assert result["scenario"] == scenario and result["workers"] == 2 and result["runs"] == 4
     assert result["rtf_c"] == 4.0 and result["rtf_c_after"] == 5.0  # the ratio's is the first
+    assert result["rtf_c_change"] == pytest.approx(0.25) and result["rtf_c_moved"]
     assert result["ratio"] == pytest.approx(result["wall_s"] * 2 * 4.0 / (4 * duration))
     assert result["simulated_s"] == result["runs_duration_s"] == 4 * duration
     assert result["saved_by_early_ending_s"] == 0.0 and result["target_ratio"] == target
-    line = capsys.readouterr().out.splitlines()[1]
-    assert line.startswith(f"  wall {result['wall_s']:.1f} s, ratio {result['ratio']:.2f} ")
+    out = capsys.readouterr().out.splitlines()
+    assert out[1].startswith(f"  wall {result['wall_s']:.1f} s, ratio {result['ratio']:.2f} ")
+    assert "moved by more than 10 % during the campaign: the ratio is uncertain by 25 %" in out[3]
 
 
 def test_bench_campaign_refuses_a_scenario_without_an_arm_before_timing_anything(

@@ -42,6 +42,12 @@ def bench_campaign(
     return result
 
 
+#: How far RTF(c) may move between just before and just after a campaign before the ratio is said
+#: to be uncertain by that much (issue 30).
+RTF_C_MOVE = 0.10
+#: The share of the workers' time outside the trials' simulation that issue 30 aims at most for.
+TARGET_OUTSIDE_SIMULATION = 0.08
+
 #: The ratio's targets of issue 22 (``wall x workers x RTF(c) / (runs x duration)``), by scenario:
 #: ``(at most, aim)``.
 TARGET_RATIO = {"leave": (0.9, 0.6), "table1_leave": (1.0, None)}
@@ -70,6 +76,21 @@ def campaign_figures(records, duration: float, wall_s: float, workers: int, rtf_
         "ok_runs_duration_s": duration * len(ok),
         "simulated_s": simulated,
         "saved_by_early_ending_s": duration * len(ok) - simulated,
+    }
+
+
+def outside_simulation(records, workers_cpu_s: float, workers: int, campaign_wall_s: float) -> dict:
+    """What the workers did besides simulating: the ok runs' ``Simulator.AdvanceTo`` time (their
+    records' ``wall_time``) against the workers' CPU time and against the time the campaign gave
+    them (``workers x`` its wall time, idle tails included). The rest is building stations,
+    analysing runs, sending records and waiting."""
+    simulated = sum(r.metrics.wall_time for r in records if r.ok and r.metrics.wall_time)
+    given = workers * campaign_wall_s
+    return {
+        "simulation_wall_s": simulated,
+        "outside_simulation_of_cpu": 1.0 - simulated / workers_cpu_s if workers_cpu_s > 0 else None,
+        "outside_simulation_of_given": 1.0 - simulated / given if given > 0 else None,
+        "target_outside_simulation": TARGET_OUTSIDE_SIMULATION,
     }
 
 
@@ -113,6 +134,7 @@ def bench_assess(
         records = RunCampaign(
             setup, trials, Path(folder), workers=workers, baseline=baseline, progress=False
         )
+        campaign_wall = time.perf_counter() - start
         # The workers have exited (the pool is shut down): their CPU time is the children's.
         cpu_workers = cpu(resource.RUSAGE_CHILDREN) - cpu_workers
         write_assessment(records, scenario, Path(folder))
@@ -133,6 +155,10 @@ def bench_assess(
         **campaign_figures(records, scenario.duration, wall, workers, rtf_c),
         "yardstick": {"before": before, "after": after, "sim_time_s": STATION_SIM_TIME},
         "rtf_c_after": after["realtime_factor"],
+        "rtf_c_change": after["realtime_factor"] / rtf_c - 1.0,
+        "rtf_c_moved": abs(after["realtime_factor"] / rtf_c - 1.0) > RTF_C_MOVE,
+        "campaign_wall_s": campaign_wall,
+        **outside_simulation(records, cpu_workers, workers, campaign_wall),
         "wall_per_trial_s": wall / trials,
         "estimate_30_trials_s": 30.0 * wall / trials,
         # CPU time of the trials (all workers) and of this process (the table and plots): on a
@@ -166,12 +192,27 @@ def print_assess(result: dict) -> None:
         f"{result['rtf_c']:.2f} / ({result['runs']} x {result['duration_s']:g} s)"
     )
     y = result["yardstick"]
-    change = 100.0 * (result["rtf_c_after"] / result["rtf_c"] - 1.0)
+    change = 100.0 * result["rtf_c_change"]
     print(
         f"  RTF(c), bench station's all-C++ yardstick loop (best of {len(y['before']['walls_s'])} "
         f"x {y['sim_time_s']:g} s): {result['rtf_c']:.2f} just before the campaign, "
         f"{result['rtf_c_after']:.2f} just after ({change:+.0f} %)"
     )
+    if result["rtf_c_moved"]:
+        print(
+            f"  the machine's speed moved by more than {100 * RTF_C_MOVE:.0f} % during the "
+            f"campaign: the ratio is uncertain by {abs(change):.0f} %"
+        )
+    outside = result["outside_simulation_of_cpu"]
+    if outside is not None:
+        target = result["target_outside_simulation"]
+        met = "met" if outside <= target else "NOT met"
+        print(
+            f"  outside the trials' simulation: {100 * outside:.0f} % of the workers' CPU time "
+            f"(target <= {100 * target:.0f} %: {met}), "
+            f"{100 * result['outside_simulation_of_given']:.0f} % of workers x campaign wall "
+            f"({result['simulation_wall_s']:.1f} s simulating)"
+        )
     print(
         f"  simulated {result['simulated_s']:.1f} s of its ok runs' {result['ok_runs_duration_s']:.1f} s"
         f" (saved by early ending: {result['saved_by_early_ending_s']:.1f} s); "

@@ -17,6 +17,9 @@ STATION_SIM_TIME = 3.0
 #: The leave error is reported, not checked: it is the physical lift-off, which the paper's law
 #: does not place at x^l (issue 10).
 STATION_CHECKS = {"pre_contact_velocity": 0.011, "contact_error": 0.005}
+#: Interleaved (b, c) pairs ``bench station`` takes by default: their median ratio is its measure
+#: (issue 30: a best-of ratio moved 30-44 % with the load between (b) and (c)).
+STATION_PAIRS = 5
 #: s: the M = I run of the physics check, an upper bound: it ends once the unmodulated tool has hit
 #: and rebounded off the table for good (``run.ending``; ``tests/test_iiwa_station.py``'s
 #: ``leave_identity``).
@@ -118,11 +121,12 @@ def bench_station(
     scenario_name: str = "leave",
     overrides=(),
     sim_time: float = STATION_SIM_TIME,
-    repeats: int = 3,
+    repeats: int = STATION_PAIRS,
     full_run: bool = True,
     output_dir: Path | None = None,
 ) -> dict:
-    """An arm station's cost over its plant's, in one process, best of ``repeats``.
+    """An arm station's cost over its plant's, in one process: ``repeats`` interleaved rounds,
+    each diagram's best, and the median of the rounds' own b/c ratios (``pair_ratios``).
 
     (a) the plant alone (``bench.yardstick.MakePlantAlone``), (c) the all-C++ yardstick loop
     (``MakeCxxYardstick``), (b) the full closed loop (the station) and (b)'s plant replayed open
@@ -167,10 +171,12 @@ def bench_station(
         "b_closed_loop": b,
         "b_over_a": b["wall_s"] / a["wall_s"],
         "b_over_c": b["wall_s"] / c["wall_s"],
+        **pair_ratios(b["walls_s"], c["walls_s"]),
         "b_over_c_cpu": b["cpu_min_s"] / c["cpu_min_s"],
         "b_realtime_factor_cpu": sim_time / b["cpu_min_s"],
         "load_average": list(os.getloadavg()),
-        "target_b_over_c": 1.5,  # issue 22
+        "target_b_over_c": 1.3,  # issue 30, on the median of the pairs
+        "aim_b_over_c": 1.15,
         "target_realtime_factor": 6.0,
         "target_controller_per_tick_us": 150.0,
     }
@@ -181,6 +187,21 @@ def bench_station(
         result["scenario_run"] = r
     write_bench(result, output_dir)
     return result
+
+
+def pair_ratios(b_walls, c_walls) -> dict:
+    """The b/c ratio of each interleaved round (its (b) over the (c) timed just before it, under
+    the same load), their median and spread (``max / min - 1``): a change of the machine's load
+    between rounds moves every case of a round alike, so the rounds' ratios hold stiller than a
+    ratio of two bests taken at different moments."""
+    if len(b_walls) != len(c_walls) or not b_walls:
+        raise ValueError(f"pair_ratios: {len(b_walls)} (b) and {len(c_walls)} (c) timings")
+    ratios = [float(b) / float(c) for b, c in zip(b_walls, c_walls, strict=True)]
+    return {
+        "b_over_c_pairs": ratios,
+        "b_over_c_median": float(np.median(ratios)),
+        "b_over_c_pair_spread": max(ratios) / min(ratios) - 1.0,
+    }
 
 
 class _StationRigs:
@@ -288,7 +309,10 @@ def physics_check(setup, run) -> dict:
 def print_station(result: dict) -> None:
     a, b = result["a_plant_alone"], result["b_closed_loop"]
     extra = f" ({', '.join(result['overrides'])})" if result["overrides"] else ""
-    print(f"station '{result['scenario']}'{extra}: {result['start']}, best of {len(a['walls_s'])}")
+    print(
+        f"station '{result['scenario']}'{extra}: {result['start']}, {len(a['walls_s'])} "
+        "interleaved rounds (each line: its best)"
+    )
 
     def line(label, t):
         print(
@@ -321,9 +345,16 @@ def print_station(result: dict) -> None:
     print(f"  controller and logging: {tick:.0f} us a tick (target <= 150: {met})")
     print(f"  (b) beyond (c): {b['beyond_yardstick_per_tick_us']:.0f} us a tick")
     print(f"  b/a = {result['b_over_a']:.2f}")
-    ratio = result["b_over_c"]
+    ratio, pairs = result["b_over_c_median"], result["b_over_c_pairs"]
     met = "met" if ratio <= result["target_b_over_c"] else "NOT met"
-    print(f"  b/c = {ratio:.2f} (target <= {result['target_b_over_c']}: {met})")
+    print(
+        f"  b/c = {ratio:.2f}, the median of {len(pairs)} rounds' ratios "
+        f"({', '.join(f'{r:.2f}' for r in pairs)}; spread {100 * result['b_over_c_pair_spread']:.0f} %)"
+        f" (target <= {result['target_b_over_c']}, aim {result['aim_b_over_c']}: {met})"
+    )
+    if len(pairs) < STATION_PAIRS:
+        print(f"  (fewer than {STATION_PAIRS} rounds: --repeats {STATION_PAIRS} for the measure)")
+    print(f"  b/c of the bests: {result['b_over_c']:.2f}")
     rtf = b["realtime_factor"]
     met = "met" if rtf >= result["target_realtime_factor"] else "NOT met"
     print(
