@@ -62,6 +62,29 @@ def test_the_lcm_coupled_run_meets_the_stations_physics_bars(name, lockstep_runs
         assert m.liftoff_error_true <= 5e-3
 
 
+@pytest.mark.slow
+@pytest.mark.xfail(
+    strict=True,
+    reason="closed on Drake's own IiwaDriver (a PD on the commanded position) the arm does not "
+    "follow the DS, whose command is re-anchored to the measured state every tick: measured 0 "
+    "impacts in leave's 8.6 s (DiffIK 'stuck' from 2.5 s); with DiffIK integrating its own "
+    "positions instead, 1 impact at 168 mm/s and the contact lost (docs/guide/robot.md)",
+)
+def test_the_lcm_coupled_leave_on_drakes_iiwa_driver_meets_the_stations_bars(tmp_path):
+    path = tmp_path / "drake_driver.yaml"
+    path.write_text(
+        "base: leave\nmodel_drivers:\n  iiwa14: !IiwaDriver\n    hand_model_name: contact_tool\n"
+        "    control_mode: position_and_torque\n    lcm_bus: default\n"
+        "    lcm_status_period: 0.005\n"
+    )
+    setup = load_setup(None, path, overrides=PHYSICS["leave"])
+    run = RunLockstep(setup)
+    m = lockstep_truth(run, setup)
+    assert m.impacts == 1 and m.hops == 0 and m.stable
+    assert abs(m.pre_contact_velocity) <= abs(setup.scenario.modulation.delta)
+    assert m.liftoff_error_true <= 5e-3
+
+
 def test_the_lockstep_run_is_deterministic():
     setup = load_setup("leave", overrides=["duration=0.6", "hardware.safety.start_guard=0.3"])
     a, b = RunLockstep(setup), RunLockstep(setup)

@@ -369,7 +369,14 @@ def scenario_yaml(scenario: Scenario) -> str:
         flow = all(not isinstance(x, list | dict) for x in data)
         return dumper.represent_sequence("tag:yaml.org,2002:seq", data, flow_style=flow)
 
+    def mappings(dumper, data):  # a block a tag chose (``model_drivers``) keeps its ``!Tag``
+        if "_tag" in data:
+            rest = {k: v for k, v in data.items() if k != "_tag"}
+            return dumper.represent_mapping(data["_tag"], rest)
+        return dumper.represent_dict(data)
+
     Dumper.add_representer(list, lists)
+    Dumper.add_representer(dict, mappings)
     return yaml.dump(
         _with_nulls(scenario_to_dict(scenario), Scenario), Dumper=Dumper,
         sort_keys=False, default_flow_style=False, width=100, allow_unicode=True,

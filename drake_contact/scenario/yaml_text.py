@@ -36,6 +36,20 @@ class _Loader(yaml.SafeLoader):
 _Loader.add_implicit_resolver("tag:yaml.org,2002:float", _FLOAT, list("-+0123456789"))
 
 
+def _tagged_mapping(loader, suffix, node):
+    """A ``!Tag``ged mapping (``model_drivers: {iiwa14: !IiwaDriver {...}}``) as pydrake's
+    ``yaml_load_data`` reads it: the mapping with its tag under ``_tag``, which the scenario's
+    loader turns into the block the tag names."""
+    if not isinstance(node, yaml.MappingNode):
+        raise yaml.constructor.ConstructorError(
+            None, None, f"the tag !{suffix} is allowed on a mapping only", node.start_mark
+        )
+    return {**loader.construct_mapping(node, deep=True), "_tag": f"!{suffix}"}
+
+
+_Loader.add_multi_constructor("!", _tagged_mapping)
+
+
 def _one_line(error: Exception) -> str:
     if isinstance(error, yaml.MarkedYAMLError):
         mark = error.problem_mark or error.context_mark
