@@ -62,27 +62,77 @@ def test_the_lcm_coupled_run_meets_the_stations_physics_bars(name, lockstep_runs
         assert m.liftoff_error_true <= 5e-3
 
 
+def _on_drakes_driver(tmp_path, name, closes_on):
+    """``name`` with Drake's own ``IiwaDriver`` on the robot side (a scenario file, as a lab
+    writes it) and the controller closing on ``closes_on``."""
+    path = tmp_path / f"{name}_drake_driver.yaml"
+    path.write_text(
+        f"base: {name}\nmodel_drivers:\n  iiwa14: !IiwaDriver\n"
+        "    hand_model_name: contact_tool\n    control_mode: position_and_torque\n"
+        "    lcm_bus: default\n    lcm_status_period: 0.005\n"
+    )
+    return load_setup(None, path, overrides=[*PHYSICS[name], f"hardware.closes_on={closes_on}"])
+
+
+def _assert_physics_bars(setup, m):
+    scenario = setup.scenario
+    assert m.impacts == 1 and m.hops == 0 and m.stable
+    assert abs(m.pre_contact_velocity) <= abs(scenario.modulation.delta)
+    F_d = scenario.modulation.contact_force
+    assert 0.8 * F_d <= m.held_force_min <= m.held_force_max <= 1.2 * F_d
+    if scenario.stop_point is not None:
+        assert m.stopped and m.stop_error_true <= 2e-3
+    else:
+        assert m.liftoff_error_true <= 5e-3
+
+
+_UNCERTAIN_ON_THE_PD = pytest.mark.xfail(
+    strict=True,
+    reason="uncertain on Drake's IiwaDriver closing on the commanded state: one impact at 9.9 "
+    "mm/s, lift-off 0.86 mm from x^l, but the held force 0.134-1.037 N for F_d = 0.5 N: the "
+    "touch is found by force while the PD's arm lags its reference, which the law anchors on",
+)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(
+    "name", ["leave", "stop", "fender", pytest.param("uncertain", marks=_UNCERTAIN_ON_THE_PD)]
+)
+def test_on_drakes_iiwa_driver_the_controller_closing_on_its_commands_meets_the_bars(
+    tmp_path, name
+):
+    """A position servo (Drake's ``IiwaDriver``: a PD on the commanded position, as FRI's
+    position mode) tracks the commands: closing on its own last command (``hardware.closes_on:
+    commanded``) the DS integrates its reference and the arm follows it to the station's bars."""
+    setup = _on_drakes_driver(tmp_path, name, "commanded")
+    run = RunLockstep(setup)
+    assert run.loop.log.end_reason == "duration"
+    _assert_physics_bars(setup, lockstep_truth(run, setup))
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["leave", "uncertain"])
+def test_on_the_stations_servo_closing_on_the_commands_meets_the_bars_too(name):
+    """The station's servo realizes each command from its status, so either state holds it."""
+    setup = load_setup(name, overrides=[*PHYSICS[name], "hardware.closes_on=commanded"])
+    run = RunLockstep(setup)
+    assert run.loop.log.end_reason == "duration"
+    _assert_physics_bars(setup, lockstep_truth(run, setup))
+
+
 @pytest.mark.slow
 @pytest.mark.xfail(
     strict=True,
-    reason="closed on Drake's own IiwaDriver (a PD on the commanded position) the arm does not "
-    "follow the DS, whose command is re-anchored to the measured state every tick: measured 0 "
-    "impacts in leave's 8.6 s (DiffIK 'stuck' from 2.5 s); with DiffIK integrating its own "
-    "positions instead, 1 impact at 168 mm/s and the contact lost (docs/guide/robot.md)",
+    reason="closed on the measured state, on Drake's IiwaDriver (a PD on the commanded position) "
+    "the arm does not follow the DS, whose command is re-anchored to the measured state every "
+    "tick: measured 0 impacts in leave's 8.6 s (DiffIK 'stuck' from 2.5 s)",
 )
-def test_the_lcm_coupled_leave_on_drakes_iiwa_driver_meets_the_stations_bars(tmp_path):
-    path = tmp_path / "drake_driver.yaml"
-    path.write_text(
-        "base: leave\nmodel_drivers:\n  iiwa14: !IiwaDriver\n    hand_model_name: contact_tool\n"
-        "    control_mode: position_and_torque\n    lcm_bus: default\n"
-        "    lcm_status_period: 0.005\n"
-    )
-    setup = load_setup(None, path, overrides=PHYSICS["leave"])
+def test_on_drakes_iiwa_driver_the_controller_closing_on_the_measured_state_meets_the_bars(
+    tmp_path,
+):
+    setup = _on_drakes_driver(tmp_path, "leave", "measured")
     run = RunLockstep(setup)
-    m = lockstep_truth(run, setup)
-    assert m.impacts == 1 and m.hops == 0 and m.stable
-    assert abs(m.pre_contact_velocity) <= abs(setup.scenario.modulation.delta)
-    assert m.liftoff_error_true <= 5e-3
+    _assert_physics_bars(setup, lockstep_truth(run, setup))
 
 
 def test_the_lockstep_run_is_deterministic():

@@ -14,6 +14,7 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from drake import lcmt_iiwa_status
 from pydrake.systems.analysis import Simulator
 
 from drake_contact.controllers import SetContactControllerState
@@ -66,6 +67,7 @@ class ControllerLoop:
         self.safety = scenario.hardware.safety
         self.side = side or MakeControllerSide(setup)
         self.status_codec, self.command_codec = self.side.MakeCodecs()
+        self._reference_codec, _ = self.side.MakeCodecs()
         self.lcm = lcm
         self.fault = fault
         self.log = LoopLog()
@@ -80,6 +82,9 @@ class ControllerLoop:
         self._q_sent = None
         self._k_sent = None  # the task step of the last command sent
         self._q_measured = None
+        # hardware.closes_on "commanded": the state the controller is fed instead of the status's
+        self._q_ref = self._v_ref = None
+        self._closes_on_command = scenario.hardware.closes_on == "commanded"
         controller = self.side.controller
         control = controller.control_plant
         self._limits = CommandLimits(
@@ -153,6 +158,8 @@ class ControllerLoop:
         self.log.statuses += 1
         self._value, self._message, self._utime = value, message, utime
         self._q_measured = np.array(message.joint_position_measured, float)
+        if self._q_ref is not None:
+            self._value = self._commanded_status(message)
         if self.state == "waiting":
             self.state, self._first = "guard", now
         if self.state == "guard":
@@ -222,6 +229,17 @@ class ControllerLoop:
             self._q_sent = self._q_measured.copy()
         self._step()
 
+    def _commanded_status(self, message):
+        """The status ``message`` with its measured joint positions and velocities replaced by
+        the last command sent and its rate (``hardware.closes_on: commanded``): a position servo
+        tracks its commands, so the DS integrates its own reference and the robot follows it.
+        The log keeps the measured ones."""
+        reference = lcmt_iiwa_status.decode(message.encode())
+        reference.joint_position_measured = self._q_ref.tolist()
+        reference.joint_velocity_estimated = self._v_ref.tolist()
+        value, _ = self._reference_codec.decode(reference.encode())
+        return value
+
     def _fix_inputs(self) -> None:
         side = self.side
         side.status.get_input_port().FixValue(
@@ -254,6 +272,12 @@ class ControllerLoop:
         periods = 1 if self._k_sent is None else self._k - self._k_sent
         limited = self._limits.apply(q_cmd, tau, self._q_sent, periods)
         published = self._send(limited.q, limited.tau)
+        if self._closes_on_command:
+            # From the first command on, the next step is fed this one (bounds applied) and its
+            # rate over the periods since the last one sent.
+            q_before = self._q_measured if self._q_ref is None else self._q_ref
+            self._v_ref = (limited.q - q_before) / (periods * self.h)
+            self._q_ref = limited.q.copy()
         self._q_sent, self._k_sent = limited.q, self._k
         self._record(q_cmd, tau, limited, published)
         self._k += 1

@@ -628,6 +628,14 @@ class HardwareConfig:
         'channel) or "torque_external" (pinv(J^T) tau_ext of the status\'s external joint '
         "torques)",
     )  # fmt: skip
+    closes_on: str = declared(
+        "measured", choices=("measured", "commanded"),
+        doc='what the controller side closes its DS and DiffIK on: "measured" (the status\'s '
+        "joint positions and velocities: a robot side that realizes each command from the status "
+        'it answers, as the station\'s servo does) or "commanded" (its own last command sent and '
+        "its rate: a position-servoed robot that tracks the commands, as Drake's IiwaDriver and "
+        "FRI's joint position mode do); the wrist force is measured either way",
+    )  # fmt: skip
     contact_force_floor: float | None = declared(
         None, unit="N", ge=0.0,
         doc="the analysis counts a contact where the measured normal force exceeds this (null: "
