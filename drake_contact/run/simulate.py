@@ -21,6 +21,7 @@ from drake_contact.metrics.signals import RunLogs
 from drake_contact.outputs.files import save_npz, write_json
 from drake_contact.run.ending import EndReason, TaskEnd, TaskEndMonitor
 from drake_contact.run.logs import collect_logs
+from drake_contact.run.stations import CachedStation
 from drake_contact.scenario import Scenario, Setup, dump_scenario
 from drake_contact.stations.station import MakeStation, SetInitialState
 
@@ -78,18 +79,27 @@ def arm_limits(station) -> dict:
     }
 
 
-def RunScenario(setup: Setup, meshcat=None, recording: bool = False) -> RunResult:
+def RunScenario(
+    setup: Setup, meshcat=None, recording: bool = False, reuse: bool = False
+) -> RunResult:
     """Simulates ``setup`` (a ``Setup``: ``scenario.load_setup``) until its task has ended
     (``run.ending``; at most ``duration`` seconds) and measures its impacts over the task.
 
     With ``ending.enabled`` false the run goes on to ``duration`` and its logs hold all of it; the
-    metrics still measure the task up to the end found (``task_end_time``)."""
+    metrics still measure the task up to the end found (``task_end_time``).
+
+    ``reuse``: the station comes from this thread's cache (``run.stations``), built once for every
+    setup with the same diagram; the run has a fresh Simulator and context either way. Ignored with
+    ``meshcat`` (the visualizer is part of the diagram)."""
     if not isinstance(setup, Setup):
         raise TypeError(
             f"setup = a {type(setup).__name__} is invalid: allowed a Setup (scenario.load_setup)"
         )
     scenario = setup.scenario
-    station = MakeStation(setup, meshcat=meshcat)
+    if reuse and meshcat is None:
+        station = CachedStation(setup)
+    else:
+        station = MakeStation(setup, meshcat=meshcat)
     simulator = Simulator(station.diagram)
     ApplySimulatorConfig(scenario.simulator, simulator)
     context = simulator.get_mutable_context()

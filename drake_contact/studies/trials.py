@@ -146,6 +146,11 @@ def trial_setup(spec: TrialSpec) -> Setup:
     )
 
 
+#: Whether a worker runs its trials on the stations it already built (``run.stations``: the same
+#: diagram, a fresh context per trial); the metrics and logs are the same bit for bit
+#: (``tests/test_station_reuse.py``).
+REUSE_STATIONS = True
+
 #: How many other starts a trial draws when its run refuses the one drawn (``run_trial``).
 MAX_START_REDRAWS = 20
 
@@ -182,7 +187,7 @@ def run_trial(spec: TrialSpec) -> dict:
     try:
         while True:
             try:
-                result = RunScenario(trial_setup(spec))
+                result = RunScenario(trial_setup(spec), reuse=REUSE_STATIONS)
                 break
             except UnreachableStartError:
                 if redraws >= MAX_START_REDRAWS:
