@@ -114,3 +114,15 @@ def test_the_cache_is_bounded():
     for spec in (law, baseline, law):
         cache.station(trial_setup(spec))
     assert (cache.builds, cache.reuses) == (3, 0)
+
+
+@pytest.mark.parametrize("name", ["planar", "sphere", "ur5e_leave"])
+def test_other_stations_on_a_kept_station_are_the_trials(cache, name):
+    # The planar station's own DS and servo, a curved surface the tool follows, another arm.
+    setup = load_setup(name, overrides=[DURATION])
+    spec = trial_specs(setup, 1, 2, None)[0]
+    start = list(spec.initial_position)
+    start[0] += 0.01  # m: another start
+    specs = [spec, dataclasses.replace(spec, index=1, initial_position=start)]
+    run_both([0, 1], specs)
+    assert (cache.builds, cache.reuses) == (1, 1)
