@@ -50,6 +50,7 @@ def run_both(order, specs):
     return fresh
 
 
+@pytest.mark.slow
 def test_leave_trials_on_a_kept_station_are_the_trials(cache):
     setup = load_setup("leave", overrides=[DURATION])
     specs = trial_specs(setup, 3, 11, "identity")
@@ -59,6 +60,7 @@ def test_leave_trials_on_a_kept_station_are_the_trials(cache):
     assert any(r.metrics.time_to_contact is not None for r in fresh.values())
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "name, noise",
     [
@@ -75,6 +77,7 @@ def test_noisy_sensor_trials_keep_their_own_seed(cache, name, noise):
     assert (cache.builds, cache.reuses) == (2, 1)
 
 
+@pytest.mark.slow
 def test_uncertain_trials_rebuild_for_their_surface(cache):
     # The surface offset moves the table in the plant: a station per offset.
     setup = load_setup("uncertain", overrides=[DURATION])
@@ -99,6 +102,7 @@ def test_the_key_ignores_the_start_alone():
     assert key(trial_setup(noisy)) != key(trial_setup(noisy_other_seed))
 
 
+@pytest.mark.slow
 def test_a_campaign_trial_reuses_its_station(cache):
     setup = load_setup("leave", overrides=["duration=1.0"])
     specs = trial_specs(setup, 2, 11, None)
@@ -116,6 +120,7 @@ def test_the_cache_is_bounded():
     assert (cache.builds, cache.reuses) == (3, 0)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", ["planar", "sphere", "ur5e_leave"])
 def test_other_stations_on_a_kept_station_are_the_trials(cache, name):
     # The planar station's own DS and servo, a curved surface the tool follows, another arm.
