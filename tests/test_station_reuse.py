@@ -131,3 +131,16 @@ def test_other_stations_on_a_kept_station_are_the_trials(cache, name):
     specs = [spec, dataclasses.replace(spec, index=1, initial_position=start)]
     run_both([0, 1], specs)
     assert (cache.builds, cache.reuses) == (1, 1)
+
+
+def test_a_run_that_raises_drops_its_station(cache):
+    # It may have left a Python system's cache half updated: the next trial builds its own.
+    from drake_contact.stations.arm import UnreachableStartError
+
+    setup = load_setup("leave", overrides=["duration=0.5"])
+    spec = trial_specs(setup, 1, 11, None)[0]
+    far = dataclasses.replace(spec, initial_position=[1.5, 0.0, 0.6])  # beyond the iiwa's reach
+    with pytest.raises(UnreachableStartError):
+        RunScenario(trial_setup(far), reuse=True)
+    RunScenario(trial_setup(spec), reuse=True)
+    assert (cache.builds, cache.reuses) == (2, 0)

@@ -95,11 +95,17 @@ def RunScenario(
         raise TypeError(
             f"setup = a {type(setup).__name__} is invalid: allowed a Setup (scenario.load_setup)"
         )
-    scenario = setup.scenario
     if reuse and meshcat is None:
-        station = CachedStation(setup)
-    else:
-        station = MakeStation(setup, meshcat=meshcat)
+        with CachedStation(setup) as station:
+            return RunOnStation(station, setup)
+    return RunOnStation(MakeStation(setup, meshcat=meshcat), setup, meshcat, recording)
+
+
+def RunOnStation(station, setup: Setup, meshcat=None, recording: bool = False) -> RunResult:
+    """``RunScenario`` on ``station``, built for ``setup`` (or for a setup of the same diagram:
+    ``run.stations.diagram_key``), with ``meshcat`` when the station has it: a fresh Simulator
+    and context, ``setup``'s initial state set in it."""
+    scenario = setup.scenario
     simulator = Simulator(station.diagram)
     ApplySimulatorConfig(scenario.simulator, simulator)
     context = simulator.get_mutable_context()

@@ -25,6 +25,7 @@ station at once.
 from __future__ import annotations
 
 import collections
+import contextlib
 import dataclasses
 import threading
 
@@ -85,6 +86,10 @@ class StationCache:
             self._stations.popitem(last=False)
         return station
 
+    def discard(self, setup) -> None:
+        """Drops ``setup``'s station, if kept."""
+        self._stations.pop(diagram_key(setup), None)
+
     def clear(self) -> None:
         self._stations.clear()
 
@@ -100,6 +105,16 @@ def thread_cache() -> StationCache:
     return cache
 
 
-def CachedStation(setup) -> Station:
-    """``setup``'s station from this thread's cache (``StationCache.station``)."""
-    return thread_cache().station(setup)
+@contextlib.contextmanager
+def CachedStation(setup):
+    """``with CachedStation(setup) as station``: ``setup``'s station from this thread's cache
+    (``StationCache.station``). A run that raises on it may have left a Python system's cache
+    half updated (a noise table's generator drawn from, the table not yet extended): the station
+    is dropped, and the next trial of its diagram builds its own."""
+    cache = thread_cache()
+    station = cache.station(setup)
+    try:
+        yield station
+    except BaseException:
+        cache.discard(setup)
+        raise
