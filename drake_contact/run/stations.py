@@ -15,6 +15,10 @@ What reaches a station's build (``stations``' ``make_station``) is the resolved 
 Everything else (the case, the surface offset, the overrides, the derived parameters) is in the
 key: a station is reused only for a scenario that dumps the same with those fields normalised.
 
+What it saves is the build: little on a plane (a leave station builds in about 15 ms, beside its
+trial's second or so), more where the build meshes a curved surface for hydroelastic contact
+(about 0.2 s for ``sphere``'s, a sixth of its trial).
+
 Safe to reuse because the stations' Python systems keep, outside the context, only caches of
 functions of their inputs: ``StateContext`` (a plant context at the last state given), the
 sensors' noise tables (a function of their seed and the sample index), ``BodyState``'s plant
