@@ -15,9 +15,8 @@ What reaches a station's build (``stations``' ``make_station``) is the resolved 
 Everything else (the case, the surface offset, the overrides, the derived parameters) is in the
 key: a station is reused only for a scenario that dumps the same with those fields normalised.
 
-What it saves is the build: little on a plane (a leave station builds in about 15 ms, beside its
-trial's second or so), more where the build meshes a curved surface for hydroelastic contact
-(about 0.2 s for ``sphere``'s, a sixth of its trial).
+What it saves is the build: little on a plane, more where the build meshes a curved surface for
+hydroelastic contact (``drake-contact bench`` and the change's note measure it).
 
 Safe to reuse because the stations' Python systems keep, outside the context, only caches of
 functions of their inputs: ``StateContext`` (a plant context at the last state given), the
@@ -38,7 +37,7 @@ from pydrake.common.yaml import yaml_dump_typed
 from drake_contact.stations.station import MakeStation, Station
 
 #: Stations a thread keeps (a campaign's cases: the law and a baseline; a stability map's cells
-#: come in order). Each holds a plant, its geometry and a few Python systems (tens of MB at most).
+#: come in order). Each holds a plant, its geometry and a few Python systems.
 MAX_STATIONS = 4
 
 
