@@ -51,9 +51,12 @@ MAP = (
 PAPER_LAW = ("--paper-law",)
 
 #: What produces a result (git pathspecs, relative to the repository's root): the package and its
-#: models, and the pins of its dependencies. The benchmarks' code produces only the benchmarks.
-PRODUCER = ("drake_contact", "models", "pyproject.toml", ":(exclude)drake_contact/bench")
-BENCH_PRODUCER = ("drake_contact", "models", "pyproject.toml")
+#: models, and the pins of its dependencies. The benchmarks' code produces only the benchmarks; the
+#: robot's package (``drake-contact hardware``, ``bench hardware``) none of these results
+#: (``tests/test_make_results.py`` checks that only those two verbs import it, when they run).
+HARDWARE = (":(exclude)drake_contact/hardware",)
+PRODUCER = ("drake_contact", "models", "pyproject.toml", ":(exclude)drake_contact/bench", *HARDWARE)
+BENCH_PRODUCER = ("drake_contact", "models", "pyproject.toml", *HARDWARE)
 
 
 @dataclass(frozen=True)

@@ -89,3 +89,31 @@ def test_a_rebased_result_checks_by_its_digest_and_a_dirty_or_changed_command_is
         make_results.staleness(make_results.Result("never", "p", ("run", "x"), ()), root, docs)
         is None
     )  # not generated: not stale, the index lists it as not generated
+
+
+def test_the_robots_package_that_no_result_counts_is_imported_only_by_its_verbs_when_they_run():
+    """``make_results``' producers leave out ``drake_contact/hardware``: true only while no
+    module imports it but the hardware verb's handler and ``bench hardware`` (not a result), and
+    those only inside the functions that run them, never when the CLI is imported."""
+    import ast
+
+    package = Path(__file__).resolve().parents[1] / "drake_contact"
+    verbs = {"cli/hardware.py", "bench/hardware.py"}
+    wrong = set()
+    for path in package.rglob("*.py"):
+        where = path.relative_to(package).as_posix()
+        if where.startswith("hardware/"):
+            continue
+        tree = ast.parse(path.read_text())
+        top_level = set(tree.body)
+        for node in ast.walk(tree):
+            if isinstance(node, ast.ImportFrom) and node.module:
+                names = [node.module] + [f"{node.module}.{a.name}" for a in node.names]
+            elif isinstance(node, ast.Import):
+                names = [a.name for a in node.names]
+            else:
+                continue
+            if any(n.startswith("drake_contact.hardware") for n in names):
+                if where not in verbs or node in top_level:
+                    wrong.add(where)
+    assert wrong == set(), wrong
