@@ -44,14 +44,9 @@ def _physics_run(name, lockstep_runs):
     return lockstep_runs[name]
 
 
-@pytest.mark.parametrize("name", list(PHYSICS))
-def test_the_lcm_coupled_run_meets_the_stations_physics_bars(name, lockstep_runs):
-    """At every plant step of the robot side, against the true surface: one impact at no more
-    than |delta|, the preload held within 20 %, lift-off within 5 mm of x^l (stop within 2 mm of
-    x^s), the controller's commands one status late over LCM."""
-    setup, run, m = _physics_run(name, lockstep_runs)
+def _assert_physics_bars(setup, m):
+    """The station's bars (the issue's), on a lockstep run's truth ``m``."""
     scenario = setup.scenario
-    assert run.loop.log.end_reason == "duration"
     assert m.impacts == 1 and m.hops == 0 and m.stable
     assert abs(m.pre_contact_velocity) <= abs(scenario.modulation.delta)
     F_d = scenario.modulation.contact_force
@@ -60,6 +55,16 @@ def test_the_lcm_coupled_run_meets_the_stations_physics_bars(name, lockstep_runs
         assert m.stopped and m.stop_error_true <= 2e-3
     else:
         assert m.liftoff_error_true <= 5e-3
+
+
+@pytest.mark.parametrize("name", list(PHYSICS))
+def test_the_lcm_coupled_run_meets_the_stations_physics_bars(name, lockstep_runs):
+    """At every plant step of the robot side, against the true surface: one impact at no more
+    than |delta|, the preload held within 20 %, lift-off within 5 mm of x^l (stop within 2 mm of
+    x^s), the controller's commands one status late over LCM."""
+    setup, run, m = _physics_run(name, lockstep_runs)
+    assert run.loop.log.end_reason == "duration"
+    _assert_physics_bars(setup, m)
 
 
 def _on_drakes_driver(tmp_path, name, closes_on):
@@ -72,18 +77,6 @@ def _on_drakes_driver(tmp_path, name, closes_on):
         "    lcm_bus: default\n    lcm_status_period: 0.005\n"
     )
     return load_setup(None, path, overrides=[*PHYSICS[name], f"hardware.closes_on={closes_on}"])
-
-
-def _assert_physics_bars(setup, m):
-    scenario = setup.scenario
-    assert m.impacts == 1 and m.hops == 0 and m.stable
-    assert abs(m.pre_contact_velocity) <= abs(scenario.modulation.delta)
-    F_d = scenario.modulation.contact_force
-    assert 0.8 * F_d <= m.held_force_min <= m.held_force_max <= 1.2 * F_d
-    if scenario.stop_point is not None:
-        assert m.stopped and m.stop_error_true <= 2e-3
-    else:
-        assert m.liftoff_error_true <= 5e-3
 
 
 _UNCERTAIN_ON_THE_PD = pytest.mark.xfail(
