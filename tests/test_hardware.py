@@ -184,15 +184,22 @@ def test_a_start_that_is_not_the_scenarios_is_refused_in_one_line():
     assert run.loop.log.rows
 
 
-def test_an_asked_approach_moves_to_the_start_within_its_speed():
+def _approach(speed):
+    """A lockstep run from a robot start off the scenario's, approached at ``speed`` (rad/s):
+    ``(setup, run, the approach's commanded postures)``; it approached, then the task started."""
     setup = _short(
         "hardware.robot_start=[0.45, -0.33, 0.6]", "hardware.safety.approach=true",
-        "hardware.safety.approach_speed=0.2", "duration=0.05",
+        f"hardware.safety.approach_speed={speed}", "duration=0.05",
     )  # fmt: skip
     run = RunLockstep(setup)
     log = run.loop.log
-    assert log.approach_steps > 0 and log.rows  # approached, then the task started
-    q = np.array([c.joint_position for _, c in _commands(run)])[: log.approach_steps]
+    assert log.approach_steps > 0 and log.rows
+    return setup, run, np.array([c.joint_position for _, c in _commands(run)])[: log.approach_steps]
+
+
+def test_an_asked_approach_moves_to_the_start_within_its_speed():
+    setup, run, q = _approach(0.2)
+    log = run.loop.log
     steps = np.abs(np.diff(q, axis=0)).max()
     assert steps <= 0.2 * run.loop.h + 1e-12
     distance, _ = run.loop._tool_offset(log.rows[0]["q"])
@@ -201,14 +208,7 @@ def test_an_asked_approach_moves_to_the_start_within_its_speed():
 
 def test_an_approach_faster_than_the_joints_is_sent_within_their_limits():
     # approach_speed is the user's bound; the joints' velocity limits still bound every step
-    setup = _short(
-        "hardware.robot_start=[0.45, -0.33, 0.6]", "hardware.safety.approach=true",
-        "hardware.safety.approach_speed=1000.0", "duration=0.05",
-    )  # fmt: skip
-    run = RunLockstep(setup)
-    log = run.loop.log
-    assert log.approach_steps > 0 and log.rows
-    sent = np.array([c.joint_position for _, c in _commands(run)])[: log.approach_steps]
+    setup, run, sent = _approach(1000.0)
     v_limit = setup.station.make_control_plant().GetVelocityUpperLimits()
     bound = setup.scenario.hardware.safety.joint_velocity_fraction * v_limit * run.loop.h
     # from the posture the robot starts at rest in (measured there within 1e-6 rad)

@@ -159,7 +159,7 @@ class ControllerLoop:
         self._value, self._message, self._utime = value, message, utime
         self._q_measured = np.array(message.joint_position_measured, float)
         if self._q_ref is not None:
-            self._value = self._commanded_status(message)
+            self._value = self._commanded_status()
         if self.state == "waiting":
             self.state, self._first = "guard", now
         if self.state == "guard":
@@ -229,12 +229,12 @@ class ControllerLoop:
             self._q_sent = self._q_measured.copy()
         self._step()
 
-    def _commanded_status(self, message):
-        """The status ``message`` with its measured joint positions and velocities replaced by
-        the last command sent and its rate (``hardware.closes_on: commanded``): a position servo
+    def _commanded_status(self):
+        """The status received with its measured joint positions and velocities replaced by the
+        last command sent and its rate (``hardware.closes_on: commanded``): a position servo
         tracks its commands, so the DS integrates its own reference and the robot follows it.
-        The log keeps the measured ones."""
-        reference = lcmt_iiwa_status.decode(message.encode())
+        The log keeps the measured ones (a message of its own, decoded from the same buffer)."""
+        reference = lcmt_iiwa_status.decode(self._buffer)
         reference.joint_position_measured = self._q_ref.tolist()
         reference.joint_velocity_estimated = self._v_ref.tolist()
         value, _ = self._reference_codec.decode(reference.encode())
