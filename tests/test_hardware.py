@@ -340,6 +340,67 @@ def test_the_controller_side_builds_with_either_force_source():
         assert side.diagram.HasSubsystemNamed("wrist_force") and side.force_source == source
 
 
+def test_a_command_is_the_bytes_drakes_command_sender_makes():
+    """The loop encodes ``IIWA_COMMAND`` itself (faster than a sender's context a tick): the
+    bytes ``IiwaCommandSender`` (position and torque) makes of the same command, time included."""
+    from pydrake.manipulation import IiwaCommandSender, IiwaControlMode
+    from pydrake.systems.lcm import _Serializer_
+
+    from drake_contact.hardware.control import CommandCodec
+
+    sender = IiwaCommandSender(7, IiwaControlMode.kPositionAndTorque)
+    context = sender.CreateDefaultContext()
+    serializer = _Serializer_[lcmt_iiwa_command]()
+    codec = CommandCodec(7)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        q, tau = rng.uniform(-3, 3, 7), rng.uniform(-50, 50, 7)
+        t = float(rng.uniform(0, 1e4)) if _ else 1.234
+        sender.get_position_input_port().FixValue(context, q)
+        sender.get_torque_input_port().FixValue(context, tau)
+        sender.GetInputPort("time").FixValue(context, [t])
+        expected = serializer.Serialize(sender.get_output_port().EvalAbstract(context))
+        assert codec.encode(q, tau, t) == expected
+
+
+def test_the_scheduling_fields_name_a_cpu_this_machine_lacks_before_anything_runs():
+    import os
+
+    from drake_contact.hardware.run import check_hardware
+    from drake_contact.hardware.scheduling import Scheduled, usable_cpus
+
+    missing = max(usable_cpus()) + 1
+    for field in ("hardware.controller_cpu", "hardware.robot_cpu"):
+        setup = load_setup("leave", overrides=[f"{field}={missing}"])
+        with pytest.raises(ValueError, match=rf"^{field.replace('.', r'[.]')} = {missing} is invalid"):
+            check_hardware(setup)
+    for bad in ("hardware.controller_priority=0", "hardware.controller_priority=100",
+                "hardware.controller_cpu=-1"):  # fmt: skip
+        with pytest.raises(ValueError, match=bad.split("=")[0].replace(".", "[.]")):
+            load_setup("leave", overrides=[bad])
+    # Pinned for the block, put back after it.
+    before = os.sched_getaffinity(0)
+    with Scheduled(cpu=usable_cpus()[0]):
+        assert os.sched_getaffinity(0) == {usable_cpus()[0]}
+    assert os.sched_getaffinity(0) == before
+
+
+def test_a_priority_the_process_may_not_set_is_named_and_nothing_runs(monkeypatch):
+    import os
+
+    from drake_contact.hardware.scheduling import Scheduled
+
+    def refused(*args):
+        raise PermissionError(1, "Operation not permitted")
+
+    monkeypatch.setattr(os, "sched_setscheduler", refused)
+    ran = []
+    with pytest.raises(ValueError, match=r"^hardware[.]controller_priority = 50 is invalid"):
+        with Scheduled(priority=50):
+            ran.append(True)
+    assert not ran
+
+
 def test_bad_hardware_fields_are_named_before_anything_runs():
     for bad, field in [
         ("hardware.safety.torque_fraction=1.5", "hardware.safety.torque_fraction"),

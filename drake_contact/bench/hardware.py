@@ -95,18 +95,29 @@ def RunTwoProcesses(
 
 
 def bench_hardware(
-    name: str = "leave", *, duration: float = 10.0, output_dir: Path | None = None
+    name: str = "leave", *, duration: float = 10.0, priority: int | None = None,
+    output_dir: Path | None = None,
 ) -> dict:
     """The loop over a ``duration`` s task in two processes (the controller's statuses missed and
     its status-to-command latency); the status timeout is raised to 1 s (the robot side is a
     simulation that may fall behind real time on a busy machine, a real driver does not)."""
+    from drake_contact.hardware.scheduling import usable_cpus
+
     overrides = [f"duration={duration}", "hardware.safety.status_timeout_periods=200"]
+    # Each side on a CPU of its own, as a lab runs its controller beside the driver.
+    cpus = usable_cpus()
+    pinned = {"robot_cpu": cpus[0], "controller_cpu": cpus[-1]} if len(cpus) >= 2 else {}
+    overrides += [f"hardware.{k}={v}" for k, v in pinned.items()]
+    if priority is not None:
+        overrides.append(f"hardware.controller_priority={priority}")
     start = time.perf_counter()
     record, _, code = RunTwoProcesses(name, overrides)
     loop = dataclasses.asdict(record.loop)
     result = {
         "scenario": name, "duration": duration, "wall_time": time.perf_counter() - start,
-        "robot_side_exit": code, "load_average": os.getloadavg()[0], **loop,
+        "robot_side_exit": code, "load_average": os.getloadavg()[0],
+        "robot_cpu": pinned.get("robot_cpu"), "controller_cpu": pinned.get("controller_cpu"),
+        "controller_priority": priority, **loop,
         "impacts": record.metrics.impacts, "pre_contact_velocity": record.metrics.pre_contact_velocity,
         "liftoff_error": record.metrics.liftoff_error,
     }  # fmt: skip
@@ -121,7 +132,9 @@ def print_hardware(result: dict) -> None:
     }
     print(
         f"hardware ({result['scenario']}, {result['duration']:g} s task, two processes over UDP "
-        f"multicast, load {result['load_average']:.2f}): {result['statuses']} statuses, "
+        f"multicast, load {result['load_average']:.2f}; robot side on CPU "
+        f"{result['robot_cpu']}, controller on CPU {result['controller_cpu']}, priority "
+        f"{result['controller_priority'] or 'default'}): {result['statuses']} statuses, "
         f"{result['statuses_missed']} missed, {result['statuses_stale']} stale; status-to-command "
         f"median {ms['latency_median']:.3f} ms, p95 {ms['latency_p95']:.3f} ms, max "
         f"{ms['latency_max']:.3f} ms; ended: {result['end_reason']}"

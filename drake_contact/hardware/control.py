@@ -2,7 +2,7 @@
 station (``controllers.AddContactController`` of ``stations.arm.ContactControllerBlocks``), fed
 by the iiwa's status (``IiwaStatusReceiver``: the measured joint positions and velocities) and a
 measured wrist force (the F/T channel, or the status's external joint torques), its commands
-encoded as the iiwa's (``IiwaCommandSender``). The loop that steps it per status is
+encoded as the iiwa's (``IiwaCommandSender``'s bytes). The loop that steps it per status is
 ``hardware.loop``."""
 
 from __future__ import annotations
@@ -10,9 +10,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from drake import lcmt_force_torque, lcmt_iiwa_command, lcmt_iiwa_status
-from pydrake.common.value import AbstractValue
-from pydrake.manipulation import IiwaCommandSender, IiwaControlMode, IiwaStatusReceiver
+from drake import lcmt_iiwa_command, lcmt_iiwa_status
+from pydrake.manipulation import IiwaStatusReceiver
 from pydrake.systems.framework import DiagramBuilder
 from pydrake.systems.lcm import _Serializer_
 from pydrake.systems.primitives import Multiplexer
@@ -95,22 +94,17 @@ class StatusCodec:
 
 
 class CommandCodec:
-    """``IIWA_COMMAND`` buffers from joint positions and torques (``IiwaCommandSender``, position
-    and torque), stamped with the time of the status they answer."""
+    """``IIWA_COMMAND`` buffers from joint positions and torques (position and torque), stamped
+    with the time of the status they answer: the bytes ``IiwaCommandSender`` makes of them,
+    encoded from the message directly (a sender's context costs several times more a tick)."""
 
     def __init__(self, num_joints: int):
-        self._sender = IiwaCommandSender(num_joints, IiwaControlMode.kPositionAndTorque)
-        self._context = self._sender.CreateDefaultContext()
-        self._serializer = _Serializer_[lcmt_iiwa_command]()
+        self.num_joints = int(num_joints)
 
     def encode(self, q, tau, status_time: float) -> bytes:
-        sender, context = self._sender, self._context
-        sender.get_position_input_port().FixValue(context, np.asarray(q, float))
-        sender.get_torque_input_port().FixValue(context, np.asarray(tau, float))
-        sender.GetInputPort("time").FixValue(context, [float(status_time)])
-        return self._serializer.Serialize(sender.get_output_port().EvalAbstract(context))
-
-
-def decode_force_torque(buffer: bytes):
-    """An ``lcmt_force_torque`` buffer as the value ``WristForceFromChannel`` reads."""
-    return AbstractValue.Make(lcmt_force_torque.decode(buffer))
+        message = lcmt_iiwa_command()
+        message.utime = int(float(status_time) * 1e6)  # truncated, as the C++ sender does
+        message.num_joints = message.num_torques = self.num_joints
+        message.joint_position = np.asarray(q, float).tolist()
+        message.joint_torque = np.asarray(tau, float).tolist()
+        return message.encode()

@@ -14,12 +14,13 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from drake import lcmt_iiwa_status
+from drake import lcmt_force_torque, lcmt_iiwa_status
 from pydrake.systems.analysis import Simulator
 
 from drake_contact.controllers import SetContactControllerState
-from drake_contact.hardware.control import MakeControllerSide, decode_force_torque
+from drake_contact.hardware.control import MakeControllerSide
 from drake_contact.hardware.drivers import COMMAND_CHANNEL, STATUS_CHANNEL
+from drake_contact.hardware.wrist_force import force_of_message
 from drake_contact.hardware.safety import (
     CommandLimits,
     StartRefusedError,
@@ -64,6 +65,7 @@ class ControllerLoop:
         self.setup = setup
         scenario = setup.scenario
         self.h = float(scenario.controller.period)
+        self._duration = float(scenario.duration)  # read once: each setup.scenario is a copy
         self.safety = scenario.hardware.safety
         self.side = side or MakeControllerSide(setup)
         self.status_codec, self.command_codec = self.side.MakeCodecs()
@@ -74,7 +76,7 @@ class ControllerLoop:
         self.state = "waiting"
         self.pending = None  # (q, tau) about to be sent (a fault may change it)
         self._buffer, self._received, self._count, self._handled = None, None, 0, 0
-        self._force = None
+        self._F_S = np.zeros(3)  # the last F/T message's force (zero before the first)
         self._last_utime = None
         self._last_fresh = None
         self._first = None
@@ -120,11 +122,9 @@ class ControllerLoop:
 
     def _on_force(self, buffer: bytes) -> None:
         # Logged by its own time stamp (us), which the analysis puts on the status's clock.
-        self._force = buffer
-        message = decode_force_torque(buffer).get_value()
-        self.log.forces.append(
-            (int(message.timestamp), np.array([message.fx, message.fy, message.fz]))
-        )
+        message = lcmt_force_torque.decode(buffer)
+        self._F_S = force_of_message(message)
+        self.log.forces.append((int(message.timestamp), self._F_S))
 
     @property
     def done(self) -> bool:
@@ -245,10 +245,9 @@ class ControllerLoop:
         side.status.get_input_port().FixValue(
             side.status.GetMyMutableContextFromRoot(self.context), self._value
         )
-        if side.force_source == "channel" and self._force is not None:
-            side.force.GetInputPort("lcmt_force_torque").FixValue(
-                side.force.GetMyMutableContextFromRoot(self.context),
-                decode_force_torque(self._force),
+        if side.force_source == "channel":
+            side.force.GetInputPort("F_S").FixValue(
+                side.force.GetMyMutableContextFromRoot(self.context), self._F_S
             )
 
     def _step(self) -> None:
@@ -281,7 +280,7 @@ class ControllerLoop:
         self._q_sent, self._k_sent = limited.q, self._k
         self._record(q_cmd, tau, limited, published)
         self._k += 1
-        if self._k * self.h >= self.setup.scenario.duration - 1e-9:
+        if self._k * self.h >= self._duration - 1e-9:
             self.stop("duration", "the task's duration has passed: holding")
 
     def _send(self, q, tau) -> float:

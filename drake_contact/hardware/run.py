@@ -13,6 +13,7 @@ from drake_contact.hardware.analysis import hardware_record
 from drake_contact.hardware.drivers import robot_drivers
 from drake_contact.hardware.loop import ControllerLoop, RunControllerLoop
 from drake_contact.hardware.robot import MakeRobotSide, SetRobotSideState
+from drake_contact.hardware.scheduling import Scheduled, check_cpu
 
 
 def check_hardware(setup) -> dict:
@@ -28,6 +29,8 @@ def check_hardware(setup) -> dict:
         _v.fail("push", "set", "none on the hardware path")
     if len(drivers) != 1:
         _v.fail("model_drivers", sorted(drivers), "one driver, the arm's")
+    check_cpu("hardware.controller_cpu", scenario.hardware.controller_cpu)
+    check_cpu("hardware.robot_cpu", scenario.hardware.robot_cpu)
     return drivers
 
 
@@ -56,10 +59,11 @@ def RunRobotSide(setup, *, until: float | None = None):
         if until is not None
         else scenario.hardware.safety.start_guard + scenario.duration + 1.0
     )
-    try:
-        simulator.AdvanceTo(end)
-    except KeyboardInterrupt:
-        pass
+    with Scheduled(cpu=scenario.hardware.robot_cpu, cpu_name="hardware.robot_cpu"):
+        try:
+            simulator.AdvanceTo(end)
+        except KeyboardInterrupt:
+            pass
     return robot, context
 
 
@@ -68,8 +72,10 @@ def RunControllerSide(setup, *, timeout: float = 10.0, lcm=None, fault=None):
     or Ctrl-C (``hardware.loop``); ``timeout`` s without a first status ends it. Returns
     ``(HardwareRunRecord, logs, loop)``."""
     check_hardware(setup)
+    hardware = setup.scenario.hardware
     loop = ControllerLoop(setup, lcm if lcm is not None else controller_bus(setup), fault=fault)
-    RunControllerLoop(loop, timeout=timeout)
+    with Scheduled(cpu=hardware.controller_cpu, priority=hardware.controller_priority):
+        RunControllerLoop(loop, timeout=timeout)
     record, logs = hardware_record(setup, loop.log, loop.side)
     return record, logs, loop
 

@@ -54,15 +54,17 @@ class ForceTorqueMessage(LeafSystem):
 
 
 class WristForceFromChannel(LeafSystem):
-    """The controller side's measured wrist force from the F/T channel: the message's force (in
-    the sensor frame ``frame`` of the control plant) rotated into the world by the measured
-    ``state`` ``[q, v]``; zero before the first message.
+    """The controller side's measured wrist force from the F/T channel: the message's force
+    ``F_S`` (3, N, in the sensor frame ``frame`` of the control plant: ``force_of_message``)
+    rotated into the world by the measured ``state`` ``[q, v]``; zero before the first message.
+    The loop fixes ``F_S`` as a vector (a message held as a Python value is deep-copied by every
+    fix, a vector is not).
 
     .. pydrake_system::
 
         name: WristForceFromChannel
         input_ports:
-        - lcmt_force_torque
+        - F_S
         - state
         output_ports:
         - F_T_W
@@ -70,19 +72,21 @@ class WristForceFromChannel(LeafSystem):
 
     def __init__(self, control_plant, frame):
         super().__init__()
-        self._message = self.DeclareAbstractInputPort(
-            "lcmt_force_torque", AbstractValue.Make(lcmt_force_torque())
-        )
+        self._F_S = self.DeclareVectorInputPort("F_S", 3)
         self._state = self.DeclareVectorInputPort("state", control_plant.num_multibody_states())
         self._frame = frame
         self._context = StateContext(control_plant)
         self.DeclareVectorOutputPort("F_T_W", 3, self.CalcForce)
 
     def CalcForce(self, context, output):
-        message = self._message.Eval(context)
         ctx = self._context.at(self._state.Eval(context))
         R_WS = self._frame.CalcPoseInWorld(ctx).rotation().matrix()
-        output.SetFromVector(R_WS @ np.array([message.fx, message.fy, message.fz]))
+        output.SetFromVector(R_WS @ self._F_S.Eval(context))
+
+
+def force_of_message(message) -> np.ndarray:
+    """An ``lcmt_force_torque``'s force (3, N, its sensor frame)."""
+    return np.array([message.fx, message.fy, message.fz], float)
 
 
 class WristForceFromExternalTorque(LeafSystem):

@@ -642,6 +642,21 @@ class HardwareConfig:
         "1e-12 N without force noise, else 5 sensing.force_noise)",
     )  # fmt: skip
     realtime_rate: float = declared(1.0, gt=0.0, doc="the robot side's pace (1: real time)")
+    controller_cpu: int | None = declared(
+        None, ge=0,
+        doc="the CPU the controller side's process runs on (os.sched_setaffinity; null: wherever "
+        "the kernel puts it): a loop that answers each status within a period is not moved "
+        "between CPUs nor shares one with the robot side (robot_cpu)",
+    )  # fmt: skip
+    controller_priority: int | None = declared(
+        None, ge=1, le=99,
+        doc="the controller side's real-time priority (SCHED_FIFO, 1-99; null: the default "
+        "scheduler); setting it needs the right to (root, or CAP_SYS_NICE)",
+    )  # fmt: skip
+    robot_cpu: int | None = declared(
+        None, ge=0,
+        doc="the CPU the simulated robot side runs on (null: wherever the kernel puts it)",
+    )  # fmt: skip
     robot_start: list[float] | None = declared(
         None, unit="m", rules=(_of_dim("robot_start"),),
         doc="where the simulated robot's tool tip starts (null: initial_position), held normal "
