@@ -67,7 +67,10 @@ class StationEntry:
     block (``stations.plant.ToolPressCurve``): what the force row's gains are sized with.
     ``drivers(scenario) -> {model instance: driver config}``: the robot-side drivers of a station
     that runs on a robot over LCM (``drake-contact hardware``) when its scenario's
-    ``model_drivers`` is empty; None: no hardware path."""
+    ``model_drivers`` is empty; None: no hardware path. ``position_servo(scenario, point, normal)
+    -> law.PositionServo | None``: the robot's own position servo at the tool along ``normal``
+    with the tool at ``point``, for a scenario closed on its commands on a position-servoed
+    driver (what the force row is then designed on); None for any other."""
 
     name: str
     dim: int
@@ -80,6 +83,7 @@ class StationEntry:
     supports_reach: bool = False
     press_curve: Callable[..., Any] | None = None
     drivers: Callable[..., Any] | None = None
+    position_servo: Callable[..., Any] | None = None
     description: str = ""
 
 

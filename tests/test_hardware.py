@@ -67,7 +67,7 @@ def test_the_lcm_coupled_run_meets_the_stations_physics_bars(name, lockstep_runs
     _assert_physics_bars(setup, m)
 
 
-def _on_drakes_driver(tmp_path, name, closes_on):
+def _on_drakes_driver(tmp_path, name, closes_on, overrides=()):
     """``name`` with Drake's own ``IiwaDriver`` on the robot side (a scenario file, as a lab
     writes it) and the controller closing on ``closes_on``."""
     path = tmp_path / f"{name}_drake_driver.yaml"
@@ -76,31 +76,47 @@ def _on_drakes_driver(tmp_path, name, closes_on):
         "    hand_model_name: contact_tool\n    control_mode: position_and_torque\n"
         "    lcm_bus: default\n    lcm_status_period: 0.005\n"
     )
-    return load_setup(None, path, overrides=[*PHYSICS[name], f"hardware.closes_on={closes_on}"])
+    return load_setup(
+        None, path, overrides=[*PHYSICS[name], f"hardware.closes_on={closes_on}", *overrides]
+    )
 
 
-_UNCERTAIN_ON_THE_PD = pytest.mark.xfail(
-    strict=True,
-    reason="uncertain on Drake's IiwaDriver closing on the commanded state: one impact at 9.9 "
-    "mm/s, lift-off 0.86 mm from x^l, but the held force 0.134-1.037 N for F_d = 0.5 N: the "
-    "touch is found by force while the PD's arm lags its reference, which the law anchors on",
-)
+#: On Drake's driver the force row is designed on its servo (``stations.servo``): leave's and
+#: stop's design range (tips up to 1e9 Pa) is refused at their 10 mm/s touch there
+#: (``test_on_drakes_driver_the_row_is_designed_on_its_servo``), so those two are designed for
+#: the tool they have; the fender's slow touch and uncertain's own design hold as written.
+OWN_TOOL = {"leave": ["force_design.contacts=null"], "stop": ["force_design.contacts=null"]}
 
 
 @pytest.mark.slow
-@pytest.mark.parametrize(
-    "name", ["leave", "stop", "fender", pytest.param("uncertain", marks=_UNCERTAIN_ON_THE_PD)]
-)
+@pytest.mark.parametrize("name", ["leave", "stop", "fender", "uncertain"])
 def test_on_drakes_iiwa_driver_the_controller_closing_on_its_commands_meets_the_bars(
     tmp_path, name
 ):
     """A position servo (Drake's ``IiwaDriver``: a PD on the commanded position, as FRI's
     position mode) tracks the commands: closing on its own last command (``hardware.closes_on:
-    commanded``) the DS integrates its reference and the arm follows it to the station's bars."""
-    setup = _on_drakes_driver(tmp_path, name, "commanded")
+    commanded``) the DS integrates its reference, the force row designed on that servo, and the
+    arm follows it to the station's bars."""
+    setup = _on_drakes_driver(tmp_path, name, "commanded", OWN_TOOL.get(name, ()))
     run = RunLockstep(setup)
     assert run.loop.log.end_reason == "duration"
     _assert_physics_bars(setup, lockstep_truth(run, setup))
+
+
+def test_on_drakes_driver_the_row_is_designed_on_its_servo(tmp_path):
+    """Closed on its commands on Drake's ``IiwaDriver``, the scenario's force row is designed on
+    that driver's servo at the tool (its gains, the arm's mass along the normal): other gains
+    than the station's; a touch its lag presses past the peak bound is refused naming delta."""
+    from drake_contact.stations.iiwa import IiwaPositionServo
+
+    on_servo = _on_drakes_driver(tmp_path, "uncertain", "commanded").scenario
+    station = load_setup("uncertain", overrides=PHYSICS["uncertain"]).scenario
+    assert on_servo.modulation.force_gain < station.modulation.force_gain
+    servo = IiwaPositionServo(on_servo, np.array(on_servo.contact_point), np.array([0, 0, 1.0]))
+    assert servo is not None and 20.0 < np.sqrt(servo.stiffness / servo.mass) < 45.0
+    assert IiwaPositionServo(station, np.array(station.contact_point), np.array([0, 0, 1.0])) is None
+    with pytest.raises(ValueError, match=r"^modulation\.delta = -0\.01 is invalid: allowed >= -0\.00"):
+        _on_drakes_driver(tmp_path, "leave", "commanded")
 
 
 @pytest.mark.slow

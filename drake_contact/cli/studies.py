@@ -33,8 +33,10 @@ def design_command(args) -> int:
         )
     from drake_contact import registry
 
-    press_curve = registry.station(scenario.station).press_curve
-    req = force_design_request(underived_force_row(scenario), press_curve)
+    station = registry.station(scenario.station)
+    req = force_design_request(
+        underived_force_row(scenario), station.press_curve, station.position_servo
+    )
     border = None
     if args.border:
         from drake_contact.law.force_design import border_markdown, design_border

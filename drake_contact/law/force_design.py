@@ -39,6 +39,7 @@ from drake_contact.law.force_loop import (
 from drake_contact.law.force_models import (
     ArmAdmittance,
     ContactRange,
+    PositionServo,
     SensorModel,
     as_ranges,
     stiffness_span,
@@ -49,6 +50,7 @@ from drake_contact.law.params import ModulationParams
 # The design's parts, importable from here as before the split.
 __all__ = [
     "ArmAdmittance", "ContactRange", "DesignRequest", "ForceRowDesign", "LoopCheck",
+    "PositionServo",
     "SensorModel", "as_ranges", "border_markdown", "check_force_row", "closed_loop_matrix",
     "design_border", "design_force_row", "loop_radius", "spectral_radius", "stiffness_span",
     "touch_peak", "unload_time", "worst_touch",
@@ -175,7 +177,9 @@ class DesignRequest:
     #: A ``ContactRange``, or several: the contacts the tool may have are their union.
     contact: object
     sensor: SensorModel
-    arm: ArmAdmittance | None = None
+    #: The arm at the tool (None: an acceleration source; ``PositionServo``: a position-servoed
+    #: robot closed on its reference).
+    arm: ArmAdmittance | PositionServo | None = None
     #: m/s (<= 0): the approach's bound on vn at the touch (the scenario's delta).
     delta: float = -0.01
     latch: str = "force"
@@ -228,7 +232,8 @@ WASHOUT_FRACTION = 0.1
 
 
 def _row(
-    req: DesignRequest, rate: float, k_hi: float, bandwidth, level: float, fraction: float = 1.0
+    req: DesignRequest, rate: float, k_hi: float, bandwidth, level: float, fraction: float = 1.0,
+    integral: float = INTEGRAL_FRACTION,
 ) -> ModulationParams:
     c = fraction / req.period
     g = c * rate / k_hi
@@ -238,7 +243,7 @@ def _row(
     return ModulationParams(
         contact_force=req.contact_force,
         force_gain=g,
-        force_integral_gain=g * INTEGRAL_FRACTION * soft,
+        force_integral_gain=g * integral * soft,
         force_washout_time=1.0 / (WASHOUT_FRACTION * soft) if WASHOUT_FRACTION else None,
         force_damping=c,
         force_rate_time=0.0,
@@ -254,9 +259,10 @@ def design_force_row(req: DesignRequest) -> ForceRowDesign:
     return _design(req)
 
 
-def _fastest_row(req, fraction, nd, k_hi, approach):
-    """``(rate, bandwidth, level, fraction)`` of the fastest row at this velocity feedback over
-    the filters (widest first; none at all is the widest), or None when none keeps the margins."""
+def _fastest_row(req, fraction, nd, k_hi, approach, integral=INTEGRAL_FRACTION):
+    """``(rate, bandwidth, level, fraction, integral)`` of the fastest row at this velocity
+    feedback and integral over the filters (widest first; none at all is the widest), or None when
+    none keeps the margins."""
     h, F_d, contact = req.period, req.contact_force, req.contact
     best = None
     for bandwidth in FILTER_BANDWIDTHS:
@@ -268,7 +274,7 @@ def _fastest_row(req, fraction, nd, k_hi, approach):
             continue  # the noise is too large for this filter: a narrower one may do
 
         def holds(rate, bandwidth=bandwidth, level=level):
-            row = _row(req, rate, k_hi, bandwidth, level, fraction)
+            row = _row(req, rate, k_hi, bandwidth, level, fraction, integral)
             margin = loop_radius(
                 row, h, contact, F_d, nd + req.delay_margin_ticks, req.arm,
                 req.stiffness_margin,
@@ -285,8 +291,34 @@ def _fastest_row(req, fraction, nd, k_hi, approach):
             mid = 0.5 * (lo + hi)
             lo, hi = (mid, hi) if holds(mid) else (lo, mid)
         if best is None or lo > best[0]:
-            best = (lo, bandwidth, level, fraction)
+            best = (lo, bandwidth, level, fraction, integral)
     return best
+
+
+#: On a position servo the loop's slowest modes are the servo's own, and the touch's transient
+#: outlasts its peak: the force must be within this fraction of F_d from ``SERVO_SETTLING_TIME``
+#: after the touch on (the analysis reads the held force from 0.2 s after the touch within a
+#: 20 % band; three quarters of it, for what the one-degree-of-freedom servo model leaves out).
+SERVO_SETTLED_FRACTION = 0.15
+SERVO_SETTLING_TIME = 0.2
+#: ... which the force error's integral, winding up while the servo loads the contact, may
+#: overshoot: on a servo a design tries these integral fractions, the largest first, and keeps
+#: the first whose touch settles so (the first of all when none does: the model's settling is a
+#: preference, its margins and peak are the guarantees).
+SERVO_INTEGRAL_FRACTIONS = (INTEGRAL_FRACTION, 0.1, 0.05, 0.0)
+
+
+def _servo_settles(row, req: DesignRequest, nd: int, approach: float) -> bool:
+    F_d = req.contact_force
+    return all(
+        touch_peak(
+            row, req.period, curve, c.dissipation[1], nd, approach,
+            relaxation=c.relaxation[1], latch=req.latch, arm=req.arm,
+            settled_after=SERVO_SETTLING_TIME,
+        ) <= SERVO_SETTLED_FRACTION * F_d
+        for c in req.contact
+        for curve in (c.stiffest(F_d), c.softest(F_d))
+    )  # fmt: skip
 
 
 def _refuse_sensor(req: DesignRequest, nd: int, k_hi: float) -> None:
@@ -306,6 +338,27 @@ def _refuse_sensor(req: DesignRequest, nd: int, k_hi: float) -> None:
             f"a noise no filter brings below {MAX_DETECTION_FRACTION:g} contact_force / "
             f"{DETECTION_SIGMAS:g} = {MAX_DETECTION_FRACTION * F_d / DETECTION_SIGMAS:.4g} N",
         )
+    # A row too slow to matter that keeps the margins: then the touch's peak is what no row holds.
+    slow = _row(req, 1e-3, k_hi, None, MIN_DETECTION_FRACTION * F_d)
+    margins = loop_radius(
+        slow, h, req.contact, F_d, nd + req.delay_margin_ticks, req.arm, req.stiffness_margin
+    )
+    if margins < 1.0:
+
+        def touch_ok(speed):
+            peak = worst_touch(slow, h, req.contact, nd, speed, latch="position", arm=req.arm)
+            return peak <= req.peak_ratio * F_d
+
+        lo, hi = 0.0, abs(float(req.delta))
+        for _ in range(14):
+            mid = 0.5 * (lo + hi)
+            lo, hi = (mid, hi) if touch_ok(mid) else (lo, mid)
+        on = "on the robot's position servo" if isinstance(req.arm, PositionServo) else ""
+        _v.fail(
+            "modulation.delta", req.delta,
+            f">= {-lo:.4g} m/s: no row keeps a touch at {abs(float(req.delta)):g} m/s within "
+            f"{req.peak_ratio:g} x contact_force on the stiffest contact of the design {on}".rstrip(),
+        )  # fmt: skip
     _v.fail(
         req.sensor.delay_name,
         req.sensor.delay,
@@ -341,17 +394,26 @@ def _design(req: DesignRequest) -> ForceRowDesign:
     curves = [curve for c in contact for curve in c.press_curves]
     soft = min(curves, key=lambda curve: curve.stiffness(F_d))
     approach = abs(float(req.delta))
-    best = None
-    for fraction in VELOCITY_FRACTIONS:
-        best = _fastest_row(req, fraction, nd, k_hi, approach)
-        if best is not None:
+    servo = isinstance(req.arm, PositionServo)
+    candidates = []
+    for integral in SERVO_INTEGRAL_FRACTIONS if servo else (INTEGRAL_FRACTION,):
+        best = None
+        for fraction in VELOCITY_FRACTIONS:
+            best = _fastest_row(req, fraction, nd, k_hi, approach, integral)
+            if best is not None:
+                break
+        if best is None:
+            _refuse_sensor(req, nd, k_hi)
+        candidates.append(best)
+        if not servo or _servo_settles(_row(req, best[0], k_hi, *best[1:]), req, nd, approach):
             break
-    if best is None:
-        _refuse_sensor(req, nd, k_hi)
-    rate, bandwidth, level, fraction = best
+    else:
+        # None settles in the model: the first (its margins and peak hold all the same).
+        best = candidates[0]
+    rate, bandwidth, level, fraction, integral = best
+    row = _row(req, rate, k_hi, bandwidth, level, fraction, integral)
     noise_gain = 1.0 if bandwidth is None else cached_filter(bandwidth, h).noise_gain
     release = DETECTION_SIGMAS * noise_gain * req.sensor.noise
-    row = _row(req, rate, k_hi, bandwidth, level, fraction)
     unloaded = rate * F_d / k_hi
 
     touch_limit = _touch_speed_limit(req, row, nd)
@@ -368,7 +430,7 @@ def _design(req: DesignRequest) -> ForceRowDesign:
     # The departure lifts the tool off the deepest contact of the range in about UNLOAD_TICKS.
     lift = max(approach, soft.depth(F_d) / (UNLOAD_TICKS * h))
     row = dataclasses.replace(row, lift_speed=lift)
-    leads = [unload_time(row, h, c, nd) for c in curves]
+    leads = [unload_time(row, h, c, nd, arm=req.arm) for c in curves]
     # The switch is by position (no reading's lag): the lift starts at it.
     lead = 0.5 * (min(leads) + max(leads))
     return ForceRowDesign(

@@ -12,7 +12,7 @@ import numpy as np
 
 from drake_contact import checks as _v
 from drake_contact.law.force_filter import ForceFilter
-from drake_contact.law.force_models import ArmAdmittance, SensorModel, as_ranges
+from drake_contact.law.force_models import ArmAdmittance, PositionServo, SensorModel, as_ranges
 from drake_contact.law.nominal import expm
 from drake_contact.law.params import ModulationParams
 
@@ -37,6 +37,69 @@ def _arm_map(h: float, k: float, cd: float, arm: ArmAdmittance | None) -> np.nda
     return (expm(M * h) @ T)[:2]
 
 
+@functools.lru_cache(maxsize=4096)
+def _servo_map(h: float, k: float, cd: float, servo: PositionServo) -> np.ndarray:
+    """``[z', v'] = Phi [z, v, z_d, v_d, dF_ff]`` over one tick: the tool's normal displacement
+    from its equilibrium (out positive) pulled by the servo toward a target ``z_d`` moving at
+    ``v_d`` (both held over the tick), against a contact of slope ``k`` and damping ``cd``."""
+    K, B, m = servo.stiffness, servo.damping, servo.mass
+    M = np.zeros((5, 5))  # [z, v, z_d, v_d, dF_ff]
+    M[0, 1] = 1.0
+    M[1, :] = [-(K + k) / m, -(B + cd) / m, K / m, B / m, -1.0 / m]
+    return expm(M * h)[:2]
+
+
+def _servo_loop_matrix(p, h, k, cd, nd, servo) -> np.ndarray:
+    """``closed_loop_matrix`` on a ``PositionServo``: the state ``[z, v, z_r, v_r, readings...,
+    F_f, dF_f, I, surface]``, the row's velocity feedback on the reference's ``v_r`` (what the
+    controller is fed), the force read from the tool's ``z, v``."""
+    integrates = p.force_integral_gain > 0.0
+    washes = p.force_washout_time is not None
+    n = 4 + nd + 2 + int(integrates) + int(washes)
+    eye = np.eye(n)
+    ez, ev, er, ew = eye[0], eye[1], eye[2], eye[3]
+    sample = -k * ez - cd * ev
+    first = 4  # the readings, then the filter's two
+    reading = sample if nd == 0 else eye[first + nd - 1]
+    if p.force_filter_bandwidth is None:
+        f, rate = reading, (reading - eye[first + nd]) / h
+        filt_rows = (reading, reading)
+    else:
+        flt = cached_filter(p.force_filter_bandwidth, h)
+        s0, s1 = eye[first + nd], eye[first + nd + 1]
+        f = flt.Phi[0, 0] * s0 + flt.Phi[0, 1] * s1 + flt.Gamma[0] * reading
+        rate = flt.Phi[1, 0] * s0 + flt.Phi[1, 1] * s1 + flt.Gamma[1] * reading
+        filt_rows = (f, rate)
+    integral = eye[first + nd + 2] if integrates else np.zeros(n)
+    surface = eye[n - 1] if washes else np.zeros(n)
+    a = (
+        p.force_gain * (f + p.force_rate_time * rate)
+        + p.force_integral_gain * integral
+        - p.force_damping * (ew - surface)
+    )
+    # The reference over the tick, and the servo's target: its end, at the tick's mean velocity.
+    r_end = er + h * ew + 0.5 * h * h * a
+    v_mean = ew + 0.5 * h * a
+    Phi = _servo_map(h, k, cd, servo)
+    A = np.zeros((n, n))
+    for row in (0, 1):
+        A[row] = (
+            Phi[row, 0] * ez + Phi[row, 1] * ev + Phi[row, 2] * r_end + Phi[row, 3] * v_mean
+            + Phi[row, 4] * reading  # the feed-forward is the sensed force, as the DS holds it
+        )  # fmt: skip
+    A[2], A[3] = r_end, ew + h * a
+    if nd:
+        A[first] = sample
+        for j in range(1, nd):
+            A[first + j] = eye[first + j - 1]
+    A[first + nd], A[first + nd + 1] = filt_rows
+    if integrates:
+        A[first + nd + 2] = integral + h * f
+    if washes:
+        A[n - 1] = surface + (-math.expm1(-h / p.force_washout_time)) * (ew - surface)
+    return A
+
+
 def closed_loop_matrix(
     params: ModulationParams,
     period: float,
@@ -52,6 +115,8 @@ def closed_loop_matrix(
     damping ``damping`` (N s/m: ``d F_d``), the sensor ``delay_ticks`` late."""
     h, k, cd, nd = float(period), float(stiffness), float(damping), int(delay_ticks)
     p = params
+    if isinstance(arm, PositionServo):
+        return _servo_loop_matrix(p, h, k, cd, nd, arm)
     # [z, v, readings, filter (2), the force error's integral: only when it acts (else its state
     # is a pure integrator outside the loop, an eigenvalue 1 of no consequence)]
     integrates = p.force_integral_gain > 0.0
@@ -115,7 +180,12 @@ def loop_radius(
     its stiffest, the ends of its dissipation and relaxation ranges, every delay from 0 to
     ``delay_ticks`` (with and without ``arm``)."""
     worst = 0.0
-    arms = (None,) if arm is None else (None, arm)
+    # An admittance is checked beside the acceleration source it refines; a position servo is
+    # the robot itself (its controller closes on the reference, not on the tool).
+    if isinstance(arm, PositionServo):
+        arms = (arm,)
+    else:
+        arms = (None,) if arm is None else (None, arm)
     for c in as_ranges(contact):
         k_lo, k_hi = c.stiffness(contact_force)
         for k in _stiffness_points(k_lo, stiffness_margin * k_hi):

@@ -1,6 +1,7 @@
 """What a force row is designed for: the contacts a tool may have (``ContactRange``: its press
 curves, Hunt-Crossley dissipation, relaxation time), the sensor (``SensorModel``) and the arm at
-the tool (``ArmAdmittance``). Plain numpy."""
+the tool (``ArmAdmittance``, or ``PositionServo`` for a position-servoed robot closed on its
+reference). Plain numpy."""
 
 from __future__ import annotations
 
@@ -103,3 +104,23 @@ class ArmAdmittance:
     def __post_init__(self):
         _v.positive("arm mass", self.mass)
         _v.positive("arm damping", self.damping)
+
+
+@dataclass(frozen=True)
+class PositionServo:
+    """The arm as a position servo at the tool along the normal, the controller closing on its own
+    reference (``hardware.closes_on: commanded``, Drake's ``IiwaDriver`` or FRI's joint position
+    mode): the reference integrates the commanded acceleration; each tick the servo's target is the
+    reference at the tick's end, its velocity the tick's difference (as Drake's driver
+    interpolates it), and the tool follows through ``stiffness`` (N/m), ``damping`` (N s/m) and
+    ``mass`` (kg), moved by the contact force the feed-forward has not cancelled:
+    ``m z'' = K (z_d - z) + B (v_d - v) + F - F_ff``."""
+
+    stiffness: float
+    damping: float
+    mass: float
+
+    def __post_init__(self):
+        _v.positive("servo stiffness", self.stiffness)
+        _v.positive("servo damping", self.damping)
+        _v.positive("servo mass", self.mass)

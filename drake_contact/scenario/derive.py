@@ -95,7 +95,7 @@ def apply_tilt(scenario: Scenario) -> Scenario:
     )
 
 
-def derive_parameters(scenario: Scenario, press_curve=None) -> Scenario:
+def derive_parameters(scenario: Scenario, press_curve=None, position_servo=None) -> Scenario:
     """Applies ``tilt_deg`` and the contact preset (``resolve_contact``), then fills rho and omega
     from Proposition 1 when ``modulation.normal_limits`` is set (ERRATA 1), Eq 16's cap from them
     with ``eta_bar``, the sensor's default delay, and the force row designed for the
@@ -103,7 +103,9 @@ def derive_parameters(scenario: Scenario, press_curve=None) -> Scenario:
 
     ``press_curve(contact) -> law.PressCurve`` is what the derivation needs from the scenario's
     station (``registry.StationEntry.press_curve``): the edge that resolves the scenario hands it
-    over (``scenario.setup.derived``); None for a station without one."""
+    over (``scenario.setup.derived``); None for a station without one. ``position_servo``
+    likewise (``registry.StationEntry.position_servo``): the robot's servo the row is designed
+    on when the scenario closes on its commands (``force_design_request``)."""
     scenario = apply_tilt(apply_fender_plane(scenario))
     scenario = dataclasses.replace(scenario, contact=resolve_contact(scenario.contact))
     m = scenario.modulation
@@ -118,7 +120,7 @@ def derive_parameters(scenario: Scenario, press_curve=None) -> Scenario:
         m = dataclasses.replace(m, rho=rho, omega=omega)
         scenario = dataclasses.replace(scenario, modulation=m)
     scenario = derive_paper_nominal(derive_sensing(scenario))
-    return derive_force_row(derive_entry_limit(scenario), press_curve)
+    return derive_force_row(derive_entry_limit(scenario), press_curve, position_servo)
 
 
 def derive_entry_limit(scenario: Scenario) -> Scenario:
@@ -143,11 +145,13 @@ def derive_sensing(scenario: Scenario) -> Scenario:
 DESIGN_MODULI = 3
 
 
-def force_design_request(scenario: Scenario, press_curve):
+def force_design_request(scenario: Scenario, press_curve, position_servo=None):
     """The ``law.force_design.DesignRequest`` of the scenario's ``force_design`` block (without
     one: of its own contact and sensor): its contacts (``_contact_range``, the station's tool
     pressed by ``press_curve(contact)``), the sensor's noise and delay, the approach's delta and
-    latch."""
+    latch, and the arm: the robot's own position servo at the contact point
+    (``position_servo(scenario, point, normal)``) when the scenario closes on its commands on
+    one, else an acceleration source."""
     from drake_contact.law.force_design import DesignRequest, SensorModel
     from drake_contact.scenario.schema import ForceDesignConfig, ForceDesignContact
 
@@ -170,7 +174,16 @@ def force_design_request(scenario: Scenario, press_curve):
     if delay is None:
         delay, delay_name = scenario.sensing.force_delay, "sensing.force_delay"
     latch = "force" if m.contact_detection == "force" else "position"
+    arm = None
+    if position_servo is not None and scenario.contact_point is not None:
+        point = np.asarray(scenario.contact_point, float)
+        if surface_is_flat(scenario.surface):
+            normal = np.asarray(scenario.surface.normal, float)
+        else:
+            normal = make_surface(scenario.surface).normal_at(point)
+        arm = position_servo(scenario, point, normal)
     return DesignRequest(
+        arm=arm,
         contact_force=F_d,
         period=_v.positive("controller.period", scenario.controller.period),
         contact=ranges,
@@ -213,7 +226,7 @@ def _contact_range(box, i: int, contact, press_curve):
     )
 
 
-def check_hand_force_row(scenario: Scenario, press_curve) -> None:
+def check_hand_force_row(scenario: Scenario, press_curve, position_servo=None) -> None:
     """Without a ``force_design``, a force row's gains as written must hold the scenario's own
     contact and sensor (``law.force_design.check_force_row``) and approach no faster than delta
     when unloaded; else ValueError naming ``modulation.force_gain``."""
@@ -222,13 +235,13 @@ def check_hand_force_row(scenario: Scenario, press_curve) -> None:
     m = scenario.modulation
     if scenario.force_design is not None or m.contact_force <= 0.0 or not m.enabled:
         return
-    req = force_design_request(scenario, press_curve)
+    req = force_design_request(scenario, press_curve, position_servo)
     params = ModulationParams(
         contact_force=m.contact_force, force_gain=m.force_gain, force_damping=m.force_damping,
         force_rate_time=m.force_rate_time, force_filter_bandwidth=m.force_filter_bandwidth,
         force_integral_gain=m.force_integral_gain, force_washout_time=m.force_washout_time,
     )  # fmt: skip
-    check = check_force_row(params, req.period, req.contact, req.sensor)
+    check = check_force_row(params, req.period, req.contact, req.sensor, arm=req.arm)
     if not check.stable:
         _v.fail(
             "modulation.force_gain",
@@ -260,16 +273,16 @@ def underived_force_row(scenario: Scenario) -> Scenario:
     )
 
 
-def derive_force_row(scenario: Scenario, press_curve=None) -> Scenario:
+def derive_force_row(scenario: Scenario, press_curve=None, position_servo=None) -> Scenario:
     """With a ``force_design`` block: the force row designed for its contacts and sensor
     (``law.force_design.design_force_row``): gains, filter, detection level, lift speed and
     departure lead, written into ``modulation`` (a different value written there is refused)."""
     from drake_contact.law.force_design import design_force_row
 
     if scenario.force_design is None:
-        check_hand_force_row(scenario, press_curve)
+        check_hand_force_row(scenario, press_curve, position_servo)
         return scenario
-    design = design_force_row(force_design_request(scenario, press_curve))
+    design = design_force_row(force_design_request(scenario, press_curve, position_servo))
     m = scenario.modulation
     derived = {name: getattr(design, name) for name in FORCE_DESIGN_FIELDS}
     _refuse_written(m, derived, "force_design", "set")

@@ -91,9 +91,10 @@ def changed(scenario: Scenario, **changes) -> Scenario:
 
 def derived(scenario: Scenario) -> Scenario:
     """``derive_parameters`` of ``scenario``, handed what it needs of the scenario's station (its
-    tool's press curve), so the derivation itself never looks a station up."""
+    tool's press curve, its robot's position servo), so the derivation itself never looks a
+    station up."""
     station = registry.station(scenario.station)
-    return derive_parameters(scenario, station.press_curve)
+    return derive_parameters(scenario, station.press_curve, station.position_servo)
 
 
 def resolve(scenario: Scenario) -> Setup:

@@ -45,6 +45,32 @@ def IiwaRobotDrivers(scenario) -> dict:
     return {IIWA.instance: StationServoDriver(lcm_status_period=scenario.controller.period)}
 
 
+def IiwaPositionServo(scenario, point, normal):
+    """The iiwa's own position servo at the tool along ``normal``, the tool at ``point``
+    (``stations.servo.servo_at_tool``), when the scenario closes on its commands
+    (``hardware.closes_on: commanded``) on Drake's ``IiwaDriver`` (its gains); None otherwise
+    (the station's servo, or a controller closed on the measured state)."""
+    from pydrake.manipulation import IiwaDriver
+
+    from drake_contact import checks
+    from drake_contact.stations.arm import TIP_FRAME, TOOL, SolveToolNormalIK
+    from drake_contact.stations.servo import driver_gains, servo_at_tool
+
+    driver = scenario.model_drivers.get(IIWA.instance)
+    if scenario.hardware.closes_on != "commanded" or not isinstance(driver, IiwaDriver):
+        return None
+    plant = MakeIiwaControlPlant(gravity=scenario.gravity)
+    q = SolveToolNormalIK(plant, IIWA, point, normal)
+    if q is None:
+        checks.fail(
+            "contact_point", list(point), "a point the arm reaches with its tool normal to the "
+            "surface (where its servo is modelled for the force row)",
+        )  # fmt: skip
+    tip = plant.GetFrameByName(TIP_FRAME, plant.GetModelInstanceByName(TOOL))
+    kp, kd = driver_gains(driver)
+    return servo_at_tool(plant, tip, q, normal, kp, kd)
+
+
 def MakeIiwaControlPlant(*, gravity=None):
     """The iiwa and its tool alone, finalized: what DiffIK, the feed-forward and reach use."""
     return MakeStationControlPlant(IIWA, gravity=gravity)
@@ -63,6 +89,7 @@ STATION = register_station(
         supports_reach=True,
         press_curve=functools.partial(ToolPressCurve, "contact_tool.sdf"),
         drivers=IiwaRobotDrivers,
+        position_servo=IiwaPositionServo,
         description="a KUKA iiwa 14 with its contact tool, DiffIK and a joint velocity servo",
     )
 )
