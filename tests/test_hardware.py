@@ -114,8 +114,12 @@ def test_on_drakes_driver_the_row_is_designed_on_its_servo(tmp_path):
     assert on_servo.modulation.force_gain < station.modulation.force_gain
     servo = IiwaPositionServo(on_servo, np.array(on_servo.contact_point), np.array([0, 0, 1.0]))
     assert servo is not None and 20.0 < np.sqrt(servo.stiffness / servo.mass) < 45.0
-    assert IiwaPositionServo(station, np.array(station.contact_point), np.array([0, 0, 1.0])) is None
-    with pytest.raises(ValueError, match=r"^modulation\.delta = -0\.01 is invalid: allowed >= -0\.00"):
+    assert (
+        IiwaPositionServo(station, np.array(station.contact_point), np.array([0, 0, 1.0])) is None
+    )
+    with pytest.raises(
+        ValueError, match=r"^modulation\.delta = -0\.01 is invalid: allowed >= -0\.00"
+    ):
         _on_drakes_driver(tmp_path, "leave", "commanded")
 
 
@@ -388,7 +392,9 @@ def test_the_scheduling_fields_name_a_cpu_this_machine_lacks_before_anything_run
     missing = max(usable_cpus()) + 1
     for field in ("hardware.controller_cpu", "hardware.robot_cpu"):
         setup = load_setup("leave", overrides=[f"{field}={missing}"])
-        with pytest.raises(ValueError, match=rf"^{field.replace('.', r'[.]')} = {missing} is invalid"):
+        with pytest.raises(
+            ValueError, match=rf"^{field.replace('.', r'[.]')} = {missing} is invalid"
+        ):
             check_hardware(setup)
     for bad in ("hardware.controller_priority=0", "hardware.controller_priority=100",
                 "hardware.controller_cpu=-1"):  # fmt: skip

@@ -2,8 +2,6 @@
 ``stations.servo``: Drake's ``IiwaDriver`` seen at the tool): its identities, its limits, and the
 design it makes (no Drake but for the servo at the iiwa's tool)."""
 
-import dataclasses
-
 import numpy as np
 import pytest
 
@@ -19,7 +17,6 @@ from drake_contact.law.force_design import (
     unload_time,
 )
 from drake_contact.law.force_loop import _servo_map
-from drake_contact.law.nominal import expm
 from drake_contact.law.theory import PressCurve
 
 H = 0.005
@@ -49,7 +46,7 @@ def test_the_servo_map_is_the_exact_flow_of_the_tools_equation():
     n = 200_000
     dt = H / n
     for _ in range(n):
-        acc = (s.stiffness * (x0[2] - z) + s.damping * (x0[3] - v) - k * z - cd * v - x0[4])
+        acc = s.stiffness * (x0[2] - z) + s.damping * (x0[3] - v) - k * z - cd * v - x0[4]
         v += acc / s.mass * dt
         z += v * dt
     np.testing.assert_allclose(Phi @ x0, [z, v], rtol=2e-4, atol=1e-10)

@@ -95,7 +95,10 @@ def RunTwoProcesses(
 
 
 def bench_hardware(
-    name: str = "leave", *, duration: float = 10.0, priority: int | None = None,
+    name: str = "leave",
+    *,
+    duration: float = 10.0,
+    priority: int | None = None,
     output_dir: Path | None = None,
 ) -> dict:
     """The loop over a ``duration`` s task in two processes (the controller's statuses missed and

@@ -20,13 +20,13 @@ from pydrake.systems.analysis import Simulator
 from drake_contact.controllers import SetContactControllerState
 from drake_contact.hardware.control import MakeControllerSide
 from drake_contact.hardware.drivers import COMMAND_CHANNEL, STATUS_CHANNEL
-from drake_contact.hardware.wrist_force import force_of_message
 from drake_contact.hardware.safety import (
     CommandLimits,
     StartRefusedError,
     approach_step,
     start_offset,
 )
+from drake_contact.hardware.wrist_force import force_of_message
 from drake_contact.stations.arm import start_normal
 from drake_contact.systems.tool_pose_command import turned_to_normal
 

@@ -232,7 +232,12 @@ WASHOUT_FRACTION = 0.1
 
 
 def _row(
-    req: DesignRequest, rate: float, k_hi: float, bandwidth, level: float, fraction: float = 1.0,
+    req: DesignRequest,
+    rate: float,
+    k_hi: float,
+    bandwidth,
+    level: float,
+    fraction: float = 1.0,
     integral: float = INTEGRAL_FRACTION,
 ) -> ModulationParams:
     c = fraction / req.period
