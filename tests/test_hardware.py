@@ -407,6 +407,28 @@ def test_the_scheduling_fields_name_a_cpu_this_machine_lacks_before_anything_run
     assert os.sched_getaffinity(0) == before
 
 
+@pytest.mark.parametrize("spin", [False, True])
+def test_the_real_time_loop_without_a_status_ends_status_lost_waiting_either_way(spin):
+    """Waiting by polling (a CPU of its own) or by blocking, no status within the timeout ends the
+    loop: nothing sent, the reason said."""
+    import time
+
+    from pydrake.lcm import DrakeLcm
+
+    from drake_contact.hardware.loop import ControllerLoop, RunControllerLoop
+
+    setup = load_setup("leave", overrides=["duration=0.5"])
+    lcm = DrakeLcm(f"memq://silent_{spin}")
+    sent = []
+    lcm.Subscribe("IIWA_COMMAND", sent.append)
+    loop = ControllerLoop(setup, lcm)
+    start = time.monotonic()
+    log = RunControllerLoop(loop, timeout=0.05, spin=spin)
+    lcm.HandleSubscriptions(0)
+    assert log.end_reason == "status_lost" and log.statuses == 0 and not sent
+    assert time.monotonic() - start < 5.0
+
+
 def test_a_priority_the_process_may_not_set_is_named_and_nothing_runs(monkeypatch):
     import os
 

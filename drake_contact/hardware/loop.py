@@ -10,6 +10,7 @@ first status, the start guard (nothing sent), the approach (when asked), the tas
 
 from __future__ import annotations
 
+import gc
 import time
 from dataclasses import dataclass, field
 
@@ -98,8 +99,26 @@ class ControllerLoop:
         self._start_pose(controller)
         self.simulator = Simulator(self.side.diagram)
         self.context = self.simulator.get_mutable_context()
+        self._LookUpPortsAndContexts()
         lcm.Subscribe(STATUS_CHANNEL, self._on_status)
         lcm.Subscribe(scenario.hardware.force_channel, self._on_force)
+
+    def _LookUpPortsAndContexts(self) -> None:
+        """The ports a step fixes and reads, and their systems' contexts, looked up once (the
+        simulator's context lives as long as the loop)."""
+        side, ctx = self.side, self.context
+        controller = side.controller
+        tick = controller.tick
+        self._status_port = side.status.get_input_port()
+        self._status_context = side.status.GetMyMutableContextFromRoot(ctx)
+        self._F_S_port = side.force.GetInputPort("F_S") if side.force_source == "channel" else None
+        self._force_context = side.force.GetMyMutableContextFromRoot(ctx)
+        self._diff_ik_context = controller.diff_ik.GetMyContextFromRoot(ctx)
+        self._tick_context = tick.GetMyContextFromRoot(ctx)
+        self._tick_ports = {
+            name: tick.GetOutputPort(name)
+            for name in ("phase", "gamma", "omega", "last_a_cmd", "last_x_cmd")
+        }
 
     def _start_pose(self, controller) -> None:
         """The tool's start (``initial_position``, normal to the surface) and its posture."""
@@ -241,14 +260,9 @@ class ControllerLoop:
         return value
 
     def _fix_inputs(self) -> None:
-        side = self.side
-        side.status.get_input_port().FixValue(
-            side.status.GetMyMutableContextFromRoot(self.context), self._value
-        )
-        if side.force_source == "channel":
-            side.force.GetInputPort("F_S").FixValue(
-                side.force.GetMyMutableContextFromRoot(self.context), self._F_S
-            )
+        self._status_port.FixValue(self._status_context, self._value)
+        if self._F_S_port is not None:
+            self._F_S_port.FixValue(self._force_context, self._F_S)
 
     def _step(self) -> None:
         """One controller period from this status: the controller's commands, bounded, sent."""
@@ -259,11 +273,8 @@ class ControllerLoop:
         self._k = max(self._k, round((self._utime - self._utime0) * 1e-6 / self.h))
         self.simulator.AdvanceTo((self._k + 1) * self.h)
         controller = self.side.controller
-        ctx = self.context
-        q_cmd = controller.position_command.Eval(
-            controller.diff_ik.GetMyContextFromRoot(ctx)
-        ).copy()
-        tau = controller.torque_command.Eval(controller.tick.GetMyContextFromRoot(ctx)).copy()
+        q_cmd = controller.position_command.Eval(self._diff_ik_context).copy()
+        tau = controller.torque_command.Eval(self._tick_context).copy()
         self.pending = (q_cmd, tau)
         if self.fault is not None:
             self.fault(self)
@@ -290,22 +301,19 @@ class ControllerLoop:
         return time.perf_counter()
 
     def _record(self, q_cmd, tau, limited, published) -> None:
-        tick = self.side.controller.tick
-        tick_context = tick.GetMyContextFromRoot(self.context)
+        tick_context, ports = self._tick_context, self._tick_ports
         m = self._message
-        F = self.side.force.get_output_port().Eval(
-            self.side.force.GetMyContextFromRoot(self.context)
-        )
+        F = self.side.force.get_output_port().Eval(self._force_context)
         self.log.rows.append(dict(
             t=self._k * self.h, utime=self._utime, now=self._now,
             received=self._received, published=published,
             q=np.array(m.joint_position_measured), v=np.array(m.joint_velocity_estimated),
             tau_external=np.array(m.joint_torque_external), F_T_W_sensed=np.array(F),
-            phase=float(tick.GetOutputPort("phase").Eval(tick_context)[0]),
-            gamma=float(tick.GetOutputPort("gamma").Eval(tick_context)[0]),
-            omega=float(tick.GetOutputPort("omega").Eval(tick_context)[0]),
-            a_cmd=tick.GetOutputPort("last_a_cmd").Eval(tick_context).copy(),
-            x_cmd=tick.GetOutputPort("last_x_cmd").Eval(tick_context).copy(),
+            phase=float(ports["phase"].Eval(tick_context)[0]),
+            gamma=float(ports["gamma"].Eval(tick_context)[0]),
+            omega=float(ports["omega"].Eval(tick_context)[0]),
+            a_cmd=ports["last_a_cmd"].Eval(tick_context).copy(),
+            x_cmd=ports["last_x_cmd"].Eval(tick_context).copy(),
             q_cmd=q_cmd, q_sent=limited.q, tau_cmd=tau, tau_sent=limited.tau,
             step_limited=limited.step_limited, torque_limited=limited.torque_limited,
         ))  # fmt: skip
@@ -338,12 +346,21 @@ def GuardedPoll(loop: ControllerLoop, now: float) -> None:
         raise
 
 
-def RunControllerLoop(loop: ControllerLoop, *, timeout: float | None = None, clock=time.monotonic):
-    """Runs ``loop`` in real time: pumps its bus (blocking up to one period per call) and polls
-    it (``GuardedPoll``) until it is done, or ``timeout`` s pass without a first status
-    (``status_lost``); Ctrl-C while waiting ends it too."""
+def RunControllerLoop(
+    loop: ControllerLoop, *, timeout: float | None = None, clock=time.monotonic, spin: bool = False
+):
+    """Runs ``loop`` in real time: pumps its bus (blocking up to one period per call, or with
+    ``spin`` without ever sleeping) and polls it (``GuardedPoll``) until it is done, or
+    ``timeout`` s pass without a first status (``status_lost``); Ctrl-C while waiting ends it too.
+
+    ``spin`` is for a loop on a CPU of its own (``hardware.controller_cpu``): a CPU that sleeps
+    between statuses wakes to each one with cold caches, and its step takes longer."""
     start = clock()
-    wait_ms = max(1, int(round(loop.h * 1e3)))
+    wait_ms = 0 if spin else max(1, int(round(loop.h * 1e3)))
+    # What exists now (the plants, the diagrams, the modules) is kept out of the collector's
+    # passes: a full pass over it takes longer than a period, in the middle of some step.
+    gc.collect()
+    gc.freeze()
     while not loop.done:
         try:
             loop.lcm.HandleSubscriptions(wait_ms)

@@ -75,7 +75,10 @@ def RunControllerSide(setup, *, timeout: float = 10.0, lcm=None, fault=None):
     hardware = setup.scenario.hardware
     loop = ControllerLoop(setup, lcm if lcm is not None else controller_bus(setup), fault=fault)
     with Scheduled(cpu=hardware.controller_cpu, priority=hardware.controller_priority):
-        RunControllerLoop(loop, timeout=timeout)
+        # On a CPU of its own the loop waits by polling (a real-time priority would then starve
+        # the CPU's own kernel work: it sleeps between statuses there).
+        spin = hardware.controller_cpu is not None and hardware.controller_priority is None
+        RunControllerLoop(loop, timeout=timeout, spin=spin)
     record, logs = hardware_record(setup, loop.log, loop.side)
     return record, logs, loop
 

@@ -42,11 +42,16 @@ class CommandLimits:
     def apply(self, q_cmd, tau, q_last, periods: int = 1) -> Limited:
         """The command bounded from ``q_last``, the last one sent ``periods`` periods before (a
         status missed between them leaves the joints that much more room)."""
-        q_cmd, tau, q_last = (np.asarray(x, float) for x in (q_cmd, tau, q_last))
+        q_cmd, tau, q_last = (
+            np.asarray(q_cmd, float),
+            np.asarray(tau, float),
+            np.asarray(q_last, float),
+        )
         step = max(1, int(periods)) * self.max_step
-        q = np.clip(q_cmd, q_last - step, q_last + step)
-        t = np.clip(tau, -self.max_torque, self.max_torque)
-        return Limited(q, t, bool(np.any(q != q_cmd)), bool(np.any(t != tau)))
+        # minimum/maximum: np.clip's checks cost more than the bound itself, every tick.
+        q = np.minimum(np.maximum(q_cmd, q_last - step), q_last + step)
+        t = np.minimum(np.maximum(tau, -self.max_torque), self.max_torque)
+        return Limited(q, t, not np.array_equal(q, q_cmd), not np.array_equal(t, tau))
 
 
 def start_offset(p_measured, z_measured, p_start, z_start) -> tuple[float, float]:
