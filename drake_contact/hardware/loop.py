@@ -10,7 +10,6 @@ first status, the start guard (nothing sent), the approach (when asked), the tas
 
 from __future__ import annotations
 
-import gc
 import time
 from dataclasses import dataclass, field
 
@@ -357,10 +356,6 @@ def RunControllerLoop(
     between statuses wakes to each one with cold caches, and its step takes longer."""
     start = clock()
     wait_ms = 0 if spin else max(1, int(round(loop.h * 1e3)))
-    # What exists now (the plants, the diagrams, the modules) is kept out of the collector's
-    # passes: a full pass over it takes longer than a period, in the middle of some step.
-    gc.collect()
-    gc.freeze()
     while not loop.done:
         try:
             loop.lcm.HandleSubscriptions(wait_ms)
