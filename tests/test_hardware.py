@@ -402,9 +402,12 @@ def test_the_scheduling_fields_name_a_cpu_this_machine_lacks_before_anything_run
             load_setup("leave", overrides=[bad])
     # Pinned for the block, put back after it.
     before = os.sched_getaffinity(0)
+    import gc
+
     with Scheduled(cpu=usable_cpus()[0]):
         assert os.sched_getaffinity(0) == {usable_cpus()[0]}
-    assert os.sched_getaffinity(0) == before
+        assert gc.get_freeze_count() > 0  # what existed is out of the collector's passes
+    assert os.sched_getaffinity(0) == before and gc.get_freeze_count() == 0
 
 
 @pytest.mark.parametrize("spin", [False, True])

@@ -1,11 +1,14 @@
 """Where and how a hardware command's process runs (``hardware.controller_cpu``,
 ``controller_priority``, ``robot_cpu``): pinned to a CPU and, for the controller, at a real-time
 priority, so a step that answers a status is neither moved between CPUs nor made to wait behind
-the robot side. Applied around a run and undone after it (``Scheduled``)."""
+the robot side; and what exists when the run starts kept out of the garbage collector's passes
+(a full pass over the plants and diagrams takes longer than a period). Applied around a run and
+undone after it (``Scheduled``)."""
 
 from __future__ import annotations
 
 import contextlib
+import gc
 import os
 
 from drake_contact import checks as _v
@@ -29,7 +32,8 @@ def check_cpu(name: str, cpu) -> None:
 def Scheduled(*, cpu=None, cpu_name="hardware.controller_cpu", priority=None,
               priority_name="hardware.controller_priority"):  # fmt: skip
     """This process pinned to ``cpu`` and at SCHED_FIFO ``priority`` (either None: left as it
-    is) for the block, then put back. Raises ValueError naming the field for a CPU it may not
+    is), what exists frozen out of the collector's passes (``gc.freeze``), for the block, then
+    all put back. Raises ValueError naming the field for a CPU it may not
     use, or a priority it has not the right to set, before the block runs."""
     check_cpu(cpu_name, cpu)
     affinity = os.sched_getaffinity(0)
@@ -46,7 +50,12 @@ def Scheduled(*, cpu=None, cpu_name="hardware.controller_cpu", priority=None,
                     "null here: this process has not the right to set a real-time priority "
                     "(run it as root or with CAP_SYS_NICE)",
                 )  # fmt: skip
-        yield
+        gc.collect()
+        gc.freeze()
+        try:
+            yield
+        finally:
+            gc.unfreeze()
     finally:
         if priority is not None:
             with contextlib.suppress(PermissionError):
