@@ -67,17 +67,15 @@ def RunRobotSide(setup, *, until: float | None = None):
     return robot, context
 
 
-def RunControllerSide(setup, *, timeout: float = 10.0, lcm=None, fault=None):
+def RunControllerSide(setup, *, timeout: float = 10.0, lcm=None, fault=None, spin=False):
     """Runs the controller side of ``setup`` on its bus (or ``lcm``) until its task ends, a fault
-    or Ctrl-C (``hardware.loop``); ``timeout`` s without a first status ends it. Returns
+    or Ctrl-C (``hardware.loop``); ``timeout`` s without a first status ends it; ``spin``: the
+    loop waits for statuses by polling (``RunControllerLoop``). Returns
     ``(HardwareRunRecord, logs, loop)``."""
     check_hardware(setup)
     hardware = setup.scenario.hardware
     loop = ControllerLoop(setup, lcm if lcm is not None else controller_bus(setup), fault=fault)
     with Scheduled(cpu=hardware.controller_cpu, priority=hardware.controller_priority):
-        # On a CPU of its own the loop waits by polling (a real-time priority would then starve
-        # the CPU's own kernel work: it sleeps between statuses there).
-        spin = hardware.controller_cpu is not None and hardware.controller_priority is None
         RunControllerLoop(loop, timeout=timeout, spin=spin)
     record, logs = hardware_record(setup, loop.log, loop.side)
     return record, logs, loop
