@@ -5,18 +5,16 @@ design it makes (no Drake but for the servo at the iiwa's tool)."""
 import numpy as np
 import pytest
 
-from drake_contact.law import ModulationParams, PositionServo
-from drake_contact.law.force_design import (
+from drake_contact.law import (
     ContactRange,
     DesignRequest,
+    ModulationParams,
+    PositionServo,
     SensorModel,
-    closed_loop_matrix,
     design_force_row,
-    spectral_radius,
-    touch_peak,
-    unload_time,
 )
-from drake_contact.law.force_loop import _servo_map
+from drake_contact.law.force_loop import _servo_map, closed_loop_matrix, spectral_radius
+from drake_contact.law.force_transients import touch_peak, unload_time
 from drake_contact.law.theory import PressCurve
 
 H = 0.005
