@@ -87,10 +87,14 @@ class StatusCodec:
         self._serializer = _Serializer_[lcmt_iiwa_status]()
         self._value = self._serializer.CreateDefaultValue()
 
+    def value_of(self, buffer: bytes):
+        """The C++ message value ``IiwaStatusReceiver`` reads."""
+        self._serializer.Deserialize(buffer, self._value)
+        return self._value
+
     def decode(self, buffer: bytes):
         """``(C++ message value, Python message)``."""
-        self._serializer.Deserialize(buffer, self._value)
-        return self._value, lcmt_iiwa_status.decode(buffer)
+        return self.value_of(buffer), lcmt_iiwa_status.decode(buffer)
 
 
 class CommandCodec:

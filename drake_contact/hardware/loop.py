@@ -10,15 +10,16 @@ first status, the start guard (nothing sent), the approach (when asked), the tas
 
 from __future__ import annotations
 
+import copy
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
-from drake import lcmt_force_torque, lcmt_iiwa_status
+from drake import lcmt_force_torque
 from pydrake.systems.analysis import Simulator
 
 from drake_contact.controllers import SetContactControllerState
-from drake_contact.hardware.control import MakeControllerSide
+from drake_contact.hardware.control import MakeControllerSide, StatusCodec
 from drake_contact.hardware.drivers import COMMAND_CHANNEL, STATUS_CHANNEL
 from drake_contact.hardware.safety import (
     CommandLimits,
@@ -69,7 +70,7 @@ class ControllerLoop:
         self.safety = scenario.hardware.safety
         self.side = side or MakeControllerSide(setup)
         self.status_codec, self.command_codec = self.side.MakeCodecs()
-        self._reference_codec, _ = self.side.MakeCodecs()
+        self._reference_codec = StatusCodec()
         self.lcm = lcm
         self.fault = fault
         self.log = LoopLog()
@@ -251,12 +252,11 @@ class ControllerLoop:
         """The status received with its measured joint positions and velocities replaced by the
         last command sent and its rate (``hardware.closes_on: commanded``): a position servo
         tracks its commands, so the DS integrates its own reference and the robot follows it.
-        The log keeps the measured ones (a message of its own, decoded from the same buffer)."""
-        reference = lcmt_iiwa_status.decode(self._buffer)
+        The log keeps the measured ones (the received message, copied before the change)."""
+        reference = copy.copy(self._message)
         reference.joint_position_measured = self._q_ref.tolist()
         reference.joint_velocity_estimated = self._v_ref.tolist()
-        value, _ = self._reference_codec.decode(reference.encode())
-        return value
+        return self._reference_codec.value_of(reference.encode())
 
     def _fix_inputs(self) -> None:
         self._status_port.FixValue(self._status_context, self._value)
