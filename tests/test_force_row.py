@@ -190,6 +190,38 @@ def test_the_slide_cap_is_eq6_near_the_attractor_and_a_speed_far_from_it():
     np.testing.assert_allclose(w[0, :2], [0.0, 0.0], atol=1e-15)
 
 
+def test_the_slide_cap_with_a_path_caps_along_it_and_pulls_back_across_it_at_eq6s_rate():
+    q1 = np.array([[0.0, 0.0, 1.0]])
+    x_from, x_star, omega, cap = np.array([0.0, 0.0, 0.0]), np.array([[1.0, 0.0, 0.0]]), 2.0, 0.1
+    # Off the path by 5 mm across it, far along it: the across pull is Eq 6's, the along is capped.
+    x = np.array([[0.2, 0.005, 0.0]])
+    v = np.array([[0.03, 0.002, 0.0]])
+    w = slide_attractor(x, v, x_star, q1, omega, cap, x_from)
+    eq6 = -2 * omega * v - omega**2 * (x - x_star)
+    assert w[0, 1] == pytest.approx(eq6[0, 1], rel=1e-14)
+    assert w[0, 0] == pytest.approx(-2 * omega * (v[0, 0] - cap), rel=1e-14)
+    # Without a path the cap scales the across pull down with the along one (the old cap).
+    old = slide_attractor(x, v, x_star, q1, omega, cap)
+    u = -0.5 * omega * (x - x_star)[0, :2]
+    scale = cap / np.linalg.norm(u)
+    assert old[0, 1] == pytest.approx(-2 * omega * (v[0, 1] - scale * u[1]), rel=1e-14)
+    # On the path the two caps agree; near x* both are Eq 6; a path of no length is the old cap.
+    on = np.array([[0.2, 0.0, 0.0]])
+    np.testing.assert_allclose(
+        slide_attractor(on, v, x_star, q1, omega, cap, x_from),
+        slide_attractor(on, v, x_star, q1, omega, cap), rtol=1e-14, atol=1e-15,
+    )  # fmt: skip
+    near = np.array([[0.99, 0.001, 0.0]])
+    np.testing.assert_allclose(
+        slide_attractor(near, v, x_star, q1, omega, cap, x_from),
+        -2 * omega * v - omega**2 * (near - x_star), rtol=1e-14,
+    )  # fmt: skip
+    np.testing.assert_allclose(
+        slide_attractor(x, v, x_star, q1, omega, cap, x_star[0]),
+        old, rtol=1e-14,
+    )  # fmt: skip
+
+
 def test_entry_omega_is_eq16_of_the_entry_and_capped_by_the_arm():
     p = ModulationParams(rho=0.2, omega=1.97, v=0.01, delta=-0.01, eta_bar=0.15)
     w = entry_omega(0.2, -0.16, p)

@@ -78,22 +78,35 @@ def lift_gain(vn, params: ModulationParams):
     return params.force_damping * (params.lift_speed - vn)
 
 
-def slide_attractor(x, xdot, x_star, q1, omega, slide_speed):
+def slide_attractor(x, xdot, x_star, q1, omega, slide_speed, x_from=None):
     """Eq 6's ``w = -2 omega xdot - omega^2 (x - x*)``, its tangential pull capped at a speed.
 
     Written ``w = -2 omega (xdot - u)`` with ``u = -(omega / 2) (x - x*)``, the velocity it relaxes
     to; with ``slide_speed`` (m/s) the part of ``u`` across the normal ``q1`` is scaled down to at
     most that speed (so far from x* the tool slides at ``slide_speed``, near it Eq 6 is unchanged).
-    Arrays of N states ((N, d) each, ``q1`` (N, d)); ``slide_speed`` None is Eq 6.
+    With ``x_from`` (the slide's start, x^c) only the part along the path ``x_from -> x*`` is
+    capped: a tool pushed off that path (friction, an arm's lag) is brought back to it at Eq 6's
+    own rate, not at what the cap leaves of it. Arrays of N states ((N, d) each, ``q1`` (N, d));
+    ``slide_speed`` None is Eq 6.
     """
     x, xdot, x_star, q1 = (np.asarray(a, dtype=float) for a in (x, xdot, x_star, q1))
     u = -0.5 * omega * (x - x_star)
     if slide_speed is not None:
         un = np.einsum("ni,ni->n", u, q1)
         ut = u - un[:, None] * q1
+        across = np.zeros_like(ut)
+        if x_from is not None:
+            path = np.broadcast_to(x_star - np.asarray(x_from, dtype=float), ut.shape)
+            path = path - np.einsum("ni,ni->n", path, q1)[:, None] * q1
+            length = np.linalg.norm(path, axis=-1, keepdims=True)
+            on = length > 0.0  # a path of no length (x* = x_from) has no across: all is capped
+            t_hat = np.where(on, path / np.where(on, length, 1.0), 0.0)
+            along = np.einsum("ni,ni->n", ut, t_hat)[:, None] * t_hat
+            across = np.where(on, ut - along, 0.0)
+            ut = ut - across
         speed = np.linalg.norm(ut, axis=-1)
         scale = np.where(speed > slide_speed, slide_speed / np.where(speed > 0, speed, 1.0), 1.0)
-        u = un[:, None] * q1 + scale[:, None] * ut
+        u = un[:, None] * q1 + scale[:, None] * ut + across
     return -2.0 * omega * (xdot - u)
 
 

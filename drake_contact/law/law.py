@@ -191,6 +191,7 @@ class ContactTransitionLaw:
         else:
             after = before
         self._x_star = np.stack([before, before, after, after, after])
+        self._slide_from = xc  # the slide's path runs from x^c to its attractor
         self._force_row = params.contact_force > 0.0
         release = params.release_force
         self._release = params.contact_detection_force if release is None else release
@@ -465,7 +466,7 @@ class ContactTransitionLaw:
             W = -2.0 * p.omega * V - p.omega**2 * (X - x_star)  # Eq 6: g_i = q_i^T W
             sliding = (phases >= CONTACT) & ~waiting
             if p.slide_speed is not None and np.any(sliding):
-                capped = slide_attractor(X, V, x_star, q1, p.omega, p.slide_speed)
+                capped = slide_attractor(X, V, x_star, q1, p.omega, p.slide_speed, self._slide_from)
                 W = np.where(sliding[:, None], capped, W)
         else:
             W = F  # Eq 7: the nominal DS's own tangential components
@@ -636,7 +637,9 @@ class ContactTransitionLaw:
         if p.tangential == "attractor":
             xs = self._x_star_floats[phase]
             if p.slide_speed is not None and phase >= CONTACT:
-                w = slide_attractor([x], [xdot], [xs], [q], p.omega, p.slide_speed)[0].tolist()
+                w = slide_attractor(
+                    [x], [xdot], [xs], [q], p.omega, p.slide_speed, self._slide_from
+                )[0].tolist()
             else:
                 w2, ww = 2.0 * p.omega, p.omega * p.omega
                 w = [-w2 * vi - ww * (xi - si) for vi, xi, si in zip(xdot, x, xs, strict=True)]
