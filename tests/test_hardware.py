@@ -493,3 +493,41 @@ def test_two_processes_over_udp_multicast_on_leave():
     rows = np.searchsorted(t_plant, logs["utime"] * 1e-6 - 1e-9)
     np.testing.assert_array_equal(logs["state"][:, :7], states[rows, :7])
     assert np.all(np.diff(logs["utime"]) > 0)
+
+
+def test_the_robot_side_does_not_catch_up_after_falling_behind():
+    """``AdvancePaced`` on a simulator whose steps take a period, then three periods (a stall),
+    then a fifth of one: every step starts a full period (at ``rate``) after the one before or
+    later, so after the stall the statuses come a period apart again, not back to back as Drake's
+    real-time rate would run them to catch up; and the time simulated is the one asked."""
+    from drake_contact.hardware.run import AdvancePaced
+
+    h, rate = 0.005, 0.5
+    wall, starts = [0.0], []
+    costs = iter([h, 3 * h] + [h / 5] * 8)
+
+    class Simulator:
+        t = 0.0
+
+        def get_context(self):
+            return self
+
+        def get_time(self):
+            return self.t
+
+        def AdvanceTo(self, t):
+            starts.append(wall[0])
+            wall[0] += next(costs)
+            self.t = t
+
+    def sleep(dt):
+        assert dt > 0
+        wall[0] += dt
+
+    sim = Simulator()
+    AdvancePaced(sim, 10 * h, period=h, rate=rate, clock=lambda: wall[0], sleep=sleep)
+    assert sim.t == pytest.approx(10 * h) and len(starts) == 10
+    gaps = np.diff(starts)
+    assert np.all(gaps >= h / rate - 1e-12)
+    assert gaps[1] == pytest.approx(3 * h)  # the stall itself: longer than a paced period
+    np.testing.assert_allclose(gaps[2:], h / rate, rtol=1e-12)  # and no run to catch up after

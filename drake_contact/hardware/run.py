@@ -4,6 +4,9 @@
 
 from __future__ import annotations
 
+import math
+import time
+
 import numpy as np
 from pydrake.lcm import DrakeLcm
 from pydrake.systems.analysis import ApplySimulatorConfig, Simulator
@@ -41,16 +44,37 @@ def controller_bus(setup) -> DrakeLcm:
     return DrakeLcm(scenario.lcm_buses[driver.lcm_bus])
 
 
+def AdvancePaced(
+    simulator, end: float, *, period: float, rate: float, clock=time.perf_counter, sleep=time.sleep
+) -> None:
+    """Advances ``simulator`` to ``end`` one ``period`` at a time, each step starting no sooner
+    than ``period / rate`` of wall time after the previous one started. A step that falls behind
+    is not made up: Drake's real-time rate would run the next ones back to back to catch up,
+    publishing their statuses closer together than a period, which a robot never does (and a
+    subscriber that keeps one message drops some)."""
+    t0 = simulator.get_context().get_time()
+    steps = math.ceil((end - t0) / period - 1e-9)  # counted, so that no sliver of a step is left
+    due = clock()
+    for k in range(1, steps + 1):
+        simulator.AdvanceTo(min(t0 + k * period, end))
+        due += period / rate
+        now = clock()
+        if now < due:
+            sleep(due - now)
+        else:
+            due = now
+
+
 def RunRobotSide(setup, *, until: float | None = None):
-    """Simulates the robot side of ``setup`` at ``hardware.realtime_rate`` until ``until`` s
-    (default: the start guard, the task's duration and a second more) or Ctrl-C; returns
-    ``(robot, context)`` for its logs."""
-    check_hardware(setup)
+    """Simulates the robot side of ``setup`` at ``hardware.realtime_rate``, one status period
+    at a time (``AdvancePaced``), until ``until`` s (default: the start guard, the task's
+    duration and a second more) or Ctrl-C; returns ``(robot, context)`` for its logs."""
+    driver = next(iter(check_hardware(setup).values()))
     scenario = setup.scenario
     robot = MakeRobotSide(setup)
     simulator = Simulator(robot.diagram)
     ApplySimulatorConfig(scenario.simulator, simulator)
-    simulator.set_target_realtime_rate(scenario.hardware.realtime_rate)
+    simulator.set_target_realtime_rate(0.0)  # paced here, a period at a time
     context = simulator.get_mutable_context()
     SetRobotSideState(robot, context, setup)
     simulator.Initialize()
@@ -61,7 +85,10 @@ def RunRobotSide(setup, *, until: float | None = None):
     )
     with Scheduled(cpu=scenario.hardware.robot_cpu, cpu_name="hardware.robot_cpu"):
         try:
-            simulator.AdvanceTo(end)
+            AdvancePaced(
+                simulator, end, period=float(driver.lcm_status_period),
+                rate=scenario.hardware.realtime_rate,
+            )  # fmt: skip
         except KeyboardInterrupt:
             pass
     return robot, context
