@@ -349,19 +349,12 @@ def _refuse_sensor(req: DesignRequest, nd: int, k_hi: float) -> None:
         slow, h, req.contact, F_d, nd + req.delay_margin_ticks, req.arm, req.stiffness_margin
     )
     if margins < 1.0:
-
-        def touch_ok(speed):
-            peak = worst_touch(slow, h, req.contact, nd, speed, latch="position", arm=req.arm)
-            return peak <= req.peak_ratio * F_d
-
-        lo, hi = 0.0, abs(float(req.delta))
-        for _ in range(14):
-            mid = 0.5 * (lo + hi)
-            lo, hi = (mid, hi) if touch_ok(mid) else (lo, mid)
+        # The slow row latches by position, as the design's candidates are tried.
+        limit = _touch_speed_limit(req, slow, nd, latch="position", top=abs(float(req.delta)))
         on = "on the robot's position servo" if isinstance(req.arm, PositionServo) else ""
         _v.fail(
             "modulation.delta", req.delta,
-            f">= {-lo:.4g} m/s: no row keeps a touch at {abs(float(req.delta)):g} m/s within "
+            f">= {-limit:.4g} m/s: no row keeps a touch at {abs(float(req.delta)):g} m/s within "
             f"{req.peak_ratio:g} x contact_force on the stiffest contact of the design {on}".rstrip(),
         )  # fmt: skip
     _v.fail(
@@ -373,15 +366,18 @@ def _refuse_sensor(req: DesignRequest, nd: int, k_hi: float) -> None:
     )
 
 
-def _touch_speed_limit(req: DesignRequest, row: ModulationParams, nd: int) -> float:
-    """The fastest touch at the force latch whose peak stays within the bound (on the stiffest
-    contact, the most dissipative, the latest sensor), by bisection on the approach speed (m/s)."""
+def _touch_speed_limit(
+    req: DesignRequest, row: ModulationParams, nd: int, latch: str = "force", top: float = 0.1
+) -> float:
+    """The fastest touch at ``latch`` whose peak stays within the bound (on the stiffest contact,
+    the most dissipative, the latest sensor), by bisection on the approach speed up to ``top``
+    (m/s)."""
 
     def touch_ok(speed):
-        peak = worst_touch(row, req.period, req.contact, nd, speed, latch="force", arm=req.arm)
+        peak = worst_touch(row, req.period, req.contact, nd, speed, latch=latch, arm=req.arm)
         return peak <= req.peak_ratio * req.contact_force
 
-    lo, hi = 0.0, 0.1
+    lo, hi = 0.0, top
     for _ in range(14):
         mid = 0.5 * (lo + hi)
         lo, hi = (mid, hi) if touch_ok(mid) else (lo, mid)

@@ -49,21 +49,24 @@ def _servo_map(h: float, k: float, cd: float, servo: PositionServo) -> np.ndarra
     return expm(M * h)[:2]
 
 
-def _servo_loop_matrix(p, h, k, cd, nd, servo) -> np.ndarray:
-    """``closed_loop_matrix`` on a ``PositionServo``: the state ``[z, v, z_r, v_r, readings...,
-    F_f, dF_f, I, surface]``, the row's velocity feedback on the reference's ``v_r`` (what the
-    controller is fed), the force read from the tool's ``z, v``."""
+def _row_loop(p, h, k, cd, nd, plant, velocity):
+    """The loop's matrix with the rows every arm shares: after the arm's ``plant`` states (the
+    tool's ``z, v`` first), the sensor's ``nd`` late readings, the filter's two, the force error's
+    integral (only when it acts: else a pure integrator outside the loop, an eigenvalue 1 of no
+    consequence) and the washout's surface velocity, the row's damping on state ``velocity``.
+    Returns ``(A, reading, f, a)``: the reading the law receives, its filtered force and the
+    commanded acceleration, for the arm's own rows."""
     integrates = p.force_integral_gain > 0.0
     washes = p.force_washout_time is not None
-    n = 4 + nd + 2 + int(integrates) + int(washes)
+    n = plant + nd + 2 + int(integrates) + int(washes)
     eye = np.eye(n)
-    ez, ev, er, ew = eye[0], eye[1], eye[2], eye[3]
-    sample = -k * ez - cd * ev
-    first = 4  # the readings, then the filter's two
+    ez, ev, ew = eye[0], eye[1], eye[velocity]
+    sample = -k * ez - cd * ev  # the force sampled at the tick (a deviation from F_d)
+    first = plant  # the readings, then the filter's two
     reading = sample if nd == 0 else eye[first + nd - 1]
     if p.force_filter_bandwidth is None:
         f, rate = reading, (reading - eye[first + nd]) / h
-        filt_rows = (reading, reading)
+        filt_rows = (reading, reading)  # the state keeps the last reading (and it again)
     else:
         flt = cached_filter(p.force_filter_bandwidth, h)
         s0, s1 = eye[first + nd], eye[first + nd + 1]
@@ -77,26 +80,36 @@ def _servo_loop_matrix(p, h, k, cd, nd, servo) -> np.ndarray:
         + p.force_integral_gain * integral
         - p.force_damping * (ew - surface)
     )
+    A = np.zeros((n, n))
+    if nd:
+        A[first] = sample
+        for j in range(1, nd):
+            A[first + j] = eye[first + j - 1]
+    A[first + nd], A[first + nd + 1] = filt_rows
+    # The row's own state moves after the tick's command, as the law's does.
+    if integrates:
+        A[first + nd + 2] = integral + h * f
+    if washes:
+        A[n - 1] = surface + (-math.expm1(-h / p.force_washout_time)) * (ew - surface)
+    return A, reading, f, a
+
+
+def _servo_loop_matrix(p, h, k, cd, nd, servo) -> np.ndarray:
+    """``closed_loop_matrix`` on a ``PositionServo``: the state ``[z, v, z_r, v_r, readings...,
+    F_f, dF_f, I, surface]``, the row's velocity feedback on the reference's ``v_r`` (what the
+    controller is fed), the force read from the tool's ``z, v``."""
+    A, reading, _, a = _row_loop(p, h, k, cd, nd, plant=4, velocity=3)
+    ez, ev, er, ew = np.eye(len(A))[:4]
     # The reference over the tick, and the servo's target: its end, at the tick's mean velocity.
     r_end = er + h * ew + 0.5 * h * h * a
     v_mean = ew + 0.5 * h * a
     Phi = _servo_map(h, k, cd, servo)
-    A = np.zeros((n, n))
     for row in (0, 1):
         A[row] = (
             Phi[row, 0] * ez + Phi[row, 1] * ev + Phi[row, 2] * r_end + Phi[row, 3] * v_mean
             + Phi[row, 4] * reading  # the feed-forward is the sensed force, as the DS holds it
         )  # fmt: skip
     A[2], A[3] = r_end, ew + h * a
-    if nd:
-        A[first] = sample
-        for j in range(1, nd):
-            A[first + j] = eye[first + j - 1]
-    A[first + nd], A[first + nd + 1] = filt_rows
-    if integrates:
-        A[first + nd + 2] = integral + h * f
-    if washes:
-        A[n - 1] = surface + (-math.expm1(-h / p.force_washout_time)) * (ew - surface)
     return A
 
 
@@ -109,53 +122,18 @@ def closed_loop_matrix(
     arm: ArmAdmittance | None = None,
 ) -> np.ndarray:
     """The force row's closed loop over one tick, linearised about ``F_d``: the map of
-    ``[z, v, readings..., F_f, dF_f, I]`` (the filter state, the last raw reading without a
-    filter; I the integral of the force's error)
+    ``[z, v, readings..., F_f, dF_f, I, surface]`` (the filter state, the last raw reading
+    without a filter; I the integral of the force's error; surface the washout's velocity)
     from one tick to the next, on a contact of slope ``stiffness`` (N/m) and Hunt-Crossley
     damping ``damping`` (N s/m: ``d F_d``), the sensor ``delay_ticks`` late."""
     h, k, cd, nd = float(period), float(stiffness), float(damping), int(delay_ticks)
-    p = params
     if isinstance(arm, PositionServo):
-        return _servo_loop_matrix(p, h, k, cd, nd, arm)
-    # [z, v, readings, filter (2), the force error's integral: only when it acts (else its state
-    # is a pure integrator outside the loop, an eigenvalue 1 of no consequence)]
-    integrates = p.force_integral_gain > 0.0
-    washes = p.force_washout_time is not None
-    n = 2 + nd + 2 + int(integrates) + int(washes)
-    eye = np.eye(n)
-    ez, ev = eye[0], eye[1]
-    sample = -k * ez - cd * ev  # the force sampled at the tick (a deviation from F_d)
-    reading = sample if nd == 0 else eye[2 + nd - 1]
-    if p.force_filter_bandwidth is None:
-        f, rate = reading, (reading - eye[2 + nd]) / h
-        filt_rows = (reading, reading)  # the state keeps the last reading (and it again)
-    else:
-        flt = cached_filter(p.force_filter_bandwidth, h)
-        s0, s1 = eye[2 + nd], eye[3 + nd]
-        f = flt.Phi[0, 0] * s0 + flt.Phi[0, 1] * s1 + flt.Gamma[0] * reading
-        rate = flt.Phi[1, 0] * s0 + flt.Phi[1, 1] * s1 + flt.Gamma[1] * reading
-        filt_rows = (f, rate)
-    integral = eye[4 + nd] if integrates else np.zeros(n)
-    surface = eye[n - 1] if washes else np.zeros(n)
-    a = (
-        p.force_gain * (f + p.force_rate_time * rate)
-        + p.force_integral_gain * integral
-        - p.force_damping * (ev - surface)
-    )
+        return _servo_loop_matrix(params, h, k, cd, nd, arm)
+    A, _, f, a = _row_loop(params, h, k, cd, nd, plant=2, velocity=1)
+    ez, ev = np.eye(len(A))[:2]
     Phi = _arm_map(h, k, cd, arm)
-    A = np.zeros((n, n))
     A[0] = Phi[0, 0] * ez + Phi[0, 1] * ev + Phi[0, 2] * a + Phi[0, 3] * f
     A[1] = Phi[1, 0] * ez + Phi[1, 1] * ev + Phi[1, 2] * a + Phi[1, 3] * f
-    if nd:
-        A[2] = sample
-        for j in range(1, nd):
-            A[2 + j] = eye[2 + j - 1]
-    A[2 + nd], A[3 + nd] = filt_rows
-    # The row's own state moves after the tick's command, as the law's does.
-    if integrates:
-        A[4 + nd] = integral + h * f
-    if washes:
-        A[n - 1] = surface + (-math.expm1(-h / p.force_washout_time)) * (ev - surface)
     return A
 
 
