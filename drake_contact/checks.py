@@ -76,6 +76,25 @@ def vector(name: str, value, dim: int | None = None) -> np.ndarray:
     return array
 
 
+def states(d: int, **arrays) -> tuple:
+    """Each array (d,) or (N, d) of finite numbers, all of the first's shape; returns it. The
+    law's and the nominal DS's state arguments (``x``, ``xdot``, ...), named in order."""
+    shape, first = None, next(iter(arrays), None)
+    for name, value in arrays.items():
+        if isinstance(value, str | dict | bytes):
+            fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
+        try:
+            array = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
+        if array.ndim not in (1, 2) or array.shape[-1] != d or not np.isfinite(array).all():
+            fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
+        if shape is not None and array.shape != shape:
+            fail(name, value, f"the shape of {first}, {shape}")
+        shape = array.shape
+    return shape
+
+
 def spd_matrix(name: str, value, dim: int) -> np.ndarray:
     """A finite, symmetric, positive definite ``dim`` x ``dim`` matrix."""
     try:

@@ -110,19 +110,7 @@ def _phase(value) -> int:
 def _states(d: int, phase, **arrays) -> None:
     """The batch methods' inputs: each array (d,) or (N, d) of finite numbers, all one shape,
     the phase(s) valid; a ValueError or TypeError naming the argument otherwise."""
-    shape = None
-    for name, value in arrays.items():
-        if isinstance(value, str | dict | bytes):
-            _v.fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
-        try:
-            array = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            _v.fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
-        if array.ndim not in (1, 2) or array.shape[-1] != d or not np.isfinite(array).all():
-            _v.fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
-        if shape is not None and array.shape != shape:
-            _v.fail(name, value, f"the shape of x, {shape}")
-        shape = array.shape
+    shape = _v.states(d, **arrays)
     phases = np.asarray(phase, dtype=object) if phase is None else np.asarray(phase)
     if phases.ndim == 0:
         _phase(phase.item() if isinstance(phase, np.ndarray) else phase)

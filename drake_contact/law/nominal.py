@@ -40,15 +40,9 @@ class LinearSecondOrderDS:
         self._refuse(x, xdot)
 
     def _refuse(self, x, xdot):
-        d = self.target.shape[0]
-        for name, value in (("x", x), ("xdot", xdot)):
-            try:
-                array = np.asarray(value, dtype=float)
-            except (TypeError, ValueError):
-                _v.fail(name, value, f"a state of {d} finite numbers, or N of them (N, {d})")
-            if array.ndim not in (1, 2) or array.shape[-1] != d or not np.isfinite(array).all():
-                _v.fail(name, value, f"a state of {d} finite numbers, or N of them (N, {d})")
-        _v.fail("x/xdot shapes", [np.shape(x), np.shape(xdot)], f"equal shapes, (d,) or (N, {d})")
+        _v.states(self.target.shape[0], x=x, xdot=xdot)
+        # Valid arguments whose f is not finite floats (an overflow, an object array).
+        _v.fail("x/xdot", [x, xdot], "a state at which f(x, xdot) is finite")
 
     def free_path(self, x, xdot, *, step: float, horizon: float, shift=None) -> np.ndarray:
         """Positions ``(N + 1, d)`` of ``xddot = f(x - shift, xdot)`` from ``(x, xdot)`` at

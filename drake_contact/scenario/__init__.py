@@ -23,6 +23,7 @@ from drake_contact.scenario.build import (
     make_nominal,
     make_surface,
     surface_is_flat,
+    surface_normal_at,
     true_surface,
 )
 from drake_contact.scenario.derive import (
@@ -96,6 +97,7 @@ __all__ = [
     "scenario_names",
     "scenario_to_dict",
     "surface_is_flat",
+    "surface_normal_at",
     "true_surface",
     "validate_contact",
     "validate_plant",

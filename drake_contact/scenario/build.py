@@ -3,6 +3,8 @@ nominal DS and the true surface. ``resolve`` makes each once, into the ``Setup``
 
 import dataclasses
 
+import numpy as np
+
 from drake_contact import checks as _v
 from drake_contact import registry
 from drake_contact.law import ContactTransitionLaw, ModulationParams, Task
@@ -20,6 +22,18 @@ def make_surface(config: SurfaceConfig, offset: float = 0.0):
     curved surface's radius)."""
     _v.choice("surface.shape", config.shape, registry.surface_shape_names())
     return registry.surface_shape(config.shape).make_law_surface(config, offset)
+
+
+def surface_normal_at(config: SurfaceConfig, x, surface=None, *, unit: bool = True) -> np.ndarray:
+    """The outward normal at ``x`` of the surface ``config`` describes: a plane's ``normal``
+    (scaled to unit length, or as written when ``unit`` is False), or a curved surface's local unit
+    normal there (of ``surface``, the law's, made from ``config`` when None)."""
+    if surface_is_flat(config):
+        n = np.asarray(config.normal, float)
+        return n / np.linalg.norm(n) if unit else n
+    if surface is None:
+        surface = make_surface(config)
+    return surface.normal_at(np.asarray(x, float))
 
 
 def make_params(m) -> ModulationParams:

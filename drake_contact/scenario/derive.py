@@ -10,7 +10,7 @@ import numpy as np
 from drake_contact import checks as _v
 from drake_contact.law import ModulationParams, proposition1
 from drake_contact.law.nominal import fitted_time_scale, paper_gains
-from drake_contact.scenario.build import make_surface, surface_is_flat
+from drake_contact.scenario.build import make_surface, surface_is_flat, surface_normal_at
 from drake_contact.scenario.fender import plane_through_points
 from drake_contact.scenario.schema import (
     CONTACT_PRESETS,
@@ -177,10 +177,8 @@ def force_design_request(scenario: Scenario, press_curve, position_servo=None):
     arm = None
     if position_servo is not None and scenario.contact_point is not None:
         point = np.asarray(scenario.contact_point, float)
-        if surface_is_flat(scenario.surface):
-            normal = np.asarray(scenario.surface.normal, float)
-        else:
-            normal = make_surface(scenario.surface).normal_at(point)
+        # As written: the servo scales the normal itself.
+        normal = surface_normal_at(scenario.surface, point, unit=False)
         arm = position_servo(scenario, point, normal)
     return DesignRequest(
         arm=arm,

@@ -33,6 +33,7 @@ from drake_contact.scenario import (
     FenderConfig,
     SurfaceConfig,
     SurfaceMotionConfig,
+    surface_normal_at,
 )
 from drake_contact.stations.plant import AddStationPlant, ApplyContactProperties
 from drake_contact.stations.station import FinishStation, Station
@@ -326,13 +327,11 @@ class UnreachableStartError(ValueError):
 
 
 def start_normal(setup) -> np.ndarray:
-    """The surface's outward normal at ``initial_position``: the plane's normal, or the local
-    normal of a curved surface there (the one the tool starts along)."""
+    """The surface's outward unit normal at ``initial_position`` (``scenario.surface_normal_at``):
+    the plane's normal, or the local normal of a curved surface there (the one the tool starts
+    along)."""
     scenario = setup.scenario
-    if registry.surface_shape(scenario.surface.shape).flat:
-        n = np.asarray(scenario.surface.normal, float)
-        return n / np.linalg.norm(n)
-    return setup.surface.normal_at(np.asarray(scenario.initial_position, float))
+    return surface_normal_at(scenario.surface, scenario.initial_position, setup.surface)
 
 
 def SetArmInitialState(station: Station, context, setup) -> None:

@@ -10,6 +10,8 @@ import numpy as np
 
 from drake_contact.registry import StationEntry, register_station
 from drake_contact.stations.arm import (
+    TIP_FRAME,
+    TOOL,
     ArmModel,
     MakeArmStation,
     MakeStationControlPlant,
@@ -53,22 +55,30 @@ def IiwaPositionServo(scenario, point, normal):
     from pydrake.manipulation import IiwaDriver
 
     from drake_contact import checks
-    from drake_contact.stations.arm import TIP_FRAME, TOOL, SolveToolNormalIK
+    from drake_contact.stations.arm import SolveToolNormalIK
     from drake_contact.stations.servo import driver_gains, servo_at_tool
 
     driver = scenario.model_drivers.get(IIWA.instance)
     if scenario.hardware.closes_on != "commanded" or not isinstance(driver, IiwaDriver):
         return None
-    plant = MakeIiwaControlPlant(gravity=scenario.gravity)
+    gravity = scenario.gravity
+    plant, tip = _servo_plant(None if gravity is None else tuple(gravity))
     q = SolveToolNormalIK(plant, IIWA, point, normal)
     if q is None:
         checks.fail(
             "contact_point", list(point), "a point the arm reaches with its tool normal to the "
             "surface (where its servo is modelled for the force row)",
         )  # fmt: skip
-    tip = plant.GetFrameByName(TIP_FRAME, plant.GetModelInstanceByName(TOOL))
     kp, kd = driver_gains(driver)
     return servo_at_tool(plant, tip, q, normal, kp, kd)
+
+
+@functools.lru_cache(maxsize=4)
+def _servo_plant(gravity: tuple | None):
+    """``(control plant, tool tip frame)`` the servo is modelled on, built once per gravity: every
+    resolve of a scenario on Drake's driver asks for it (a campaign, ``Setup.varied``)."""
+    plant = MakeIiwaControlPlant(gravity=gravity)
+    return plant, plant.GetFrameByName(TIP_FRAME, plant.GetModelInstanceByName(TOOL))
 
 
 def MakeIiwaControlPlant(*, gravity=None):
