@@ -199,10 +199,13 @@ class ControllerLoop:
         if distance <= safety.start_tolerance and angle <= safety.start_angle_tolerance_deg:
             self._start_task()
             return
+        axis = self._tool_axis(self._q_measured)
         what = (
             f"the measured tool tip is {distance * 1e3:.1f} mm and its axis {angle:.2f} deg from "
             f"the scenario's start (allowed {safety.start_tolerance * 1e3:g} mm, "
-            f"{safety.start_angle_tolerance_deg:g} deg)"
+            f"{safety.start_angle_tolerance_deg:g} deg; axis {np.round(axis, 4).tolist()}, the "
+            f"start's {np.round(self._z_start, 4).tolist()}, joints "
+            f"{np.round(self._q_measured, 4).tolist()} rad)"
         )
         if not safety.approach or self._q_start is None:
             self.stop("start_refused", f"start refused: {what}; move the arm there, or set "
@@ -212,11 +215,16 @@ class ControllerLoop:
         self._q_sent = self._q_measured.copy()
         self._approach()
 
-    def _tool_offset(self, q) -> tuple[float, float]:
+    def _tool_pose(self, q):
         controller = self.side.controller
-        control = controller.control_plant
-        control.SetPositions(self._plant_context, q)
-        X = controller.control_tool_frame.CalcPoseInWorld(self._plant_context)
+        controller.control_plant.SetPositions(self._plant_context, q)
+        return controller.control_tool_frame.CalcPoseInWorld(self._plant_context)
+
+    def _tool_axis(self, q) -> np.ndarray:
+        return self._tool_pose(q).rotation().col(2)
+
+    def _tool_offset(self, q) -> tuple[float, float]:
+        X = self._tool_pose(q)
         return start_offset(X.translation(), X.rotation().col(2), self._p_start, self._z_start)
 
     def _approach(self) -> None:
