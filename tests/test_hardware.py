@@ -179,6 +179,29 @@ def _short(*overrides):
     )
 
 
+def test_the_start_check_holds_the_start_axis_whatever_is_allocated_after():
+    """The start's tool axis is the loop's own copy: pydrake's ``RotationMatrix.col`` is a view
+    that does not keep its rotation alive, so an axis kept as one reads whatever the freed memory
+    later holds (a full suite once refused fender's start with its axis read as zeros, 90 deg)."""
+    from pydrake.lcm import DrakeLcm
+    from pydrake.math import RotationMatrix
+
+    from drake_contact.hardware.loop import ControllerLoop
+    from drake_contact.stations.arm import start_normal
+
+    view = RotationMatrix.MakeXRotation(0.3).col(2)
+    assert not view.flags.owndata and view.base is None  # the pydrake behaviour guarded against
+    setup = _short()
+    loop = ControllerLoop(setup, DrakeLcm("memq://start_axis"))
+    z = loop._z_start
+    assert z.flags.owndata or z.base is not None  # its memory owned, or kept alive by its owner
+    churn = [RotationMatrix.MakeYRotation(0.1 * i) for i in range(2000)]
+    np.testing.assert_allclose(z, -start_normal(setup), atol=1e-12)
+    distance, angle = loop._tool_offset(loop._q_start)
+    assert distance < 1e-6 and angle < 1e-3
+    del churn
+
+
 @pytest.mark.parametrize("guard", [0.3, 0.01])
 def test_nothing_is_sent_before_the_first_status_nor_within_the_guard(guard):
     """With the rule (``start_guard`` above the driver's own 0.25 s) the first command leaves

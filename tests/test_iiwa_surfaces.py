@@ -60,7 +60,7 @@ def tool_axis_errors(setup, logs) -> np.ndarray:
     angles = []
     for q, n in zip(logs.state[:, :7], normals, strict=True):
         plant.SetPositions(context, q)
-        z = tip.CalcPoseInWorld(context).rotation().col(2)
+        z = tip.CalcPoseInWorld(context).rotation().matrix()[:, 2]
         angles.append(np.arccos(np.clip(-z @ n, -1.0, 1.0)))
     return np.array(angles)
 
@@ -126,7 +126,7 @@ def test_tilted_table_is_welded_along_the_tilted_normal(angle):
     assert surface.distance(scenario.initial_position) == pytest.approx(0.3, abs=1e-12)
     plant = MakeIiwaStation(setup).plant
     X_WS = plant.GetBodyByName("surface").EvalPoseInWorld(plant.CreateDefaultContext())
-    np.testing.assert_allclose(X_WS.rotation().col(2), scenario.surface.normal, atol=1e-12)
+    np.testing.assert_allclose(X_WS.rotation().matrix()[:, 2], scenario.surface.normal, atol=1e-12)
     np.testing.assert_allclose(X_WS.translation(), scenario.surface.point, atol=1e-12)
 
 
@@ -179,7 +179,9 @@ def test_tool_pose_command_aims_the_tool_along_the_local_normal_of_the_commanded
         return system.GetOutputPort("X_WE_desired").Eval(context)
 
     X = pose(command, [0.3, -0.2, 0.1])
-    np.testing.assert_allclose(X.rotation().col(2), -surface.normal_at(X.translation()), atol=1e-12)
+    np.testing.assert_allclose(
+        X.rotation().matrix()[:, 2], -surface.normal_at(X.translation()), atol=1e-12
+    )
     np.testing.assert_array_equal(X.GetAsMatrix4(), pose(command, [0.3, -0.2, 0.1]).GetAsMatrix4())
     # The same position as the fixed-orientation command: only the rotation follows the surface.
     X_fixed = pose(fixed, [0.3, -0.2, 0.1])
@@ -216,7 +218,9 @@ def test_station_welds_a_rigid_curved_surface_of_the_scenario_radius(name):
     X_WS = body.EvalPoseInWorld(plant.CreateDefaultContext())
     np.testing.assert_allclose(X_WS.translation(), scenario.surface.point, atol=1e-12)
     if name == "cylinder":  # a Cylinder's axis is its frame's z
-        np.testing.assert_allclose(X_WS.rotation().col(2), scenario.surface.axis, atol=1e-12)
+        np.testing.assert_allclose(
+            X_WS.rotation().matrix()[:, 2], scenario.surface.axis, atol=1e-12
+        )
     # The task is on the surface, the start outside the transition region.
     surface = make_surface(scenario.surface)
     for point in (scenario.contact_point, scenario.leave_point):
@@ -235,7 +239,7 @@ def test_start_is_the_tool_along_the_local_normal_at_rest(name):
     plant = station.plant
     X = plant.GetFrameByName(TIP_FRAME).CalcPoseInWorld(plant.GetMyContextFromRoot(context))
     n = make_surface(scenario.surface).normal_at(scenario.initial_position)
-    assert np.arccos(-X.rotation().col(2) @ n) < 1e-3  # the IK's orientation tolerance
+    assert np.arccos(-X.rotation().matrix()[:, 2] @ n) < 1e-3  # the IK's orientation tolerance
     np.testing.assert_allclose(X.translation(), scenario.initial_position, atol=1e-6)
     # Not vacuous: the local normal at the start is far from the vertical.
     assert np.degrees(np.arccos(n[2])) > 25.0

@@ -5,7 +5,6 @@ import dataclasses
 
 import numpy as np
 import pytest
-from pydrake.math import RotationMatrix
 
 from drake_contact.law import Phase
 from drake_contact.scenario import load_setup, resolve
@@ -68,7 +67,7 @@ def test_postures_put_the_tool_on_the_path_normal_to_the_surface(checker, nomina
         X = tip.CalcPoseInWorld(context)
         np.testing.assert_allclose(X.translation(), p, atol=1e-6)
         # The tool's +z points into the surface (along -normal).
-        z_tool = RotationMatrix(X.rotation()).col(2)
+        z_tool = X.rotation().matrix()[:, 2]
         assert np.arccos(np.clip(-z_tool @ checker.normal, -1, 1)) < 1e-3
     assert 0.0 < nominal_check.joint_speed_ratio <= 1.0
 

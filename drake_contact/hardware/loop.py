@@ -127,7 +127,8 @@ class ControllerLoop:
         scenario = self.setup.scenario
         R_start = turned_to_normal(controller.R_WE_nominal, start_normal(self.setup))
         self._p_start = np.asarray(scenario.initial_position, float)
-        self._z_start = R_start.col(2)
+        # matrix() copies: pydrake's col() is a view that does not keep its rotation alive.
+        self._z_start = R_start.matrix()[:, 2]
         self._q_start = SolveToolIK(
             controller.control_plant, controller.control_tool_frame, self._p_start, R_start,
             controller.nominal_posture,
@@ -221,11 +222,13 @@ class ControllerLoop:
         return controller.control_tool_frame.CalcPoseInWorld(self._plant_context)
 
     def _tool_axis(self, q) -> np.ndarray:
-        return self._tool_pose(q).rotation().col(2)
+        return self._tool_pose(q).rotation().matrix()[:, 2]
 
     def _tool_offset(self, q) -> tuple[float, float]:
         X = self._tool_pose(q)
-        return start_offset(X.translation(), X.rotation().col(2), self._p_start, self._z_start)
+        return start_offset(
+            X.translation(), X.rotation().matrix()[:, 2], self._p_start, self._z_start
+        )
 
     def _approach(self) -> None:
         """A joint-space step toward the start posture at ``safety.approach_speed``; the task
