@@ -59,14 +59,20 @@ def nonpositive(name: str, value) -> float:
     return number
 
 
+def _float_array(name: str, value, allowed: str) -> np.ndarray:
+    """``value`` as a float array (``value`` itself when it is one), or a ValueError naming ``name``
+    with ``allowed``: text and mappings are refused before numpy reads them as a 0-d object."""
+    if isinstance(value, str | bytes | dict):
+        fail(name, value, allowed)
+    try:
+        return np.asarray(value, dtype=float)
+    except (TypeError, ValueError):
+        fail(name, value, allowed)
+
+
 def vector(name: str, value, dim: int | None = None) -> np.ndarray:
     """A finite 1-D float vector, of dimension ``dim`` when given (``dim`` >= 2 otherwise)."""
-    if isinstance(value, str | bytes | dict):
-        fail(name, value, f"a vector of {dim or 'd >= 2'} finite numbers")
-    try:
-        array = np.array(value, dtype=float)
-    except (TypeError, ValueError):
-        fail(name, value, f"a vector of {dim or 'd >= 2'} finite numbers")
+    array = _float_array(name, value, f"a vector of {dim or 'd >= 2'} finite numbers").copy()
     if array.ndim != 1 or (dim is not None and array.shape[0] != dim):
         fail(name, value, f"a vector of {dim} finite numbers" if dim else "a 1-D vector")
     if dim is None and array.shape[0] < 2:
@@ -81,12 +87,7 @@ def states(d: int, **arrays) -> tuple:
     law's and the nominal DS's state arguments (``x``, ``xdot``, ...), named in order."""
     shape, first = None, next(iter(arrays), None)
     for name, value in arrays.items():
-        if isinstance(value, str | dict | bytes):
-            fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
-        try:
-            array = np.asarray(value, dtype=float)
-        except (TypeError, ValueError):
-            fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
+        array = _float_array(name, value, f"finite numbers of shape ({d},) or (N, {d})")
         if array.ndim not in (1, 2) or array.shape[-1] != d or not np.isfinite(array).all():
             fail(name, value, f"finite numbers of shape ({d},) or (N, {d})")
         if shape is not None and array.shape != shape:
