@@ -195,12 +195,11 @@ class ControllerLoop:
     def _check_start(self) -> None:
         """The first status after the guard: the task starts where the scenario starts, or the
         arm is approached there (``safety.approach``), or the start is refused."""
-        distance, angle = self._tool_offset(self._q_measured)
+        axis, (distance, angle) = self._tool_axis_and_offset(self._q_measured)
         safety = self.safety
         if distance <= safety.start_tolerance and angle <= safety.start_angle_tolerance_deg:
             self._start_task()
             return
-        axis = self._tool_axis(self._q_measured)
         what = (
             f"the measured tool tip is {distance * 1e3:.1f} mm and its axis {angle:.2f} deg from "
             f"the scenario's start (allowed {safety.start_tolerance * 1e3:g} mm, "
@@ -216,19 +215,16 @@ class ControllerLoop:
         self._q_sent = self._q_measured.copy()
         self._approach()
 
-    def _tool_pose(self, q):
+    def _tool_axis_and_offset(self, q):
+        """The tool's axis at ``q`` and ``(distance m, angle deg)`` from the start's."""
         controller = self.side.controller
         controller.control_plant.SetPositions(self._plant_context, q)
-        return controller.control_tool_frame.CalcPoseInWorld(self._plant_context)
-
-    def _tool_axis(self, q) -> np.ndarray:
-        return self._tool_pose(q).rotation().matrix()[:, 2]
+        X = controller.control_tool_frame.CalcPoseInWorld(self._plant_context)
+        axis = X.rotation().matrix()[:, 2]
+        return axis, start_offset(X.translation(), axis, self._p_start, self._z_start)
 
     def _tool_offset(self, q) -> tuple[float, float]:
-        X = self._tool_pose(q)
-        return start_offset(
-            X.translation(), X.rotation().matrix()[:, 2], self._p_start, self._z_start
-        )
+        return self._tool_axis_and_offset(q)[1]
 
     def _approach(self) -> None:
         """A joint-space step toward the start posture at ``safety.approach_speed``; the task
